@@ -1,0 +1,37 @@
+# matchlab: `make run` sets everything up and serves the dashboard; `make test` runs every test.
+PYTHON ?= python3
+VENV   ?= .venv
+BIN     = $(VENV)/bin
+SHARED ?= ../shared
+SUDO   := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+APT_PACKAGES = chromium postgresql fonts-dejavu-core
+
+.PHONY: run test setup system-deps bench clean
+
+$(BIN)/.installed: pyproject.toml setup.py
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	touch $@
+
+setup: $(BIN)/.installed
+
+# Debian packages the tests drive for real: headless Chromium (browser tests) and PostgreSQL.
+system-deps:
+	@missing=""; for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then echo "installing:$$missing"; \
+	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing; fi
+
+run: setup
+	$(BIN)/matchlab migrate
+	@if [ -d "$(SHARED)/data/rcg" ]; then $(BIN)/matchlab import "$(SHARED)/data/rcg"; fi
+	$(BIN)/matchlab serve
+
+test: setup system-deps
+	$(BIN)/python -m pytest -q
+
+bench: setup
+	@for b in benchmarks/*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done
+
+clean:
+	rm -rf $(VENV) var build *.egg-info backend/*.egg-info

@@ -1,0 +1,3 @@
+from matchlab.cli import main
+
+main()

@@ -1,0 +1,105 @@
+"""The FastAPI application: routers, error mapping, the dashboard's static files."""
+
+from __future__ import annotations
+
+from contextlib import asynccontextmanager
+from pathlib import Path
+
+from fastapi import FastAPI, Request
+from fastapi.responses import FileResponse, JSONResponse, RedirectResponse
+from fastapi.staticfiles import StaticFiles
+
+from matchlab import __version__
+from matchlab.api.cache import LRU
+from matchlab.api.limits import BodySizeLimit
+from matchlab.errors import AnalysisError, ConflictError, LogFormatError, MatchlabError, NotFoundError
+from matchlab.settings import Settings, get_settings
+from matchlab.store.db import REPO_ROOT, upgrade
+
+FRONTEND_DIR = REPO_ROOT / "frontend"
+
+# The core raises domain errors; only here do they become HTTP status codes.
+_STATUS = ((LogFormatError, 422), (NotFoundError, 404), (ConflictError, 409), (AnalysisError, 422))
+
+# One line per router module; each defines `router`.
+_ROUTERS: tuple[str, ...] = (
+    "matchlab.api.routes.matches",
+)
+
+
+def _status_for(exc: MatchlabError) -> int:
+    for cls, code in _STATUS:
+        if isinstance(exc, cls):
+            return code
+    return 400
+
+
+def create_app(settings: Settings | None = None, *, migrate: bool = True) -> FastAPI:
+    settings = settings or get_settings()
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI):
+        settings.ensure_dirs()
+        if migrate:
+            upgrade(settings.resolved_database_url)
+        yield
+
+    app = FastAPI(
+        title="matchlab",
+        version=__version__,
+        summary="A match lab for robot football: team space, concepts and hubs, strategy control.",
+        lifespan=lifespan,
+    )
+    app.state.settings = settings
+    app.state.token = settings.resolved_token()
+    app.state.match_cache = LRU(size=4)
+    app.add_middleware(BodySizeLimit, limit=settings.max_upload_bytes + 64 * 1024, paths=("/api/matches",))
+
+    @app.exception_handler(MatchlabError)
+    async def _domain_error(_request: Request, exc: MatchlabError):
+        return JSONResponse({"detail": str(exc)}, status_code=_status_for(exc))
+
+    import importlib
+
+    for name in _ROUTERS:
+        app.include_router(importlib.import_module(name).router)
+
+    @app.get("/api/health", tags=["meta"])
+    def health() -> dict:
+        return {"status": "ok", "version": __version__}
+
+    _mount_frontend(app)
+    return app
+
+
+def _mount_frontend(app: FastAPI) -> None:
+    if not FRONTEND_DIR.is_dir():
+        return
+    app.mount("/static", StaticFiles(directory=FRONTEND_DIR), name="static")
+
+    @app.get("/", include_in_schema=False)
+    def index():
+        return FileResponse(FRONTEND_DIR / "index.html")
+
+    @app.get("/vendor/plotly.min.js", include_in_schema=False)
+    def plotly_js():
+        path = _plotly_bundle()
+        if path is None:
+            return JSONResponse({"detail": "plotly is not installed"}, status_code=404)
+        return FileResponse(path, media_type="application/javascript")
+
+    @app.get("/{page}.html", include_in_schema=False)
+    def page(page: str):
+        path = FRONTEND_DIR / f"{page}.html"
+        if not path.is_file() or path.parent != FRONTEND_DIR:
+            return RedirectResponse("/")
+        return FileResponse(path)
+
+
+def _plotly_bundle() -> Path | None:
+    try:
+        import plotly
+    except ImportError:
+        return None
+    path = Path(plotly.__file__).parent / "package_data" / "plotly.min.js"
+    return path if path.exists() else None

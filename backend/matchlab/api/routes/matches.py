@@ -1,0 +1,96 @@
+"""Matches: upload, list, detail, frames, delete."""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated
+
+import numpy as np
+from fastapi import APIRouter, File, HTTPException, Query, Request, UploadFile, status
+from fastapi.responses import JSONResponse
+
+from matchlab.api.deps import SessionDep, SettingsDep, TokenDep
+from matchlab.api.schemas import FramesOut, MatchDetail, MatchPage, MatchSummary, UploadResult
+from matchlab.io import read_match
+from matchlab.store import crud
+
+router = APIRouter(prefix="/api/matches", tags=["matches"])
+
+MAX_FRAMES_PER_REQUEST = 5000
+
+
+def cached_match(request: Request, session, match_id: int):
+    """Decompressed matches are kept in a small per-app LRU (scrubbing asks for many ranges)."""
+    return request.app.state.match_cache.get(match_id, lambda: crud.load_match(session, match_id))
+
+
+@router.post("", response_model=UploadResult, status_code=status.HTTP_201_CREATED,
+             responses={200: {"model": UploadResult, "description": "the same file was already stored"},
+                        413: {"description": "upload larger than the configured limit"},
+                        422: {"description": "the file is not a readable log; detail names file and line"}})
+async def upload_match(session: SessionDep, settings: SettingsDep, file: Annotated[UploadFile, File()]):
+    data = await file.read(settings.max_upload_bytes + 1)
+    if len(data) > settings.max_upload_bytes:
+        raise HTTPException(status.HTTP_413_REQUEST_ENTITY_TOO_LARGE,
+                            f"upload larger than the limit of {settings.max_upload_bytes} bytes")
+    name = file.filename or "upload"
+    match = read_match(data, name=name)  # LogFormatError -> 422 (see app.py)
+    row, created = crud.add_match(session, match, name=name)
+    body = UploadResult(match=MatchSummary.from_row(row), created=created)
+    return JSONResponse(body.model_dump(mode="json"), status_code=201 if created else 200)
+
+
+@router.get("", response_model=MatchPage)
+def list_matches(
+    session: SessionDep,
+    offset: Annotated[int, Query(ge=0)] = 0,
+    limit: Annotated[int, Query(ge=1, le=500)] = 50,
+    league: str | None = None,
+    team: Annotated[str | None, Query(description="substring of either team's name")] = None,
+):
+    page = crud.list_matches(session, offset=offset, limit=limit, league=league, team=team)
+    return MatchPage(items=[MatchSummary.from_row(r) for r in page.items], total=page.total,
+                     offset=page.offset, limit=page.limit)
+
+
+@router.get("/{match_id}", response_model=MatchDetail)
+def get_match(match_id: int, session: SessionDep):
+    return MatchDetail.from_row(crud.get_match_row(session, match_id))
+
+
+def _nan_to_none(a: np.ndarray) -> list:
+    return [None if (isinstance(x, float) and math.isnan(x)) else x for x in a.tolist()] if a.ndim == 1 else \
+        [_nan_to_none(x) for x in a]
+
+
+@router.get("/{match_id}/frames", response_model=FramesOut)
+def get_frames(
+    match_id: int,
+    request: Request,
+    session: SessionDep,
+    start: Annotated[int, Query(ge=0)] = 0,
+    stop: Annotated[int | None, Query(ge=0, description="exclusive; default start + 100 * step")] = None,
+    step: Annotated[int, Query(ge=1)] = 1,
+):
+    crud.get_match_row(session, match_id)
+    match = cached_match(request, session, match_id)
+    stop = min(match.n_frames, start + 100 * step if stop is None else stop)
+    if stop < start:
+        raise HTTPException(422, "stop must not be smaller than start")
+    if (stop - start) // step > MAX_FRAMES_PER_REQUEST:
+        raise HTTPException(422, f"at most {MAX_FRAMES_PER_REQUEST} frames per request; raise step or page")
+    part = match.slice(start, stop, step)
+    return FramesOut(
+        match_id=match_id, start=start, stop=stop, step=step,
+        frame=part.frame.tolist(), t=part.t.tolist(),
+        ball=_nan_to_none(np.round(part.ball, 4)), players=_nan_to_none(np.round(part.players, 4)),
+        playmode=[part.playmode_names[int(c)] for c in part.playmode],
+        score=part.score.tolist(), stopped=part.stopped.tolist(),
+    )
+
+
+@router.delete("/{match_id}", status_code=status.HTTP_204_NO_CONTENT,
+               responses={401: {"description": "missing or wrong admin token"}})
+def delete_match(match_id: int, session: SessionDep, request: Request, _: TokenDep):
+    crud.delete_match(session, match_id)
+    request.app.state.match_cache.discard(match_id)

@@ -1,0 +1,89 @@
+"""Pydantic schemas of the HTTP API (what OpenAPI at /docs shows)."""
+
+from __future__ import annotations
+
+import json
+from datetime import datetime
+
+from pydantic import BaseModel, Field
+
+from matchlab.store.models import MatchRow
+
+
+class PitchOut(BaseModel):
+    length: float
+    width: float
+    goal_width: float
+
+
+class MatchSummary(BaseModel):
+    id: int
+    name: str
+    league: str
+    format: str
+    format_version: str
+    teams: list[str] = Field(description="team names, left first")
+    score: list[int] = Field(description="final score [left, right]")
+    frames: int
+    frame_rate_hz: float
+    played_at: str | None
+    created_at: datetime
+    sha256: str
+
+    @classmethod
+    def from_row(cls, row: MatchRow) -> "MatchSummary":
+        return cls(
+            id=row.id, name=row.name, league=row.league, format=row.format,
+            format_version=row.format_version, teams=[row.team_left, row.team_right],
+            score=[row.score_left, row.score_right], frames=row.n_frames, frame_rate_hz=row.frame_rate_hz,
+            played_at=row.played_at, created_at=row.created_at, sha256=row.sha256,
+        )
+
+
+class MatchDetail(MatchSummary):
+    pitch: PitchOut
+    players: list[list[int]] = Field(description="uniform numbers of each team's slots")
+    constants: dict
+    size_bytes: int
+
+    @classmethod
+    def from_row(cls, row: MatchRow) -> "MatchDetail":
+        meta = json.loads(row.meta_json)
+        base = MatchSummary.from_row(row).model_dump()
+        return cls(
+            **base,
+            pitch=PitchOut(**{k: meta["pitch"][k] for k in ("length", "width", "goal_width")}),
+            players=[list(t["player_ids"]) for t in meta["teams"]],
+            constants=meta["constants"],
+            size_bytes=row.size_bytes,
+        )
+
+
+class MatchPage(BaseModel):
+    items: list[MatchSummary]
+    total: int
+    offset: int
+    limit: int
+
+
+class UploadResult(BaseModel):
+    match: MatchSummary
+    created: bool = Field(description="false when the same file (sha256) was already stored")
+
+
+class FramesOut(BaseModel):
+    match_id: int
+    start: int
+    stop: int
+    step: int
+    frame: list[int]
+    t: list[float]
+    ball: list[list[float]]
+    players: list = Field(description="(frames, 2, N, 2) metres; null where a player is absent")
+    playmode: list[str]
+    score: list[list[int]]
+    stopped: list[bool]
+
+
+class ErrorOut(BaseModel):
+    detail: str

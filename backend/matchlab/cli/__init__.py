@@ -1,0 +1,34 @@
+"""The ``matchlab`` command line (Typer). Every command that prints results accepts ``--json``.
+
+Each command group lives in its own module exposing ``register(app)``; they are listed in
+``_COMMAND_MODULES`` and imported lazily so ``matchlab --help`` stays fast.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+import typer
+
+app = typer.Typer(
+    name="matchlab",
+    help="A match lab for robot football: team space, concepts and hubs, strategy control.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+# One line per command module; each defines register(app: typer.Typer) -> None.
+_COMMAND_MODULES: tuple[str, ...] = (
+    "matchlab.cli.matches",
+)
+
+
+def _register_all() -> None:
+    for name in _COMMAND_MODULES:
+        importlib.import_module(name).register(app)
+
+
+def main() -> None:
+    _register_all()
+    app()

@@ -1,0 +1,65 @@
+"""Shared CLI output: JSON printing, errors with exit code 2, progress bars on stderr."""
+
+from __future__ import annotations
+
+import json
+import sys
+from collections.abc import Iterable, Iterator
+from typing import NoReturn, TypeVar
+
+import numpy as np
+import typer
+
+T = TypeVar("T")
+
+
+def _default(o):
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
+
+
+def echo_json(obj) -> None:
+    typer.echo(json.dumps(obj, default=_default, allow_nan=False) if _finite(obj) else
+               json.dumps(_nan_to_null(obj), default=_default))
+
+
+def _finite(obj) -> bool:
+    try:
+        json.dumps(obj, default=_default, allow_nan=False)
+        return True
+    except ValueError:
+        return False
+
+
+def _nan_to_null(obj):
+    if isinstance(obj, float) and not np.isfinite(obj):
+        return None
+    if isinstance(obj, dict):
+        return {k: _nan_to_null(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_nan_to_null(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _nan_to_null(obj.tolist())
+    return obj
+
+
+def fail(message: str, code: int = 2) -> NoReturn:
+    typer.echo(f"error: {message}", err=True)
+    raise typer.Exit(code)
+
+
+def progress(items: Iterable[T], label: str, *, enabled: bool = True, total: int | None = None) -> Iterator[T]:
+    """Iterate with a rich progress bar on stderr (only when stderr is a terminal and enabled)."""
+    if not enabled or not sys.stderr.isatty():
+        yield from items
+        return
+    from rich.progress import Progress
+
+    with Progress(transient=True) as bar:
+        task = bar.add_task(label, total=total if total is not None else (len(items) if hasattr(items, "__len__") else None))
+        for item in items:
+            yield item
+            bar.advance(task)

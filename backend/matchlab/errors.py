@@ -1,0 +1,35 @@
+"""One exception hierarchy for the core; only the API layer turns it into HTTP status codes."""
+
+from __future__ import annotations
+
+
+class MatchlabError(Exception):
+    """Base class of every error matchlab raises on purpose."""
+
+
+class LogFormatError(MatchlabError):
+    """A log file could not be read. Names the file and, where known, the line."""
+
+    def __init__(self, message: str, *, source: str | None = None, line: int | None = None):
+        self.reason = message
+        self.source = source
+        self.line = line
+        where = ""
+        if source is not None:
+            where = f"{source}"
+            if line is not None:
+                where += f", line {line}"
+            where += ": "
+        super().__init__(where + message)
+
+
+class AnalysisError(MatchlabError):
+    """An analysis was asked for something its inputs cannot give."""
+
+
+class NotFoundError(MatchlabError):
+    """A stored object does not exist."""
+
+
+class ConflictError(MatchlabError):
+    """The request conflicts with the stored state."""

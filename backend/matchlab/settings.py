@@ -1,0 +1,71 @@
+"""Settings, validated once at start-up (pydantic-settings). Environment prefix ``MATCHLAB_``.
+
+``DATABASE_URL`` (no prefix, the usual name) selects the database; by default a SQLite file in
+the data directory. Services bind 127.0.0.1 unless ``MATCHLAB_HOST`` says otherwise.
+"""
+
+from __future__ import annotations
+
+import os
+import secrets
+from functools import lru_cache
+from pathlib import Path
+
+from pydantic import AliasChoices, Field, field_validator
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+
+class Settings(BaseSettings):
+    model_config = SettingsConfigDict(env_prefix="MATCHLAB_", extra="ignore")
+
+    data_dir: Path = Path("var")
+    database_url: str = Field(
+        default="", validation_alias=AliasChoices("DATABASE_URL", "MATCHLAB_DATABASE_URL")
+    )
+    host: str = "127.0.0.1"
+    port: int = 8000
+    viewer_host: str = "127.0.0.1"
+    viewer_port: int = 8080
+    # Token for endpoints that delete data or move robots; generated into data_dir/token if unset.
+    token: str = ""
+    max_upload_bytes: int = 64 * 1024 * 1024
+    workers: int = Field(default_factory=lambda: max(1, (os.cpu_count() or 2) - 1))
+    dask_address: str = ""
+
+    @field_validator("database_url")
+    @classmethod
+    def _normalise_url(cls, v: str) -> str:
+        # Heroku-style URLs and bare psycopg names map to SQLAlchemy's psycopg 3 driver.
+        if v.startswith("postgres://"):
+            v = "postgresql://" + v[len("postgres://"):]
+        if v.startswith("postgresql://"):
+            v = "postgresql+psycopg://" + v[len("postgresql://"):]
+        return v
+
+    @property
+    def resolved_database_url(self) -> str:
+        if self.database_url:
+            return self.database_url
+        return f"sqlite:///{(self.data_dir / 'matchlab.sqlite').resolve()}"
+
+    def ensure_dirs(self) -> None:
+        self.data_dir.mkdir(parents=True, exist_ok=True)
+
+    def resolved_token(self) -> str:
+        """The admin token: the configured one, or one generated once into data_dir/token."""
+        if self.token:
+            return self.token
+        self.ensure_dirs()
+        path = self.data_dir / "token"
+        if path.exists():
+            return path.read_text().strip()
+        token = secrets.token_urlsafe(24)
+        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+        with os.fdopen(fd, "w") as fh:
+            fh.write(token + "\n")
+        return token
+
+
+@lru_cache(maxsize=1)
+def get_settings() -> Settings:
+    return Settings()

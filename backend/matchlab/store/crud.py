@@ -1,0 +1,135 @@
+"""The repository: every query the API, CLI and workers make goes through here."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass
+
+from sqlalchemy import func, or_, select
+from sqlalchemy.exc import IntegrityError
+from sqlalchemy.orm import Session
+
+from matchlab.errors import NotFoundError
+from matchlab.model.match import Match
+from matchlab.store.models import ArtifactRow, MatchFramesRow, MatchRow
+
+
+@dataclass(frozen=True)
+class Page:
+    items: list[MatchRow]
+    total: int
+    offset: int
+    limit: int
+
+
+def find_by_sha(session: Session, sha256: str) -> MatchRow | None:
+    return session.scalar(select(MatchRow).where(MatchRow.sha256 == sha256))
+
+
+def add_match(session: Session, match: Match, *, name: str | None = None) -> tuple[MatchRow, bool]:
+    """Store a parsed match (metadata row + compressed frames) unless its sha256 is known.
+
+    Returns (row, created). The caller's transaction covers both rows, so a failure leaves
+    nothing behind; a concurrent insert of the same file resolves to the existing row.
+    """
+    meta = match.meta
+    existing = find_by_sha(session, meta.source_sha256)
+    if existing is not None:
+        return existing, False
+    blob = match.to_npz_bytes()
+    row = MatchRow(
+        sha256=meta.source_sha256,
+        name=(name or meta.source_name or "match")[:255],
+        league=meta.league,
+        format=meta.format,
+        format_version=meta.format_version,
+        team_left=meta.teams[0].name,
+        team_right=meta.teams[1].name,
+        score_left=int(meta.final_score[0]),
+        score_right=int(meta.final_score[1]),
+        n_frames=match.n_frames,
+        frame_rate_hz=float(meta.frame_rate_hz),
+        played_at=meta.played_at,
+        meta_json=meta.to_json(),
+        size_bytes=len(blob),
+    )
+    row.frames = MatchFramesRow(npz=blob)
+    try:
+        with session.begin_nested():
+            session.add(row)
+            session.flush()
+    except IntegrityError:
+        existing = find_by_sha(session, meta.source_sha256)
+        if existing is None:
+            raise
+        return existing, False
+    return row, True
+
+
+def get_match_row(session: Session, match_id: int) -> MatchRow:
+    row = session.get(MatchRow, match_id)
+    if row is None:
+        raise NotFoundError(f"match {match_id} not found")
+    return row
+
+
+def load_match(session: Session, match_id: int) -> Match:
+    """The full :class:`Match` (arrays decompressed from the blob)."""
+    frames = session.get(MatchFramesRow, match_id)
+    if frames is None:
+        raise NotFoundError(f"match {match_id} not found")
+    return Match.from_npz_bytes(frames.npz)
+
+
+def list_matches(
+    session: Session, *, offset: int = 0, limit: int = 50, league: str | None = None, team: str | None = None
+) -> Page:
+    q = select(MatchRow)
+    if league:
+        q = q.where(MatchRow.league == league)
+    if team:
+        pattern = f"%{team}%"
+        q = q.where(or_(MatchRow.team_left.ilike(pattern), MatchRow.team_right.ilike(pattern)))
+    total = session.scalar(select(func.count()).select_from(q.subquery())) or 0
+    rows = session.scalars(q.order_by(MatchRow.id).offset(offset).limit(limit)).all()
+    return Page(items=list(rows), total=int(total), offset=offset, limit=limit)
+
+
+def delete_match(session: Session, match_id: int) -> None:
+    row = get_match_row(session, match_id)
+    session.delete(row)
+
+
+# -- computed results -------------------------------------------------------------------------
+
+def artifact_key(*parts: object) -> str:
+    """Stable hash of an artifact's inputs (input sha256s, parameters, code version)."""
+    text = json.dumps(parts, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def get_artifact(session: Session, kind: str, key: str) -> ArtifactRow | None:
+    return session.scalar(select(ArtifactRow).where(ArtifactRow.kind == kind, ArtifactRow.key == key))
+
+
+def put_artifact(
+    session: Session, kind: str, key: str, *, payload: dict | list | None = None, blob: bytes | None = None,
+    match_id: int | None = None,
+) -> ArtifactRow:
+    """Insert (or return the identical existing) artifact; idempotent under concurrency."""
+    existing = get_artifact(session, kind, key)
+    if existing is not None:
+        return existing
+    row = ArtifactRow(kind=kind, key=key, match_id=match_id,
+                      payload=None if payload is None else json.dumps(payload), blob=blob)
+    try:
+        with session.begin_nested():
+            session.add(row)
+            session.flush()
+    except IntegrityError:
+        existing = get_artifact(session, kind, key)
+        if existing is None:
+            raise
+        return existing
+    return row

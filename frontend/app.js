@@ -1,0 +1,59 @@
+// Shared helpers for the dashboard pages (no build step: plain ES modules).
+export const $ = (sel, root = document) => root.querySelector(sel);
+
+export function esc(s) {
+  return String(s ?? "").replace(/[&<>"']/g, c => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;" }[c]));
+}
+
+export function token() { return localStorage.getItem("matchlab-token") || ""; }
+
+export async function api(path, opts = {}) {
+  const headers = Object.assign({}, opts.headers || {});
+  if (token()) headers["Authorization"] = "Bearer " + token();
+  const res = await fetch(path, Object.assign({}, opts, { headers }));
+  let body = null;
+  const text = await res.text();
+  try { body = text ? JSON.parse(text) : null; } catch { body = { detail: text }; }
+  if (!res.ok) {
+    let detail = body && body.detail;
+    if (Array.isArray(detail)) detail = detail.map(d => `${(d.loc || []).join(".")}: ${d.msg}`).join("\n");
+    const err = new Error(detail || `${res.status} ${res.statusText}`);
+    err.status = res.status;
+    throw err;
+  }
+  return body;
+}
+
+export function showMessage(el, text, kind = "error") {
+  el.innerHTML = text ? `<div class="msg ${kind}">${esc(text)}</div>` : "";
+}
+
+const PAGES = [["/", "Matches"], ["/analyses.html", "Analyses & hubs"], ["/jobs.html", "Jobs"], ["/games.html", "Games"], ["/docs", "API"]];
+
+export function header(active) {
+  const nav = PAGES.map(([href, label]) => `<a href="${href}" class="${href === active ? "active" : ""}">${label}</a>`).join("");
+  const el = document.createElement("header");
+  el.innerHTML = `<span class="brand">⚽ matchlab</span><nav>${nav}</nav>
+    <label class="token">admin token <input id="token" type="password" placeholder="for delete / robots" value="${esc(token())}"></label>`;
+  document.body.prepend(el);
+  $("#token", el).addEventListener("change", e => localStorage.setItem("matchlab-token", e.target.value.trim()));
+}
+
+export function makeSortable(table, getRows, render) {
+  // getRows() returns the current array of row objects; render(rows) redraws tbody.
+  // Header cells carry data-key (and data-desc to sort descending first).
+  let key = null, dir = 1;
+  table.querySelectorAll("th[data-key]").forEach(th => {
+    th.classList.add("sortable");
+    th.addEventListener("click", () => {
+      const k = th.dataset.key;
+      dir = key === k ? -dir : (th.dataset.desc ? -1 : 1);
+      key = k;
+      table.querySelectorAll("th").forEach(h => h.classList.remove("sorted-asc", "sorted-desc"));
+      th.classList.add(dir > 0 ? "sorted-asc" : "sorted-desc");
+      const rows = getRows();
+      rows.sort((a, b) => (a[k] > b[k] ? 1 : a[k] < b[k] ? -1 : 0) * dir);
+      render(rows);
+    });
+  });
+}

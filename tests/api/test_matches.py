@@ -1,0 +1,103 @@
+"""The matches API through FastAPI's TestClient (real app, real SQLite file)."""
+
+from __future__ import annotations
+
+import gzip
+
+import pytest
+from fastapi.testclient import TestClient
+
+from factories import rcg_bytes, rcg_gz, rcg_text
+from matchlab.api.app import create_app
+
+AUTH = {"Authorization": "Bearer test-token"}
+
+
+def upload(client, data: bytes, name: str = "tiny.rcg"):
+    return client.post("/api/matches", files={"file": (name, data, "application/octet-stream")})
+
+
+def test_upload_list_detail_frames_delete(client):
+    r = upload(client, rcg_gz(), "tiny.rcg.gz")
+    assert r.status_code == 201, r.text
+    m = r.json()["match"]
+    assert m["teams"] == ["Alpha", "Beta"] and m["score"] == [0, 1] and m["frames"] == 7
+    again = upload(client, rcg_gz(), "renamed.rcg.gz")
+    assert again.status_code == 200 and again.json()["created"] is False and again.json()["match"]["id"] == m["id"]
+
+    page = client.get("/api/matches").json()
+    assert page["total"] == 1 and page["items"][0]["id"] == m["id"]
+    assert client.get("/api/matches", params={"team": "beta"}).json()["total"] == 1
+    assert client.get("/api/matches", params={"league": "mirosot"}).json()["total"] == 0
+
+    detail = client.get(f"/api/matches/{m['id']}").json()
+    assert detail["pitch"] == {"length": 105.0, "width": 68.0, "goal_width": 14.02}
+    assert detail["players"] == [[1, 2], [1, 0]]
+
+    fr = client.get(f"/api/matches/{m['id']}/frames", params={"start": 1, "stop": 6, "step": 2}).json()
+    assert fr["frame"] == [2, 3, 4] and fr["stopped"] == [False, True, False]
+    assert fr["players"][0][1][1] == [None, None]  # absent player
+    assert fr["players"][0][0][0] == [-9.0, 0.0]
+    assert fr["playmode"] == ["play_on", "goal_r", "kick_off_l"] and fr["score"][1] == [0, 1]
+
+    assert client.delete(f"/api/matches/{m['id']}").status_code == 401
+    assert client.delete(f"/api/matches/{m['id']}", headers={"Authorization": "Bearer wrong"}).status_code == 401
+    assert client.delete(f"/api/matches/{m['id']}", headers=AUTH).status_code == 204
+    assert client.get(f"/api/matches/{m['id']}").status_code == 404
+    assert client.get("/api/matches").json()["total"] == 0
+
+
+def test_paging(client):
+    for frames in (3, 4, 5):
+        assert upload(client, rcg_bytes(frames=frames, score_at=None), f"f{frames}.rcg").status_code == 201
+    p = client.get("/api/matches", params={"offset": 1, "limit": 1}).json()
+    assert p["total"] == 3 and len(p["items"]) == 1 and p["items"][0]["frames"] == 4
+
+
+@pytest.mark.parametrize("data, needle", [
+    (b"", "empty file"),
+    (gzip.compress(rcg_bytes())[:300], "truncated gzip"),
+    (b"hello world\nnot a log\n", "unrecognised log format"),
+    (b"ULG7\n", "unsupported rcg version 7"),
+    (rcg_text(frames=0, score_at=None).encode(), "no frames"),
+    (rcg_text().replace("(playmode 2 play_on)", "(playmode two play_on)").encode(), "line 9: malformed playmode line"),
+    (bytes(range(256)) * 10, "binary data"),
+])
+def test_bad_uploads_are_422_and_store_nothing(client, data, needle):
+    r = upload(client, data, "bad.rcg")
+    assert r.status_code == 422
+    assert needle in r.json()["detail"] and "bad.rcg" in r.json()["detail"]
+    assert client.get("/api/matches").json()["total"] == 0
+
+
+def test_upload_size_limit(settings, tmp_path):
+    settings.max_upload_bytes = 2000
+    with TestClient(create_app(settings)) as c:
+        r = upload(c, rcg_bytes())  # ~6 kB
+        assert r.status_code == 413 and "limit of 2000 bytes" in r.json()["detail"]
+        assert upload(c, rcg_bytes(frames=1, score_at=None)).status_code == 201
+        assert c.get("/api/matches").json()["total"] == 1
+
+
+def test_frames_range_errors(client):
+    mid = upload(client, rcg_bytes()).json()["match"]["id"]
+    assert client.get(f"/api/matches/{mid}/frames", params={"start": 5, "stop": 2}).status_code == 422
+    assert client.get(f"/api/matches/{mid}/frames", params={"step": 0}).status_code == 422
+    assert client.get("/api/matches/999/frames").status_code == 404
+
+
+def test_real_log_upload_reports_the_score(client, shared_rcg, rcg_facts):
+    path = shared_rcg[0]
+    r = upload(client, path.read_bytes(), path.name)
+    assert r.status_code == 201
+    m = r.json()["match"]
+    assert tuple(m["score"]) == rcg_facts[path.name]["score"]
+    assert m["frames"] == rcg_facts[path.name]["show_lines"]
+
+
+def test_openapi_and_dashboard(client):
+    spec = client.get("/openapi.json").json()
+    assert "/api/matches" in spec["paths"] and "/api/matches/{match_id}/frames" in spec["paths"]
+    assert client.get("/docs").status_code == 200
+    page = client.get("/")
+    assert page.status_code == 200 and "Upload a log" in page.text

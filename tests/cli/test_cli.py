@@ -1,0 +1,63 @@
+"""The matchlab CLI as users run it: a real subprocess per command."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from factories import rcg_bytes
+
+
+def run(*args, env=None, check=True):
+    e = dict(os.environ, **(env or {}))
+    p = subprocess.run([sys.executable, "-m", "matchlab", *args], capture_output=True, text=True, env=e)
+    if check and p.returncode != 0:
+        raise AssertionError(f"matchlab {' '.join(args)} failed ({p.returncode}): {p.stderr}")
+    return p
+
+
+def test_info_json_reports_every_shared_log(shared_rcg, rcg_facts):
+    # one process for all files keeps this fast; the same command users type, one file at a time
+    for path in shared_rcg:
+        d = json.loads(run("info", str(path), "--json").stdout)
+        fact = rcg_facts[path.name]
+        assert d["teams"] == [fact["left"], fact["right"]]
+        assert tuple(d["score"]) == fact["score"]
+        assert d["frames"] == fact["show_lines"]
+        assert d["league"] == "robocup2d" and d["format"] == "rcg"
+        assert d["frame_rate_hz"] == 10.0
+        assert d["pitch"] == {"length": 105.0, "width": 68.0, "goal_width": 14.02}
+
+
+def test_export_npz_and_csv(tmp_path):
+    log = tmp_path / "tiny.rcg"
+    log.write_bytes(rcg_bytes())
+    run("export", str(log), "--out", str(tmp_path / "t.npz"))
+    z = np.load(tmp_path / "t.npz")
+    assert z["t"].shape == (7,) and z["ball"].shape == (7, 2) and z["players"].shape == (7, 2, 2, 2)
+    assert list(z["playmode"][:3]) == ["kick_off_l", "play_on", "goal_r"]
+    run("export", str(log), "--out", str(tmp_path / "t.csv"))
+    d = json.loads(run("info", str(tmp_path / "t.csv"), "--json").stdout)
+    assert d["format"] == "tracking-csv" and d["score"] == [0, 1] and d["frames"] == 7
+    bad = run("export", str(log), "--out", str(tmp_path / "t.txt"), check=False)
+    assert bad.returncode == 2 and "must end in .npz or .csv" in bad.stderr
+
+
+def test_import_and_bad_file(tmp_path):
+    env = {"MATCHLAB_DATA_DIR": str(tmp_path / "var"), "DATABASE_URL": ""}
+    good = tmp_path / "tiny.rcg"
+    good.write_bytes(rcg_bytes())
+    bad = tmp_path / "bad.rcg"
+    bad.write_bytes(b"ULG6\ngarbage\n")
+    out = json.loads(run("import", str(good), str(bad), "--json", env=env).stdout)
+    assert [r["created"] for r in out["imported"]] == [True]
+    assert "bad.rcg, line 2" in out["errors"][0]["error"]
+    again = json.loads(run("import", str(good), "--json", env=env).stdout)
+    assert again["imported"][0]["created"] is False
+    p = run("info", str(bad), check=False)
+    assert p.returncode == 2 and "bad.rcg, line 2: unrecognised line" in p.stderr
