@@ -31,6 +31,12 @@ class Settings(BaseSettings):
     max_upload_bytes: int = 64 * 1024 * 1024
     workers: int = Field(default_factory=lambda: max(1, (os.cpu_count() or 2) - 1))
     dask_address: str = ""
+    # Job queue: empty = huey on a SQLite file in data_dir (one machine); redis://... for many.
+    queue_url: str = ""
+    # Extra modules that register job kinds (comma-separated import paths).
+    job_modules: str = ""
+    # A running job whose heartbeat is older than this is presumed lost and retried.
+    job_stale_after_s: float = 15.0
 
     @field_validator("database_url")
     @classmethod

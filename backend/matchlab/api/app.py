@@ -24,6 +24,7 @@ _STATUS = ((LogFormatError, 422), (NotFoundError, 404), (ConflictError, 409), (A
 # One line per router module; each defines `router`.
 _ROUTERS: tuple[str, ...] = (
     "matchlab.api.routes.matches",
+    "matchlab.api.routes.jobs",
 )
 
 

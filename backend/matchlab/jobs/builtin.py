@@ -1,0 +1,43 @@
+"""The job kinds matchlab ships. Each kind's heavy lifting lives in its domain package; here we
+only say what it reads, how progress is reported and what gets stored."""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, Field
+
+from matchlab.jobs.kinds import JobKind, JobOutput, register
+from matchlab.store import crud
+
+
+class AnalyseMatchParams(BaseModel):
+    match_id: int = Field(ge=1, description="a stored match")
+
+
+def _match_inputs(session, p: AnalyseMatchParams) -> list[str]:
+    return [crud.get_match_row(session, p.match_id).sha256]
+
+
+def _analyse_match(ctx, p: AnalyseMatchParams) -> JobOutput:
+    from matchlab.services.analysis import analyse_match
+
+    with ctx.session() as s:
+        row = crud.get_match_row(s, p.match_id)
+        sha = row.sha256
+        match = crud.load_match(s, p.match_id)
+    ctx.progress(0.1, "match loaded")
+    result = analyse_match(match, progress=lambda f, m: ctx.progress(0.1 + 0.85 * f, m))
+
+    def write(session) -> dict:
+        return result.store(session, match_id=p.match_id, match_sha256=sha)
+
+    return JobOutput(summary=result.summary(), write=write)
+
+
+register(JobKind(
+    name="analyse-match",
+    params=AnalyseMatchParams,
+    run=_analyse_match,
+    description="spatial report and events of one stored match",
+    inputs=_match_inputs,
+    time_limit_s=600,
+))

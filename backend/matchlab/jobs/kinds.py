@@ -1,0 +1,71 @@
+"""The registry of job kinds: what each kind accepts, depends on, runs and how long it may take."""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from pydantic import BaseModel
+from sqlalchemy.orm import Session
+
+from matchlab.errors import MatchlabError
+
+
+@dataclass(frozen=True)
+class JobOutput:
+    """What a job's run returns: a JSON summary, and a writer that stores its results.
+
+    ``write(session)`` runs inside the transaction that marks the job succeeded and returns the
+    references to what it stored (merged into the job's result).
+    """
+
+    summary: dict = field(default_factory=dict)
+    write: Callable[[Session], dict] | None = None
+
+
+@dataclass(frozen=True)
+class JobKind:
+    name: str
+    params: type[BaseModel]
+    run: Callable[[Any, BaseModel], JobOutput]
+    description: str = ""
+    # Hashes of everything the job reads (e.g. match sha256s), for reuse of identical jobs.
+    inputs: Callable[[Session, BaseModel], list[str]] = lambda _s, _p: []
+    time_limit_s: float = 3600.0
+    max_attempts: int = 3
+
+
+class UnknownJobKind(MatchlabError):
+    pass
+
+
+_REGISTRY: dict[str, JobKind] = {}
+_BUILTIN_MODULES = ("matchlab.jobs.builtin",)
+_loaded: set[str] = set()
+
+
+def register(kind: JobKind) -> JobKind:
+    _REGISTRY[kind.name] = kind
+    return kind
+
+
+def load_kinds(extra: str = "") -> None:
+    """Import the modules that register kinds (built-ins plus MATCHLAB_JOB_MODULES)."""
+    for name in _BUILTIN_MODULES + tuple(m.strip() for m in extra.split(",") if m.strip()):
+        if name not in _loaded:
+            importlib.import_module(name)
+            _loaded.add(name)
+
+
+def get_kind(name: str) -> JobKind:
+    try:
+        return _REGISTRY[name]
+    except KeyError:
+        known = ", ".join(sorted(_REGISTRY)) or "none"
+        raise UnknownJobKind(f"unknown job kind '{name}' (known: {known})") from None
+
+
+def all_kinds() -> list[JobKind]:
+    return [_REGISTRY[k] for k in sorted(_REGISTRY)]

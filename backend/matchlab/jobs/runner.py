@@ -1,0 +1,144 @@
+"""Executing one job in a worker: claim, run under a watchdog, store the result atomically.
+
+The watchdog thread writes the heartbeat and progress every half second, reads the job's
+cancel flag, and enforces the kind's time limit. When the job must stop it sets the context's
+interrupt flag and, if the job runs on the process's main thread (huey process workers),
+raises :class:`JobInterrupted` there through SIGUSR2 so even code that never reports progress
+stops within a second.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import threading
+import traceback
+from datetime import datetime, timezone
+
+from matchlab.jobs.context import JobContext, JobInterrupted
+from matchlab.jobs.kinds import get_kind, load_kinds
+from matchlab.store.db import session_scope
+from matchlab.store.models import JobRow
+
+TERMINAL = ("succeeded", "failed", "cancelled")
+HEARTBEAT_S = 0.5
+
+
+def _now() -> datetime:
+    return datetime.now(timezone.utc)
+
+
+def _aware(dt: datetime | None) -> datetime | None:
+    # SQLite hands back naive datetimes even for timezone-aware columns.
+    return dt.replace(tzinfo=timezone.utc) if dt is not None and dt.tzinfo is None else dt
+
+
+def _claim(url: str, job_id: int, stale_after_s: float) -> JobRow | None:
+    with session_scope(url) as s:
+        job = s.get(JobRow, job_id, with_for_update=True)
+        if job is None or job.status in TERMINAL:
+            return None
+        if job.status == "running":
+            beat = _aware(job.heartbeat_at)
+            if beat is not None and (_now() - beat).total_seconds() < stale_after_s:
+                return None  # a live worker has it (duplicate delivery)
+        if job.cancel_requested:
+            job.status, job.finished_at, job.message = "cancelled", _now(), "cancelled before it started"
+            return None
+        job.attempts += 1
+        if job.attempts > job.max_attempts:
+            job.status, job.finished_at = "failed", _now()
+            job.error = f"gave up after {job.max_attempts} attempts (the worker was lost each time)"
+            return None
+        job.status, job.started_at, job.heartbeat_at = "running", _now(), _now()
+        job.worker = f"{socket.gethostname()}:{os.getpid()}"
+        job.message = "started" if job.attempts == 1 else f"retrying (attempt {job.attempts})"
+        s.flush()
+        s.expunge(job)
+        return job
+
+
+class _Watchdog(threading.Thread):
+    def __init__(self, url: str, ctx: JobContext, main_thread: bool):
+        super().__init__(daemon=True, name=f"job-{ctx.job_id}-watchdog")
+        self.url, self.ctx, self.main_thread = url, ctx, main_thread
+        self.done = threading.Event()
+
+    def run(self) -> None:
+        last = None
+        while not self.done.wait(HEARTBEAT_S):
+            snap = self.ctx.snapshot()
+            try:
+                with session_scope(self.url) as s:
+                    job = s.get(JobRow, self.ctx.job_id)
+                    if job is None:
+                        return
+                    job.heartbeat_at = _now()
+                    if snap != last:
+                        job.progress, job.message = snap
+                        last = snap
+                    cancel = job.cancel_requested
+            except Exception:  # noqa: BLE001 - a DB hiccup must not kill the job; retry next beat
+                continue
+            reason = "cancelled" if cancel else None
+            try:
+                self.ctx.check()
+            except JobInterrupted as exc:
+                reason = exc.reason
+            if reason:
+                self.ctx.interrupt(reason)
+                if self.main_thread:
+                    os.kill(os.getpid(), signal.SIGUSR2)
+                return
+
+
+def _raise_interrupt(_signum, _frame):
+    raise JobInterrupted("interrupted")
+
+
+def execute(job_id: int, database_url: str, *, dask_address: str = "", job_modules: str = "",
+            stale_after_s: float = 15.0) -> str:
+    """Run job ``job_id`` to a terminal state (unless another worker holds it). Returns status."""
+    load_kinds(job_modules)
+    job = _claim(database_url, job_id, stale_after_s)
+    if job is None:
+        return "skipped"
+    kind = get_kind(job.kind)
+    ctx = JobContext(job_id, database_url, dask_address=dask_address, time_limit_s=job.time_limit_s)
+    main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGUSR2, _raise_interrupt) if main else None
+    dog = _Watchdog(database_url, ctx, main)
+    dog.start()
+    status, fields = "failed", {}
+    try:
+        try:
+            params = kind.params.model_validate(json.loads(job.params_json))
+            output = kind.run(ctx, params)
+        finally:
+            dog.done.set()
+            dog.join()
+        with session_scope(database_url) as s:
+            refs = output.write(s) if output.write else {}
+            row = s.get(JobRow, job_id)
+            row.status, row.progress, row.finished_at = "succeeded", 1.0, _now()
+            row.message = "done"
+            row.result_json = json.dumps({**output.summary, **(refs or {})}, default=str)
+        return "succeeded"
+    except JobInterrupted:
+        reason = ctx._interrupt or "cancelled"
+        status = "cancelled" if reason == "cancelled" else "failed"
+        fields = {"error": None if status == "cancelled" else f"time limit of {job.time_limit_s:g} s exceeded",
+                  "message": "cancelled" if status == "cancelled" else "time limit exceeded"}
+    except Exception as exc:  # noqa: BLE001 - every failure is recorded on the job
+        fields = {"error": f"{type(exc).__name__}: {exc}", "traceback": traceback.format_exc(), "message": "failed"}
+    finally:
+        if main:
+            signal.signal(signal.SIGUSR2, previous or signal.SIG_DFL)
+    with session_scope(database_url) as s:
+        row = s.get(JobRow, job_id)
+        row.status, row.finished_at = status, _now()
+        for k, v in fields.items():
+            setattr(row, k, v)
+    return status

@@ -1,0 +1,140 @@
+"""Submitting, listing, cancelling and recovering jobs (used by the API, the CLI and workers)."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import threading
+from datetime import datetime, timedelta, timezone
+
+from pydantic import ValidationError
+from sqlalchemy import select
+from sqlalchemy.orm import Session
+
+from matchlab.errors import MatchlabError, NotFoundError
+from matchlab.jobs.kinds import get_kind, load_kinds
+from matchlab.jobs.runner import TERMINAL
+from matchlab.settings import Settings
+from matchlab.store.db import session_scope
+from matchlab.store.models import JobRow
+
+
+class JobParamsError(MatchlabError):
+    """The parameters do not fit the kind; ``errors`` lists them (pydantic's format)."""
+
+    def __init__(self, message: str, errors: list | None = None):
+        self.errors = errors or []
+        super().__init__(message)
+
+
+def input_hash(kind: str, params: dict, inputs: list[str]) -> str:
+    text = json.dumps({"kind": kind, "params": params, "inputs": sorted(inputs)}, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def submit(session: Session, settings: Settings, kind_name: str, raw_params: dict | None,
+           *, reuse: bool = True) -> tuple[JobRow, bool]:
+    """Validate and queue a job. Returns (job, reused): an identical job (same kind, params and
+    inputs) that succeeded before is returned instead of running again."""
+    load_kinds(settings.job_modules)
+    kind = get_kind(kind_name)
+    try:
+        params = kind.params.model_validate(raw_params or {})
+    except ValidationError as exc:
+        raise JobParamsError(f"invalid parameters for job kind '{kind_name}'",
+                             json.loads(exc.json(include_url=False))) from None
+    canonical = params.model_dump(mode="json")
+    digest = input_hash(kind_name, canonical, kind.inputs(session, params))
+    if reuse:
+        done = session.scalar(select(JobRow).where(JobRow.input_hash == digest, JobRow.status == "succeeded")
+                              .order_by(JobRow.id.desc()).limit(1))
+        if done is not None:
+            return done, True
+        pending = session.scalar(select(JobRow).where(JobRow.input_hash == digest,
+                                                       JobRow.status.in_(("queued", "running"))).limit(1))
+        if pending is not None:
+            return pending, True
+    job = JobRow(kind=kind_name, params_json=json.dumps(canonical, sort_keys=True), input_hash=digest,
+                 status="queued", time_limit_s=kind.time_limit_s, max_attempts=kind.max_attempts,
+                 message="queued", progress=0.0, attempts=0, cancel_requested=False)
+    session.add(job)
+    session.flush()
+    return job, False
+
+
+def dispatch(settings: Settings, job: JobRow) -> None:
+    """Put a committed queued job on the queue (call after the transaction that created it)."""
+    from matchlab.jobs.queue import enqueue
+
+    enqueue(settings, job.id)
+
+
+def get_job(session: Session, job_id: int) -> JobRow:
+    job = session.get(JobRow, job_id)
+    if job is None:
+        raise NotFoundError(f"job {job_id} not found")
+    return job
+
+
+def list_jobs(session: Session, *, status: str | None = None, kind: str | None = None,
+              offset: int = 0, limit: int = 50) -> list[JobRow]:
+    q = select(JobRow)
+    if status:
+        q = q.where(JobRow.status == status)
+    if kind:
+        q = q.where(JobRow.kind == kind)
+    return list(session.scalars(q.order_by(JobRow.id.desc()).offset(offset).limit(limit)))
+
+
+def cancel(session: Session, job_id: int) -> JobRow:
+    """Queued jobs are cancelled at once; running ones stop at their next heartbeat (< 1 s)."""
+    job = get_job(session, job_id)
+    if job.status in TERMINAL:
+        return job
+    job.cancel_requested = True
+    if job.status == "queued":
+        job.status, job.message = "cancelled", "cancelled before it started"
+        job.finished_at = datetime.now(timezone.utc)
+    else:
+        job.message = "cancelling"
+    return job
+
+
+def reap_stale(settings: Settings) -> list[int]:
+    """Re-queue running jobs whose worker stopped beating (killed, machine lost). Returns ids."""
+    url = settings.resolved_database_url
+    cutoff = datetime.now(timezone.utc) - timedelta(seconds=settings.job_stale_after_s)
+    requeued = []
+    with session_scope(url) as s:
+        for job in s.scalars(select(JobRow).where(JobRow.status == "running")):
+            beat = job.heartbeat_at
+            if beat is not None and beat.tzinfo is None:
+                beat = beat.replace(tzinfo=timezone.utc)
+            if beat is None or beat < cutoff:
+                job.message = f"worker {job.worker} lost; queued again"
+                if job.attempts >= job.max_attempts:
+                    job.status, job.error = "failed", f"gave up after {job.attempts} attempts (worker lost)"
+                    job.finished_at = datetime.now(timezone.utc)
+                else:
+                    job.status = "queued"
+                    requeued.append(job.id)
+    for job_id in requeued:
+        from matchlab.jobs.queue import enqueue
+
+        enqueue(settings, job_id)
+    return requeued
+
+
+def start_reaper(settings: Settings, interval_s: float = 5.0) -> threading.Event:
+    """A daemon thread calling :func:`reap_stale` every ``interval_s``; set the event to stop."""
+    stop = threading.Event()
+
+    def loop() -> None:
+        while not stop.wait(interval_s):
+            try:
+                reap_stale(settings)
+            except Exception:  # noqa: BLE001 - keep reaping after transient DB errors
+                pass
+
+    threading.Thread(target=loop, daemon=True, name="job-reaper").start()
+    return stop

@@ -1,0 +1,1 @@
+"""Services: compose domain functions with storage for the API, the CLI and job kinds."""

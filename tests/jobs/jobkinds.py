@@ -1,0 +1,71 @@
+"""Job kinds used only by the tests (registered through MATCHLAB_JOB_MODULES=jobkinds).
+
+``count`` is a deterministic, slow-enough job: it sums squares of 0..n-1 in steps, sleeping
+between them, and stores the sum as an artifact when it finishes. ``explode`` raises.
+"""
+
+from __future__ import annotations
+
+import time
+
+from pydantic import BaseModel, Field
+
+from matchlab.jobs.kinds import JobKind, JobOutput, register
+from matchlab.store import crud
+
+
+class CountParams(BaseModel):
+    n: int = Field(ge=1, le=10_000)
+    step_s: float = Field(default=0.05, ge=0, le=5)
+    pieces: int = Field(default=0, ge=0, description="fan the sum out in this many pieces (ctx.map)")
+
+
+def _square_sum(bounds: tuple[int, int]) -> int:
+    return sum(i * i for i in range(*bounds))
+
+
+def _count(ctx, p: CountParams) -> JobOutput:
+    if p.pieces:
+        edges = [p.n * k // p.pieces for k in range(p.pieces + 1)]
+        total = sum(ctx.map(_square_sum, list(zip(edges[:-1], edges[1:])), label="pieces"))
+    else:
+        total = 0
+        for i in range(p.n):
+            total += i * i
+            time.sleep(p.step_s)
+            ctx.progress((i + 1) / p.n, f"{i + 1}/{p.n}")
+
+    def write(session) -> dict:
+        row = crud.put_artifact(session, "test-count", f"n={p.n}", payload={"total": total})
+        return {"artifact_id": row.id}
+
+    return JobOutput(summary={"total": total}, write=write)
+
+
+class ExplodeParams(BaseModel):
+    message: str = "boom"
+
+
+def _explode(ctx, p: ExplodeParams) -> JobOutput:
+    ctx.progress(0.5, "about to fail")
+    raise ValueError(p.message)
+
+
+class SpinParams(BaseModel):
+    seconds: float = 60.0
+
+
+def _spin(ctx, p: SpinParams) -> JobOutput:
+    # Never reports progress: only the watchdog's signal can stop it.
+    end = time.monotonic() + p.seconds
+    x = 0
+    while time.monotonic() < end:
+        x += 1
+    return JobOutput(summary={"x": x})
+
+
+register(JobKind(name="count", params=CountParams, run=_count, description="test: slow sum of squares",
+                 inputs=lambda s, p: [], time_limit_s=120))
+register(JobKind(name="explode", params=ExplodeParams, run=_explode, description="test: always fails"))
+register(JobKind(name="spin", params=SpinParams, run=_spin, description="test: busy loop, no progress calls",
+                 time_limit_s=2.0))
