@@ -94,3 +94,82 @@ class JobRow(Base):
     traceback: Mapped[str | None] = mapped_column(Text, nullable=True)
     result_json: Mapped[str | None] = mapped_column(Text, nullable=True)
     reused_from: Mapped[int | None] = mapped_column(Integer, nullable=True)
+
+
+class AnalysisRunRow(Base):
+    """One abstraction run (thesis Fig. 4.1): a concept over a corpus with its criteria."""
+
+    __tablename__ = "analysis_runs"
+    __table_args__ = (Index("ix_analysis_runs_input_hash", "input_hash"),)
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    concept: Mapped[str] = mapped_column(String(64), nullable=False, index=True)
+    params_json: Mapped[str] = mapped_column(Text, nullable=False)
+    input_hash: Mapped[str] = mapped_column(String(64), nullable=False)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow, nullable=False)
+    job_id: Mapped[int | None] = mapped_column(ForeignKey("jobs.id", ondelete="SET NULL"), nullable=True)
+    match_ids_json: Mapped[str] = mapped_column(Text, nullable=False, default="[]")
+    n_primitives: Mapped[int] = mapped_column(Integer, nullable=False, default=0)
+    n_desirable: Mapped[int] = mapped_column(Integer, nullable=False, default=0)
+    n_undesirable: Mapped[int] = mapped_column(Integer, nullable=False, default=0)
+    n_variables: Mapped[int] = mapped_column(Integer, nullable=False, default=0)
+    n_significant: Mapped[int] = mapped_column(Integer, nullable=False, default=0)
+    n_common: Mapped[int] = mapped_column(Integer, nullable=False, default=0)
+    n_hubs: Mapped[int] = mapped_column(Integer, nullable=False, default=0)
+    # variable classes, validation report, multilevel tables... (JSON documents)
+    summary_json: Mapped[str] = mapped_column(Text, nullable=False, default="{}")
+    # the primitives x variables matrix (compressed npz) the run was computed from
+    matrix_npz: Mapped[bytes | None] = mapped_column(LargeBinary, nullable=True)
+
+    hubs: Mapped[list["HubRow"]] = relationship(back_populates="run", cascade="all, delete-orphan",
+                                               passive_deletes=True)
+
+
+class HubRow(Base):
+    __tablename__ = "hubs"
+    __table_args__ = (Index("ix_hubs_run_size", "run_id", "size"), Index("ix_hubs_run_spec", "run_id", "specificity"))
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    run_id: Mapped[int] = mapped_column(ForeignKey("analysis_runs.id", ondelete="CASCADE"), nullable=False)
+    source: Mapped[str] = mapped_column(String(16), nullable=False, default="closed")  # closed | ranked
+    size: Mapped[int] = mapped_column(Integer, nullable=False)
+    support: Mapped[int] = mapped_column(Integer, nullable=False)
+    undesirable: Mapped[int | None] = mapped_column(Integer, nullable=True)
+    specificity: Mapped[float | None] = mapped_column(Float, nullable=True)
+    broadness: Mapped[float | None] = mapped_column(Float, nullable=True)
+    rectangle_number: Mapped[int] = mapped_column(Integer, nullable=False)
+    variables_json: Mapped[str] = mapped_column(Text, nullable=False)
+    relations_json: Mapped[str] = mapped_column(Text, nullable=False)
+    thresholds_json: Mapped[str] = mapped_column(Text, nullable=False, default="[]")
+
+    run: Mapped[AnalysisRunRow] = relationship(back_populates="hubs")
+
+
+class RepresentativeRow(Base):
+    """A stored hypothesis (classifies new primitives) or representative (rebuilt by a controller)."""
+
+    __tablename__ = "representatives"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    run_id: Mapped[int] = mapped_column(ForeignKey("analysis_runs.id", ondelete="CASCADE"), nullable=False, index=True)
+    hub_id: Mapped[int | None] = mapped_column(ForeignKey("hubs.id", ondelete="SET NULL"), nullable=True)
+    kind: Mapped[str] = mapped_column(String(16), nullable=False)  # hypothesis | representative
+    name: Mapped[str] = mapped_column(String(128), nullable=False)
+    payload_json: Mapped[str] = mapped_column(Text, nullable=False)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow, nullable=False)
+
+
+class GameRunRow(Base):
+    """A simulated game or tournament of the spatial games (thesis §3.2-3.3)."""
+
+    __tablename__ = "game_runs"
+    __table_args__ = (Index("ix_game_runs_input_hash", "input_hash"),)
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    game: Mapped[str] = mapped_column(String(32), nullable=False)  # stpg | stpg-tournament | voronoi | ...
+    params_json: Mapped[str] = mapped_column(Text, nullable=False)
+    input_hash: Mapped[str] = mapped_column(String(64), nullable=False)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow, nullable=False)
+    job_id: Mapped[int | None] = mapped_column(ForeignKey("jobs.id", ondelete="SET NULL"), nullable=True)
+    match_id: Mapped[int | None] = mapped_column(ForeignKey("matches.id", ondelete="SET NULL"), nullable=True)
+    results_json: Mapped[str] = mapped_column(Text, nullable=False)
