@@ -21,6 +21,7 @@ app = typer.Typer(
 # One line per command module; each defines register(app: typer.Typer) -> None.
 _COMMAND_MODULES: tuple[str, ...] = (
     "matchlab.cli.matches",
+    "matchlab.cli.space",
     "matchlab.cli.jobs",
 )
 
