@@ -14,8 +14,8 @@ pytestmark = pytest.mark.shared_data
 
 def test_space_json_and_areas_out(shared_rcg, tmp_path):
     out = tmp_path / "areas.npy"
-    p = subprocess.run([sys.executable, "-m", "matchlab", "space", str(shared_rcg[0]), "--json", "--areas-out", str(out)],
-                       capture_output=True, text=True, check=True)
+    cmd = [sys.executable, "-m", "matchlab", "space", str(shared_rcg[0]), "--json", "--areas-out", str(out)]
+    p = subprocess.run(cmd, capture_output=True, text=True, check=True)
     d = json.loads(p.stdout)
     for key in ("team_area_mean_pct", "team_area_max_pct", "possession_margin_pct", "ball_area_corr",
                 "ball_area_lag_frames", "frames", "histogram_left"):

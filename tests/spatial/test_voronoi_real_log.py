@@ -37,10 +37,13 @@ def test_neighbours_are_the_delaunay_edges_whose_cells_touch_inside_the_pitch(re
     for row, t in enumerate(frames):
         ok = np.nonzero(~np.isnan(pts[t]).any(axis=1))[0]
         tri = Delaunay(pts[t, ok])
-        edges = {tuple(sorted((ok[a], ok[b]))) for s in tri.simplices for a, b in ((s[0], s[1]), (s[1], s[2]), (s[0], s[2]))}
+        sides = [(s[0], s[1]) for s in tri.simplices] + [(s[1], s[2]) for s in tri.simplices] + \
+            [(s[0], s[2]) for s in tri.simplices]
+        edges = {tuple(sorted((int(ok[a]), int(ok[b])))) for a, b in sides}
         ours = {(int(i), int(j)) for i, j in zip(*np.nonzero(np.triu(d.adjacent[row], 1)))}
         assert ours <= edges  # a Voronoi neighbour is always a Delaunay edge
-        cells = shapely.get_parts(shapely.voronoi_polygons(shapely.multipoints(pts[t, ok]), extend_to=box, ordered=True))
+        vor = shapely.voronoi_polygons(shapely.multipoints(pts[t, ok]), extend_to=box, ordered=True)
+        cells = shapely.get_parts(vor)
         cells = shapely.intersection(shapely.make_valid(cells), box)
         index = {int(k): c for k, c in zip(ok, cells)}
         for i, j in edges:

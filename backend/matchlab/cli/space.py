@@ -20,7 +20,9 @@ def register(app: typer.Typer) -> None:
     def space(
         file: Annotated[Path, typer.Argument(help="a log file (.rcg, .rcg.gz, tracking .csv/.jsonl)")],
         as_json: Annotated[bool, typer.Option("--json", help="print the report as one JSON object")] = False,
-        areas_out: Annotated[Path | None, typer.Option("--areas-out", help="write the (T, 2, N) player areas, m², to F.npy")] = None,
+        areas_out: Annotated[
+            Path | None, typer.Option("--areas-out", help="write the (T, 2, N) player areas, m², to F.npy")
+        ] = None,
         series: Annotated[bool, typer.Option("--series", help="include the downsampled ball/area series")] = False,
         max_lag: Annotated[int, typer.Option(help="largest ball/area lag searched, frames")] = 100,
     ):
