@@ -1,7 +1,9 @@
-"""Builds the optional C token scanner; everything else is configured in pyproject.toml.
+"""Builds the optional C kernels; everything else is configured in pyproject.toml.
 
-If no C compiler is available the build carries on without it and matchlab uses the
-pure-Python scanner (same results, several times slower on large logs).
+Two hot loops have C twins: the text-log token scanner (matchlab/io/_scan.c) and the bounded
+Voronoi edges (matchlab/spatial/_voronoi.c). If no C compiler is available the build carries on
+without them and matchlab uses the numpy/Python versions they are tested against (same
+results, several times slower).
 """
 
 from setuptools import Extension, setup
@@ -23,6 +25,9 @@ class OptionalBuildExt(build_ext):
 
 
 setup(
-    ext_modules=[Extension("matchlab.io._scan", ["backend/matchlab/io/_scan.c"], extra_compile_args=["-O2"])],
+    ext_modules=[
+        Extension("matchlab.io._scan", ["backend/matchlab/io/_scan.c"], extra_compile_args=["-O2"]),
+        Extension("matchlab.spatial._voronoi", ["backend/matchlab/spatial/_voronoi.c"], extra_compile_args=["-O2"]),
+    ],
     cmdclass={"build_ext": OptionalBuildExt},
 )

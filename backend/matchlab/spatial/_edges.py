@@ -29,6 +29,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+try:  # pragma: no cover - which branch runs depends on the build
+    from matchlab.spatial import _voronoi as _kernel
+except ImportError:  # pragma: no cover
+    _kernel = None
+
 _SIGN_BIT = np.int64(-0x8000000000000000)
 _CHUNK = 16  # frames per batch: keeps the (chunk, P, P(P-1)/2) buffers inside the L2 cache
 _BLOCK = 128  # frames whose per-pair arrays are prepared together (also cache-sized)
@@ -63,13 +68,19 @@ class Edges:
         return np.maximum(self.pair_hi - self.pair_lo, 0.0) * 0.5 * np.hypot(dx, dy)
 
 
-def bounded_edges(x: np.ndarray, y: np.ndarray, half: tuple[float, float], *, keep: bool = False) -> Edges:
+def bounded_edges(x: np.ndarray, y: np.ndarray, half: tuple[float, float], *, keep: bool = False,
+                  use_kernel: bool = True) -> Edges:
     """Areas (and with ``keep`` all edge extents) for sites ``(x, y)`` (T, P): finite, distinct
     within a frame, anywhere near the rectangle ``[-hx, hx] x [-hy, hy]`` (absent sites are
-    replaced by far dummies by the caller)."""
+    replaced by far dummies by the caller).
+
+    Uses the C kernel ``_voronoi.c`` (same geometry, frame by frame) when it is built and
+    ``use_kernel``; the numpy code below is the reference it is tested against."""
     x = np.ascontiguousarray(x, dtype=np.float64)
     y = np.ascontiguousarray(y, dtype=np.float64)
     T, P = x.shape
+    if use_kernel and _kernel is not None and P >= 1:
+        return _kernel_edges(x, y, half, keep)
     n = P * (P - 1) // 2
     areas = np.empty((T, P))
     kept = (np.empty((T, n)), np.empty((T, n)), np.empty((T, 4, P)), np.empty((T, 4, P))) if keep else None
@@ -86,6 +97,19 @@ def bounded_edges(x: np.ndarray, y: np.ndarray, half: tuple[float, float], *, ke
     if kept is None:
         return Edges(x, y, half, work.I, work.J, areas)
     return Edges(x, y, half, work.I, work.J, areas, *kept)
+
+
+def _kernel_edges(x: np.ndarray, y: np.ndarray, half: tuple[float, float], keep: bool) -> Edges:
+    T, P = x.shape
+    I, J = np.triu_indices(P, 1)
+    raw = _kernel.edges(x, y, T, P, float(half[0]), float(half[1]), keep)
+    areas = np.frombuffer(raw[0], dtype=np.float64).reshape(T, P)
+    if not keep:
+        return Edges(x, y, half, I, J, areas)
+    n = len(I)
+    lo, hi = (np.frombuffer(b, dtype=np.float64).reshape(T, n) for b in raw[1:3])
+    wlo, whi = (np.frombuffer(b, dtype=np.float64).reshape(T, 4, P) for b in raw[3:5])
+    return Edges(x, y, half, I, J, areas, lo, hi, wlo, whi)
 
 
 class _Work:
