@@ -23,6 +23,7 @@ _COMMAND_MODULES: tuple[str, ...] = (
     "matchlab.cli.matches",
     "matchlab.cli.space",
     "matchlab.cli.jobs",
+    "matchlab.cli.hubs",
 )
 
 

@@ -1,0 +1,77 @@
+"""``matchlab hubs``: star-hub analysis of a 0/1 incidence matrix (thesis §4.3.3, Listing 4.8).
+
+The CSV has a header row (``primitive,<variable>,...``) and one row per desirable primitive:
+its name, then a 0 or 1 per variable (Table 4.8 is such a file).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+import typer
+
+from matchlab.cli.output import echo_json, fail
+from matchlab.errors import LogFormatError, MatchlabError
+
+
+def parse_incidence_csv(text: str, source: str = "<incidence>") -> tuple[list[str], list[str], np.ndarray]:
+    """CSV text -> (primitive names, variable names, (n, k) bool). Raises LogFormatError naming the line."""
+    rows = list(csv.reader(io.StringIO(text)))
+    rows = [(i + 1, r) for i, r in enumerate(rows) if any(c.strip() for c in r)]
+    if not rows:
+        raise LogFormatError("empty file: expected a header 'primitive,<variable>,...'", source=source)
+    header_line, header = rows[0]
+    variables = [c.strip() for c in header[1:]]
+    if not variables or any(not v for v in variables):
+        raise LogFormatError("the header must name the primitive column and then every variable", source=source, line=header_line)
+    if len(set(variables)) != len(variables):
+        raise LogFormatError("a variable is named twice in the header", source=source, line=header_line)
+    names, values = [], []
+    for line, row in rows[1:]:
+        if len(row) != len(header):
+            raise LogFormatError(f"expected {len(header)} fields, got {len(row)}", source=source, line=line)
+        cells = [c.strip() for c in row[1:]]
+        bad = [c for c in cells if c not in ("0", "1")]
+        if bad:
+            raise LogFormatError(f"incidence values must be 0 or 1, got {bad[0]!r}", source=source, line=line)
+        names.append(row[0].strip())
+        values.append([c == "1" for c in cells])
+    return names, variables, np.array(values, dtype=bool).reshape(len(values), len(variables))
+
+
+def register(app: typer.Typer) -> None:
+    @app.command()
+    def hubs(
+        incidence: Annotated[Path, typer.Option("--incidence", help="CSV: primitive name, then one 0/1 column per variable")],
+        min_support: Annotated[int, typer.Option(help="least number of primitives sharing a hub")] = 1,
+        min_size: Annotated[int, typer.Option(help="least number of variables in a hub")] = 1,
+        max_size: Annotated[int | None, typer.Option(help="most variables in a hub")] = None,
+        engine: Annotated[str, typer.Option(help="bitset (streaming, numpy) or pyfim (C)")] = "bitset",
+        json_out: Annotated[bool, typer.Option("--json", help="print JSON")] = False,
+    ):
+        """Mine all maximal hubs (closed variable sets) of an incidence matrix."""
+        from matchlab.concepts.closed import mine_hubs
+
+        try:
+            text = incidence.read_text(encoding="utf-8")
+        except OSError as exc:
+            fail(f"{incidence}: {exc.strerror or exc}")
+        except UnicodeDecodeError:
+            fail(f"{incidence}: not a UTF-8 text file")
+        try:
+            _, variables, matrix = parse_incidence_csv(text, source=str(incidence))
+            found = mine_hubs(matrix, min_support, min_size=min_size, max_size=max_size, engine=engine,
+                              variables=variables, relations=["1"] * len(variables))
+        except MatchlabError as exc:
+            fail(str(exc))
+        hubs_out = [{"variables": list(h.variables), "support": h.support} for h in found.hubs]
+        if json_out:
+            echo_json({"hubs": hubs_out, "n_primitives": int(matrix.shape[0]), "n_variables": len(variables)})
+            return
+        typer.echo(f"{len(hubs_out)} maximal hubs over {matrix.shape[0]} primitives x {len(variables)} variables")
+        for support, hub in found.largest_per_support().items():
+            typer.echo(f"  support {support}: largest hub has {hub.size} variables: {' '.join(hub.variables)}")

@@ -1,0 +1,216 @@
+"""Fast exact star-hub mining: every closed variable set of an incidence matrix (thesis §4.3.3, §4.11).
+
+The maximal hubs of Listing 4.8 are the distinct non-empty intersections of rows, i.e. the
+closed item sets of the matrix (a set of variables is closed when adding any other variable
+loses a primitive). :func:`iter_closed` enumerates those with at least ``min_support`` rows by
+LCM's prefix-preserving closure extension (Uno et al., 2004) over numpy bitsets:
+
+- variables are ordered by decreasing support; a node is a closed set P with its 'core' variable
+  and, for every variable j frequent among P's primitives, the bitset of P's primitives having j;
+- one AND of the later variables' bitsets with all of the node's bitsets gives the supports of
+  all pairs; a child P + j is accepted when its closure adds no variable before j (so each closed
+  set is produced exactly once), and its own bitsets are a slice of that product;
+- the search is depth first and yields closed sets in batches, so memory stays bounded by the
+  depth times the number of frequent variables, however many hubs there are.
+
+``engine="pyfim"`` uses pyfim's closed FP-growth instead (C, faster at low support, but it builds
+the whole result list in memory before the first hub is seen). ``benchmarks/hubs.py`` compares the
+two.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator, Sequence
+
+import numpy as np
+
+from matchlab.concepts.bitsets import count_containing, pack_bits
+from matchlab.concepts.hubs import Hub, HubSet, make_hub
+from matchlab.concepts.incidence import LabelledIncidence
+from matchlab.errors import AnalysisError
+
+ENGINES = ("bitset", "pyfim")
+_BATCH = 32768
+
+
+def resolve_support(min_support: int | float, n: int) -> int:
+    """An absolute number of rows (int >= 1) or a fraction of the n rows (0 < float <= 1) -> rows."""
+    if isinstance(min_support, float):
+        if not 0 < min_support <= 1:
+            raise AnalysisError(f"a fractional minimum support must be in (0, 1], got {min_support}")
+        return max(1, math.ceil(min_support * n - 1e-9))
+    s = int(min_support)
+    if s < 0:
+        raise AnalysisError(f"minimum support must not be negative, got {min_support}")
+    return max(1, s)
+
+
+def iter_closed(
+    matrix: np.ndarray, min_support: int | float = 1, engine: str = "bitset"
+) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    """Yield batches ``(masks (b, k) bool, supports (b,) int64)`` of all non-empty closed sets.
+
+    ``matrix`` is an (n, k) 0/1 incidence matrix (rows = desirable primitives). Each closed set is
+    yielded once, in no particular order.
+    """
+    m = np.asarray(matrix)
+    if m.ndim != 2:
+        raise AnalysisError(f"incidence matrix must be 2-D, got shape {m.shape}")
+    m = m.astype(bool)
+    if engine not in ENGINES:
+        raise AnalysisError(f"unknown engine {engine!r}; expected one of {ENGINES}")
+    minsup = resolve_support(min_support, len(m))
+    if len(m) < minsup or m.shape[1] == 0:
+        return
+    yield from (_lcm(m, minsup) if engine == "bitset" else _pyfim(m, minsup))
+
+
+def _lcm(matrix: np.ndarray, minsup: int) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    n, k = matrix.shape
+    support = matrix.sum(axis=0)
+    perm = np.argsort(-support, kind="stable")  # mine in decreasing support, report in input order
+    full = support[perm] == n
+    buffer: list[tuple[np.ndarray, np.ndarray]] = []
+    count = 0
+
+    def flush():
+        masks = np.concatenate([b[0] for b in buffer])
+        out = np.empty_like(masks)
+        out[:, perm] = masks
+        return out, np.concatenate([b[1] for b in buffer]).astype(np.int64)
+
+    if full.any():
+        buffer.append((full[None, :].copy(), np.array([n])))
+        count += 1
+    frequent = np.flatnonzero((support[perm] >= minsup) & ~full)
+    stack = [(full, -1, frequent, pack_bits(matrix[:, perm[frequent]].T))]
+    while stack:
+        closed, core, items, bits = stack.pop()
+        first = int(np.searchsorted(items, core, side="right"))  # items are ascending
+        n_later = len(items) - first
+        if n_later == 0:
+            continue
+        pair_bits = bits[first:, None, :] & bits[None, :, :]
+        pair_support = np.bitwise_count(pair_bits).sum(axis=-1, dtype=np.int32)  # (later, items)
+        own = np.diagonal(pair_support, offset=first)
+        in_closure = pair_support == own[:, None]
+        # prefix-preserving: the first variable of the child's closure must be the child's own
+        accepted = np.flatnonzero(in_closure.argmax(axis=1) == np.arange(first, first + n_later))
+        if len(accepted) == 0:
+            continue
+        closure = in_closure[accepted]
+        masks = np.repeat(closed[None, :], len(accepted), axis=0)
+        masks[:, items] = closure
+        buffer.append((masks, own[accepted]))
+        count += len(accepted)
+        extend = pair_support[accepted] >= minsup
+        extend &= ~closure
+        for a in np.flatnonzero(extend.any(axis=1)):
+            r = accepted[a]
+            keep = extend[a]
+            stack.append((masks[a], items[first + r], items[keep], pair_bits[r][keep]))
+        if count >= _BATCH:
+            yield flush()
+            buffer, count = [], 0
+    if buffer:
+        yield flush()
+
+
+def _pyfim(matrix: np.ndarray, minsup: int) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    import fim
+
+    transactions = [np.flatnonzero(r).tolist() for r in matrix]
+    found = fim.fpgrowth(transactions, target="c", supp=-minsup, zmin=1, report="a")
+    everywhere = matrix.all(axis=0)
+    if everywhere.any():  # pyfim leaves out the closure of the empty set (support = all rows)
+        yield everywhere[None, :].copy(), np.array([len(matrix)], dtype=np.int64)
+    for start in range(0, len(found), _BATCH):
+        part = found[start:start + _BATCH]
+        masks = np.zeros((len(part), matrix.shape[1]), dtype=bool)
+        for r, (items, _) in enumerate(part):
+            masks[r, list(items)] = True
+        yield masks, np.array([s for _, s in part], dtype=np.int64)
+
+
+def iter_hubs(
+    incidence: LabelledIncidence | np.ndarray,
+    min_support: int | float = 1,
+    *,
+    min_broadness: float = 0.0,
+    min_specificity: float = 0.0,
+    min_size: int = 1,
+    max_size: int | None = None,
+    engine: str = "bitset",
+    variables: Sequence[str] | None = None,
+    relations: Sequence[str] | None = None,
+) -> Iterator[Hub]:
+    """Stream the maximal hubs of the desirable incidence matrix as :class:`Hub` objects.
+
+    Given a :class:`LabelledIncidence`, each hub is also counted on the undesirable primitives, so
+    specificity and broadness are known and ``min_broadness`` / ``min_specificity`` filter on them
+    (they need the undesirable matrix). Given a bare (n, k) matrix only support is known.
+    """
+    if isinstance(incidence, LabelledIncidence):
+        desirable, undesirable = incidence.desirable, incidence.undesirable
+        variables, relations = incidence.variables, incidence.relations
+    else:
+        desirable, undesirable = np.asarray(incidence, dtype=bool), None
+        if min_broadness > 0 or min_specificity > 0:
+            raise AnalysisError("specificity and broadness filters need the undesirable primitives too")
+    k = desirable.shape[1] if desirable.ndim == 2 else 0
+    variables = tuple(variables) if variables is not None else tuple(f"v{j}" for j in range(k))
+    relations = tuple(relations) if relations is not None else (">",) * k
+    nd = len(desirable)
+    nu = None if undesirable is None else len(undesirable)
+    for masks, supports in iter_closed(desirable, min_support, engine):
+        sizes = masks.sum(axis=1)
+        keep = sizes >= min_size
+        if max_size is not None:
+            keep &= sizes <= max_size
+        masks, supports = masks[keep], supports[keep]
+        bad = None
+        if undesirable is not None:
+            bad = count_containing(undesirable, masks)
+            contained = supports + bad
+            keep = contained >= min_broadness * (nd + nu) - 1e-9
+            keep &= supports >= min_specificity * np.maximum(contained, 1) - 1e-9
+            masks, supports, bad = masks[keep], supports[keep], bad[keep]
+        for r in range(len(masks)):
+            yield make_hub(
+                np.flatnonzero(masks[r]), variables, relations, supports[r],
+                None if bad is None else bad[r], nd, nu,
+            )
+
+
+def mine_hubs(
+    incidence: LabelledIncidence | np.ndarray,
+    min_support: int | float = 1,
+    *,
+    min_broadness: float = 0.0,
+    min_specificity: float = 0.0,
+    min_size: int = 1,
+    max_size: int | None = None,
+    engine: str = "bitset",
+    variables: Sequence[str] | None = None,
+    relations: Sequence[str] | None = None,
+) -> HubSet:
+    """All maximal hubs passing the filters, as a :class:`HubSet` (hubs sorted by support, then size)."""
+    hubs = list(iter_hubs(
+        incidence, min_support, min_broadness=min_broadness, min_specificity=min_specificity,
+        min_size=min_size, max_size=max_size, engine=engine, variables=variables, relations=relations,
+    ))
+    hubs.sort(key=lambda h: (-h.support, -h.size, h.indices))
+    if isinstance(incidence, LabelledIncidence):
+        variables, relations = incidence.variables, incidence.relations
+        nd, nu = len(incidence.desirable), len(incidence.undesirable)
+    else:
+        nd, nu = len(np.asarray(incidence)), None
+        k = np.asarray(incidence).shape[1]
+        variables = tuple(variables) if variables is not None else tuple(f"v{j}" for j in range(k))
+        relations = tuple(relations) if relations is not None else (">",) * k
+    return HubSet(
+        tuple(hubs), tuple(variables), tuple(relations), nd, nu, resolve_support(min_support, nd),
+        params={"engine": engine, "min_broadness": min_broadness, "min_specificity": min_specificity,
+                "min_size": min_size, "max_size": max_size},
+    )

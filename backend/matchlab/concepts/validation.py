@@ -1,0 +1,183 @@
+"""Validation of the classification on held-out primitives (thesis §4.3.4, §4.7, Table 4.13).
+
+The thesis trains on 25 successful + 25 unsuccessful passes (85 significant variables, 9240
+hubs) and measures on 1018 + 1018 passes:
+
+- each significant variable 'occurs more' in the desirable or the undesirable held-out
+  primitives (73 / 11 / 1 equal); the one-sided sign test gives the chance of so few occurring
+  more in the undesirable ones if the classification were meaningless (11 of 84: 1.12e-12);
+- the best single variable classifies 80 % of the passes containing it, the best pair ('A') 90.7 %
+  (437/482) and the best triple 93.9 %.
+
+Here a hub's *accuracy* is its specificity on a held-out set balanced between desirable and
+undesirable primitives, counted only for hubs whose held-out broadness is at least
+``min_broadness`` (20 %; hub 'A' has 482/2036 = 24 %). The best hub of each size is searched
+exactly over every combination of significant variables (:func:`matchlab.concepts.ranked.top_hubs`),
+and the training hubs (star-hub analysis of the training desirable primitives) are measured on
+the held-out set as in Table 4.13.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.stats import binom
+
+from matchlab.concepts.bitsets import column_bitsets
+from matchlab.concepts.classify import DESIRABLE, UNDESIRABLE, check_labels
+from matchlab.concepts.closed import mine_hubs
+from matchlab.concepts.hubs import Hub, evaluate_hubs, rank_key
+from matchlab.concepts.incidence import LabelledIncidence, labelled_incidence
+from matchlab.concepts.ranked import top_hubs
+from matchlab.concepts.variables import classify_variables
+from matchlab.errors import AnalysisError
+
+
+def sign_test(n_more_undesirable: int, n_total: int) -> float:
+    """One-sided sign test: P(at most ``n_more_undesirable`` of ``n_total`` by a fair coin) (§4.3.4)."""
+    if not 0 <= n_more_undesirable <= n_total:
+        raise AnalysisError(f"need 0 <= {n_more_undesirable} <= {n_total}")
+    return float(binom.cdf(n_more_undesirable, n_total, 0.5))
+
+
+def combination_counts(incidence: LabelledIncidence, size: int) -> tuple[int, int, int]:
+    """For all combinations of ``size`` (1-3) variables: how many occur more in desirable, more in
+    undesirable, equally (Figs. 4.10, 4.13, 4.14: 3344 / 211 pairs, 94794 / 3596 triples)."""
+    if size not in (1, 2, 3):
+        raise AnalysisError(f"combination counts are for 1-3 variables, got {size}")
+    d, u = column_bitsets(incidence.desirable), column_bitsets(incidence.undesirable)
+    k = d.shape[0]
+    more_d = more_u = equal = 0
+
+    def tally(gd, gu):
+        nonlocal more_d, more_u, equal
+        more_d += int((gd > gu).sum())
+        more_u += int((gd < gu).sum())
+        equal += int((gd == gu).sum())
+
+    count = lambda w: np.bitwise_count(w).sum(-1, dtype=np.int64)  # noqa: E731
+    if size == 1:
+        tally(count(d), count(u))
+    for i in range(k if size > 1 else 0):
+        di, ui = d[i] & d[i + 1:], u[i] & u[i + 1:]  # pairs (i, j > i)
+        if size == 2:
+            tally(count(di), count(ui))
+            continue
+        for a in range(len(di) - 1):  # triples (i, j, l > j)
+            j = i + 1 + a
+            tally(count(di[a] & d[j + 1:]), count(ui[a] & u[j + 1:]))
+    return more_d, more_u, equal
+
+
+@dataclass(frozen=True)
+class ValidationReport:
+    """Held-out measures of one train / test split (see the module docstring)."""
+
+    n_train_desirable: int
+    n_train_undesirable: int
+    n_test_desirable: int
+    n_test_undesirable: int
+    n_significant: int
+    more_desirable: int
+    more_undesirable: int
+    equal: int
+    sign_test_p: float
+    min_broadness: float
+    best: dict[int, Hub | None]
+    combinations: dict[int, tuple[int, int, int]]
+    hubs: tuple[Hub, ...]  # training hubs measured on the held-out set, best specificity first
+    n_training_hubs: int
+
+    def accuracy(self, size: int) -> float | None:
+        """Held-out specificity of the best hub of ``size`` variables (broadness >= min_broadness)."""
+        hub = self.best.get(size)
+        return None if hub is None else hub.specificity
+
+    def to_dict(self) -> dict:
+        return {
+            "n_train": [self.n_train_desirable, self.n_train_undesirable],
+            "n_test": [self.n_test_desirable, self.n_test_undesirable],
+            "n_significant": self.n_significant,
+            "more_desirable": self.more_desirable,
+            "more_undesirable": self.more_undesirable,
+            "equal": self.equal,
+            "sign_test_p": self.sign_test_p,
+            "min_broadness": self.min_broadness,
+            "best": {str(k): (None if h is None else h.to_dict()) for k, h in self.best.items()},
+            "combinations": {str(k): list(v) for k, v in self.combinations.items()},
+            "hubs": [h.to_dict() for h in self.hubs],
+            "n_training_hubs": self.n_training_hubs,
+        }
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "ValidationReport":
+        return cls(
+            int(d["n_train"][0]), int(d["n_train"][1]), int(d["n_test"][0]), int(d["n_test"][1]),
+            int(d["n_significant"]), int(d["more_desirable"]), int(d["more_undesirable"]), int(d["equal"]),
+            float(d["sign_test_p"]), float(d["min_broadness"]),
+            {int(k): (None if h is None else Hub.from_dict(h)) for k, h in d["best"].items()},
+            {int(k): tuple(int(x) for x in v) for k, v in d["combinations"].items()},
+            tuple(Hub.from_dict(h) for h in d["hubs"]), int(d["n_training_hubs"]),
+        )
+
+
+def split_balanced(labels: np.ndarray, n_train: int = 25, seed: int | None = 0) -> tuple[np.ndarray, np.ndarray]:
+    """Random ``n_train`` desirable + ``n_train`` undesirable primitives for training, and a held-out
+    set of the rest with as many desirable as undesirable ones (the larger class subsampled).
+
+    Returns (train indices, test indices), each sorted. Indifferent primitives are in neither.
+    """
+    lab = check_labels(labels)
+    rng = np.random.default_rng(seed)
+    good, bad = rng.permutation(np.flatnonzero(lab == DESIRABLE)), rng.permutation(np.flatnonzero(lab == UNDESIRABLE))
+    if len(good) <= n_train or len(bad) <= n_train:
+        raise AnalysisError(
+            f"need more than {n_train} desirable and undesirable primitives, got {len(good)} and {len(bad)}"
+        )
+    n_test = min(len(good), len(bad)) - n_train
+    train = np.concatenate([good[:n_train], bad[:n_train]])
+    test = np.concatenate([good[n_train:n_train + n_test], bad[n_train:n_train + n_test]])
+    return np.sort(train), np.sort(test)
+
+
+def validate(
+    X: np.ndarray,
+    labels: np.ndarray,
+    names: Sequence[str] | None = None,
+    *,
+    n_train: int = 25,
+    seed: int | None = 0,
+    min_broadness: float = 0.2,
+    sizes: Sequence[int] = (1, 2, 3),
+    max_hubs: int = 100,
+    common_tolerance: float = 0.05,
+) -> ValidationReport:
+    """Train on a balanced sample, measure on the balanced held-out rest (§4.3.4).
+
+    ``X`` (n, m) float primitives, ``labels`` (n,) int8. Thresholds (Ma) come from the training
+    primitives only. ``max_hubs`` limits how many measured training hubs the report keeps.
+    """
+    X = np.asarray(X, dtype=float)
+    lab = check_labels(labels, len(X))
+    train, test = split_balanced(lab, n_train, seed)
+    classes = classify_variables(X[train], lab[train], names, common_tolerance)
+    if not classes.significant:
+        raise AnalysisError("no significant variable in the training primitives")
+    held_out = labelled_incidence(X[test], lab[test], classes)
+    nd, nu = len(held_out.desirable), len(held_out.undesirable)
+    gd, gu = held_out.desirable.sum(axis=0), held_out.undesirable.sum(axis=0)
+    more_d, more_u, equal = int((gd > gu).sum()), int((gd < gu).sum()), int((gd == gu).sum())
+    ranked = top_hubs(held_out, sizes, top=1, min_broadness=min_broadness)
+    training = mine_hubs(labelled_incidence(X[train], lab[train], classes))
+    measured = [h for h in evaluate_hubs(training.hubs, held_out) if h.broadness >= min_broadness - 1e-12]
+    measured.sort(key=rank_key("specificity"))
+    return ValidationReport(
+        n_train_desirable=n_train, n_train_undesirable=n_train, n_test_desirable=nd, n_test_undesirable=nu,
+        n_significant=len(classes.significant), more_desirable=more_d, more_undesirable=more_u, equal=equal,
+        sign_test_p=sign_test(more_u, more_d + more_u), min_broadness=min_broadness,
+        best={s: ranked.best(s) for s in sizes},
+        combinations={s: combination_counts(held_out, s) for s in sizes if s <= 3},
+        hubs=tuple(measured[:max_hubs]), n_training_hubs=len(training),
+    )

@@ -1,0 +1,127 @@
+"""Benchmark of the hub miners (thesis §4.7, §4.11): ranked exact search and closed-hub enumeration.
+
+    python benchmarks/hubs.py                       # synthetic PASS-like corpus, 2000 x 100
+    python benchmarks/hubs.py --matrix passes.npz   # arrays X (n, m) float and labels (n,) int (1 / -1 / 0)
+
+Prints wall times and, for enumeration, the ratio of the numpy bitset miner to pyfim's fastest
+closed-set miner measured in the same run (the machine is shared: read ratios, not seconds).
+
+Synthetic corpus: n primitives, half desirable; m variables in 12 groups, each variable a mix of
+its group's latent Gaussian (within-group correlation drawn from 0.2-0.9, like the chains of
+'players closer to the ball than the k-th opponent') and its own noise; class effects on both.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from matchlab.concepts.classify import DESIRABLE
+from matchlab.concepts.closed import iter_closed, resolve_support
+from matchlab.concepts.incidence import labelled_incidence
+from matchlab.concepts.ranked import top_hubs
+from matchlab.concepts.variables import classify_variables
+
+
+def synthetic(n: int = 2000, m: int = 100, seed: int = 0, groups: int = 12, rho=(0.2, 0.9), effect: float = 0.4):
+    rng = np.random.default_rng(seed)
+    labels = np.where(rng.permutation(n) < n // 2, 1, -1).astype(np.int8)
+    group = rng.integers(0, groups, size=m)
+    r = rng.uniform(rho[0], rho[1], size=groups)[group]
+    y = (labels == DESIRABLE) - 0.5
+    latent = rng.standard_normal((n, groups)) + y[:, None] * rng.normal(0, effect, groups)
+    X = np.sqrt(r) * latent[:, group] + np.sqrt(1 - r) * rng.standard_normal((n, m)) + y[:, None] * rng.normal(0, effect, m)
+    return X, labels
+
+
+def timed(fn):
+    t = time.perf_counter()
+    out = fn()
+    return out, time.perf_counter() - t
+
+
+def count_bitset(matrix, min_support):
+    return sum(len(s) for _, s in iter_closed(matrix, min_support, "bitset"))
+
+
+def pyfim_miners(matrix, min_support, skip=()):
+    import fim
+
+    transactions = [np.flatnonzero(r).tolist() for r in matrix]
+    # the closure of the empty set is left out by pyfim; add it so counts compare
+    extra = int(matrix.all(axis=0).any())
+    out = {}
+    # carpenter and ista (also closed miners) are built for few, long transactions: on 1000 rows
+    # they did not finish within minutes even at 30 % support here, so they are not timed
+    for name in ("fpgrowth", "eclat"):
+        if name in skip:
+            continue
+        fn = getattr(fim, name)
+        found, dt = timed(lambda: fn(transactions, target="c", supp=-min_support, report="a"))
+        out[name] = (len(found) + extra, dt)
+        del found
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--matrix", help=".npz with X (n, m) float and labels (n,) int")
+    ap.add_argument("--n", type=int, default=2000)
+    ap.add_argument("--m", type=int, default=100)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--supports", default="20,10", help="enumeration supports, percent of desirable primitives")
+    ap.add_argument("--top", type=int, default=20)
+    ap.add_argument("--max-size", type=int, default=8)
+    ap.add_argument("--min-broadness", type=float, default=0.2)
+    args = ap.parse_args()
+
+    if args.matrix:
+        data = np.load(args.matrix)
+        X, labels = np.asarray(data["X"], float), np.asarray(data["labels"], np.int8)
+        source = args.matrix
+    else:
+        X, labels = synthetic(args.n, args.m, args.seed)
+        source = f"synthetic {args.n} x {args.m} (seed {args.seed})"
+    classes, dt = timed(lambda: classify_variables(X, labels))
+    inc = labelled_incidence(X, labels, classes)
+    print(f"corpus: {source}: {len(X)} primitives ({inc.desirable.shape[0]} desirable, "
+          f"{inc.undesirable.shape[0]} undesirable), {X.shape[1]} variables, "
+          f"{len(classes.significant)} significant; classification {dt:.3f} s")
+
+    print(f"\nranked exact search: top {args.top} per size 1-{args.max_size} by specificity, "
+          f"broadness >= {args.min_broadness:.0%}")
+    for closed in (False, True):
+        result, dt = timed(lambda: top_hubs(inc, range(1, args.max_size + 1), args.top, args.min_broadness, closed=closed))
+        print(f"  {'closed hubs only' if closed else 'all combinations'}: {dt:.2f} s, "
+              f"{result.evaluated} combinations scored, {result.expanded} expanded")
+        for size in range(1, args.max_size + 1):
+            hubs = result.by_size[size]
+            if hubs:
+                print(f"    size {size}: {len(hubs):2d} hubs, specificity {hubs[0].specificity:.3f} .. "
+                      f"{hubs[-1].specificity:.3f}, best {hubs[0].support}/{hubs[0].contained} "
+                      f"(broadness {hubs[0].broadness:.3f}) {' '.join(hubs[0].variables)}")
+            else:
+                print(f"    size {size}: none with broadness >= {args.min_broadness:.0%}")
+
+    print("\nclosed-hub enumeration on the desirable incidence matrix "
+          f"({inc.desirable.shape[0]} x {inc.desirable.shape[1]}):")
+    skip: set[str] = set()
+    print("  (pyfim's carpenter and ista are not timed: built for few long transactions, they ran for"
+          " minutes at 30 % support here)")
+    for pct in sorted((float(s) for s in args.supports.split(",")), reverse=True):
+        minsup = resolve_support(pct / 100, len(inc.desirable))
+        found, dt_ours = timed(lambda: count_bitset(inc.desirable, minsup))
+        theirs = pyfim_miners(inc.desirable, minsup, skip)
+        fastest = min(theirs, key=lambda k: theirs[k][1])
+        agree = all(c == found for c, _ in theirs.values())
+        print(f"  support {pct:g} % ({minsup} primitives): {found} closed hubs; bitset miner {dt_ours:.2f} s "
+              f"(streaming, no hub kept); counts agree with pyfim: {agree}")
+        for name, (c, dt) in sorted(theirs.items(), key=lambda kv: kv[1][1]):
+            print(f"    pyfim {name:9s} {dt:7.2f} s (builds the list of {c} hubs)")
+        print(f"    ratio bitset / fastest pyfim ({fastest}): {dt_ours / theirs[fastest][1]:.2f}")
+
+
+if __name__ == "__main__":
+    main()
