@@ -88,7 +88,9 @@ class Possession:
         """Each team's share (%) of the live frames owned by someone; the two add up to 100."""
         counts = np.bincount(self.owner[self.owner >= 0].astype(np.int64), minlength=2)[:2]
         total = counts.sum()
-        return (0.0, 0.0) if total == 0 else tuple(float(c) for c in 100.0 * counts / total)  # type: ignore[return-value]
+        if total == 0:
+            return (0.0, 0.0)
+        return (float(100.0 * counts[0] / total), float(100.0 * counts[1] / total))
 
 
 def possession(match: Match, kickable: np.ndarray | float | None = None,

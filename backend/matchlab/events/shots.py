@@ -2,15 +2,17 @@
 x17 "percentage of shots becoming goals").
 
 A **shot** is a kick (or tackle) after which the ball, left to roll, would cross the goal line
-between the posts of the goal the kicker attacks (widened by the ball's radius). The free ball's path is a straight line whose
-speed shrinks by ``ball_decay`` per frame (RoboCup ``server_param``), so starting from the
-position ``p`` and velocity ``v`` (m per frame) of the first frame after the kick it covers at
-most ``|v| / (1 - decay)`` metres: the shot must reach the line within that distance.
+between the posts of the goal the kicker attacks (widened by the ball's radius). The free
+ball's path is a straight line whose speed shrinks by ``ball_decay`` per frame (RoboCup
+``server_param``), so from the position ``p`` and velocity ``v`` (m per frame) of the first
+frame after the kick it covers at most ``|v| / (1 - decay)`` metres: the shot must reach the
+line within that distance.
 
-A **goal** is read from the play modes (or score rises, :func:`~matchlab.events.playmodes.goal_frames`);
-it *comes from a shot* when the scoring team's last touch before it was a shot in the same stretch
-of play (later touches by defenders, a parry or a deflection, do not change that); its scorer is
-then the shooter, otherwise the last player to touch the ball (an own goal when a defender).
+A **goal** is read from the play modes (or score rises,
+:func:`~matchlab.events.playmodes.goal_frames`). It *comes from a shot* when the scoring team's
+last touch before it was a shot in the same stretch of play (later touches by defenders, a
+parry or a deflection, do not change that); its scorer is then the shooter, otherwise the last
+player to touch the ball (an own goal when a defender).
 """
 
 from __future__ import annotations

@@ -1,0 +1,167 @@
+"""The parts of the pitch that region-counting variables count players in, as shapely geometry
+(thesis §5.3: the controller "divides the pitch up into regions which correspond to the
+variables", intersects them into segments and places robots in the segments).
+
+A builder takes a :class:`FrameState` (one frame seen from one team) and returns a shapely
+geometry clipped to the field; the variable's per-frame value is the number of home players
+strictly inside it (the tests check that against the vectorised measurement). "Closer to q
+than the k-th opponent" is the open disc about q whose radius is that opponent's distance.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+from matchlab.concepts.catalogue.geometry import (
+    away_goal, home_goal, home_posts, lane_radius, marking_radius,
+)
+from matchlab.model.match import Match
+from matchlab.model.pitch import Pitch
+
+_QUAD_SEGS = 32  # disc resolution: 128 segments per circle
+
+
+@dataclass(frozen=True)
+class FrameState:
+    """One frame from the point of view of team ``team`` (the home team).
+
+    ``home`` (n, 2) / ``opponents`` (m, 2) positions of the players on the pitch; ``passer`` and
+    ``receiver`` (2,) when the frame belongs to a pass.
+    """
+
+    pitch: Pitch
+    team: int
+    ball: np.ndarray
+    home: np.ndarray
+    opponents: np.ndarray
+    passer: np.ndarray | None = None
+    receiver: np.ndarray | None = None
+
+    @classmethod
+    def from_match(cls, match: Match, frame: int, team: int, *, passer: tuple[int, int] | None = None,
+                   receiver: tuple[int, int] | None = None) -> "FrameState":
+        P = match.players[frame]
+
+        def on(arr):
+            return arr[~np.isnan(arr[:, 0])]
+
+        return cls(match.pitch, int(team), match.ball[frame].copy(), on(P[team]), on(P[1 - team]),
+                   None if passer is None else P[passer[0], passer[1]].copy(),
+                   None if receiver is None else P[receiver[0], receiver[1]].copy())
+
+    @property
+    def field(self) -> shapely.Polygon:
+        return shapely.box(*self.pitch.bounds)
+
+    def count_inside(self, geometry, who: str = "home", *, exclude: np.ndarray | None = None) -> int:
+        """Players of ``who`` ("home"/"opponents") strictly inside ``geometry``, leaving out a
+        player standing at ``exclude`` (the passer or receiver a disc is centred on)."""
+        pts = self.home if who == "home" else self.opponents
+        if exclude is not None and len(pts):
+            pts = pts[np.linalg.norm(pts - np.asarray(exclude), axis=1) > 0]
+        if len(pts) == 0:
+            return 0
+        return int(shapely.contains_xy(geometry, pts[:, 0], pts[:, 1]).sum())
+
+
+def _disc(centre, radius: float, field) -> shapely.Geometry:
+    if not np.isfinite(radius):
+        return field
+    return shapely.Point(*centre).buffer(max(radius, 0.0), quad_segs=_QUAD_SEGS).intersection(field)
+
+
+def kth_distance(points: np.ndarray, centre, k: int) -> float:
+    """Distance from ``centre`` to the k-th closest of ``points`` (inf when there are fewer)."""
+    if len(points) < k:
+        return float("inf")
+    d = np.sort(np.linalg.norm(points - np.asarray(centre), axis=1))
+    return float(d[k - 1])
+
+
+def closer_than_kth_opponent(target: str, k: int):
+    """Builder: the disc about ``target`` ("ball", "home_goal", "away_goal", "receiver",
+    "passer") of radius the k-th closest opponent's distance (x22-x54; pass x27-x59, x80-x90)."""
+
+    def build(s: FrameState):
+        q = _target(s, target)
+        opp = s.opponents
+        if target in ("receiver", "passer"):
+            opp = opp[np.linalg.norm(opp - q, axis=1) > 0]  # the target is not its own opponent
+        return _disc(q, kth_distance(opp, q, k), s.field)
+
+    build.__name__ = f"closer_to_{target}_than_opponent_{k}"
+    return build
+
+
+def _target(s: FrameState, target: str) -> np.ndarray:
+    if target == "ball":
+        return s.ball
+    if target == "home_goal":
+        return home_goal(s.pitch, s.team)
+    if target == "away_goal":
+        return away_goal(s.pitch, s.team)
+    if target == "receiver" and s.receiver is not None:
+        return s.receiver
+    if target == "passer" and s.passer is not None:
+        return s.passer
+    raise ValueError(f"the frame state has no {target}")
+
+
+def goal_side_of_ball(s: FrameState):
+    """x7: where a player is closer to the home goal than the ball is."""
+    g = home_goal(s.pitch, s.team)
+    return _disc(g, float(np.linalg.norm(s.ball - g)), s.field)
+
+
+def behind_ball(s: FrameState):
+    """x8: where a player is further from the away goal than the ball is."""
+    g = away_goal(s.pitch, s.team)
+    return s.field.difference(_disc(g, float(np.linalg.norm(s.ball - g)), s.field))
+
+
+def goal_triangle(s: FrameState):
+    """x9: the triangle formed by the ball and the home goal posts."""
+    a, b = home_posts(s.pitch, s.team)
+    return shapely.Polygon([tuple(s.ball), tuple(a), tuple(b)])
+
+
+def home_half(s: FrameState):
+    """x6 (where the ball is, not players): the half the home team defends."""
+    xmin, ymin, xmax, ymax = s.pitch.bounds
+    return shapely.box(xmin, ymin, 0.0, ymax) if s.team == 0 else shapely.box(0.0, ymin, xmax, ymax)
+
+
+def marking_zone(s: FrameState):
+    """x55-x66: where a home player can mark an opponent (within the marking radius of one)."""
+    r = marking_radius(s.pitch)
+    discs = [shapely.Point(*p).buffer(r, quad_segs=_QUAD_SEGS) for p in s.opponents]
+    return shapely.union_all(discs).intersection(s.field) if discs else shapely.Polygon()
+
+
+def pass_lane(s: FrameState):
+    """Pass x23-x25: the corridor of half-width :func:`lane_radius` from passer to receiver."""
+    if s.passer is None or s.receiver is None:
+        raise ValueError("the frame state has no pass")
+    line = shapely.LineString([tuple(s.passer), tuple(s.receiver)])
+    return line.buffer(lane_radius(s.pitch), quad_segs=_QUAD_SEGS).intersection(s.field)
+
+
+def ball_path(s: FrameState):
+    """Pass x95-x96: the corridor from the ball to the receiver."""
+    if s.receiver is None:
+        raise ValueError("the frame state has no receiver")
+    line = shapely.LineString([tuple(s.ball), tuple(s.receiver)])
+    return line.buffer(lane_radius(s.pitch), quad_segs=_QUAD_SEGS).intersection(s.field)
+
+
+def near_player(role: str):
+    """Pass x16, x22, x79: the disc of marking radius about the passer or receiver."""
+
+    def build(s: FrameState):
+        return _disc(_target(s, role), marking_radius(s.pitch), s.field)
+
+    build.__name__ = f"near_{role}"
+    return build
