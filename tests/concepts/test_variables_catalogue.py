@@ -154,6 +154,32 @@ def test_pass_variables(a_pass):
     assert x["x76"] == pytest.approx(cells[1].area)
     assert x["x71"] == 0.0  # the ball is at x > 0, the left team's away half, all along
     assert x["x23"] == 0.0 and x["x24"] == 0.0  # nobody else near the line (0,0)-(10,0)
+    assert x["x25"] == pytest.approx(20.0)  # r1 is 20 m from that line
+
+
+def test_pass_variables_around_passer_receiver_and_ball(a_pass):
+    _, x, _ = a_pass
+    cells = _shapely_cells(list(PASSERS.values()))
+    # the ball moves 1.5 m a frame (15 m/s) from the kick to frame 6, 0.1 m from frame 7 on
+    assert x["x3"] == pytest.approx(15.0) and x["x72"] == pytest.approx((6 * 15.0 + 1.0) / 7)
+    assert x["x6"] == 0.0 and x["x8"] == 0.0
+    # passer l1 and receiver l2: both neighbour each other and r1; r1 is 20 / 22.36 m away
+    assert x["x11"] == pytest.approx(cells[0].area) and x["x17"] == pytest.approx(cells[1].area)
+    assert x["x93"] == pytest.approx(cells[0].area)
+    assert (x["x12"], x["x13"], x["x15"], x["x16"]) == (2.0, 1.0, 2.0, 0.0)
+    assert (x["x18"], x["x19"], x["x21"], x["x22"]) == (2.0, 1.0, 2.0, 0.0)
+    assert x["x14"] == pytest.approx(20.0) and x["x94"] == pytest.approx(20.0)
+    assert x["x20"] == pytest.approx(np.hypot(10, 20)) and x["x77"] == pytest.approx(np.hypot(10, 20))
+    assert (x["x78"], x["x79"], x["x91"], x["x92"]) == (2.0, 0.0, 1.0, 1.0)
+    # the ball is always closest to l1 or l2, so in the home team's space
+    assert x["x26"] == 100.0 and x["x60"] == pytest.approx(100 * (cells[0].area + cells[1].area) / 7140)
+    assert x["x64"] == 2.0
+    # l1 is goal side of the ball and behind it, and inside the ball-posts triangle; l2 never
+    assert (x["x65"], x["x66"], x["x67"]) == (50.0, 50.0, 50.0)
+    assert (x["x68"], x["x69"], x["x70"]) == (100.0, 0.0, 0.0)
+    # l1 is within 5.25 m of the ball-receiver line while the ball is at 0.5, 2, 3.5 and 5 m
+    assert x["x95"] == 0.0 and x["x96"] == pytest.approx(4 / 7)
+    assert (x["x97"], x["x98"], x["x99"], x["x100"]) == (0.0, 2.0, 2.0, 0.0)
 
 
 def test_strategy_event_variables_on_the_pass(a_pass):

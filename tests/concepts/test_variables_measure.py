@@ -5,11 +5,15 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 
 import numpy as np
 import pytest
 
-from matchlab.concepts.measure import input_hash, measure, measure_concepts
+from matchlab.concepts.catalogue.batch import Batch
+from matchlab.concepts.catalogue.frames import FrameTable
+from matchlab.concepts.measure import Measurement, frames_of, input_hash, measure, measure_concepts
+from matchlab.concepts.primitives import cut
 from matchlab.events import detect_events
 
 pytestmark = pytest.mark.shared_data
@@ -98,6 +102,9 @@ def test_the_measurement_is_frozen_hashed_and_writes_csv(two, tmp_path):
     assert path.read_text().splitlines()[0].endswith(",x66")
     d = s.to_dict()
     assert d["primitives"] == 4 and len(d["matrix"][0]) == 66 and d["input_hash"] == s.input_hash
+    back = Measurement.from_dict(json.loads(json.dumps(d)))
+    assert back.primitives == s.primitives and np.array_equal(back.matrix, s.matrix, equal_nan=True)
+    assert back.input_hash == s.input_hash and back.aliases == s.aliases
 
 
 def test_pass_measurement(two):
@@ -112,3 +119,16 @@ def test_pass_measurement(two):
     # opponent during the pass, is higher in successful passes
     assert r.column("x27")[ok].mean() > r.column("x27")[~ok].mean()
     assert r.summary()["successful"] == int(ok.sum())
+
+
+def test_receiver_counts_agree_with_the_per_player_column(two):
+    """x80-x90 are computed on each pass's (frame, receiver) rows; the frame table's column for
+    every target player, aggregated over the pass, must give the same numbers."""
+    ms, evs, _ = two
+    m, ev = ms[1], evs[1]
+    prims = cut(m, "PASS", events=ev)
+    batch = Batch(FrameTable(m, ev, frames_of(prims, m.n_frames)), prims)
+    by_column = np.stack([batch.mean("closer_player", "home", "receiver_team", "receiver", k) for k in range(11)], 1)
+    r = measure([m], "PASS", events={0: ev})
+    by_rows = np.stack([r.column(f"x{80 + k}") for k in range(11)], 1)
+    assert np.array_equal(by_column, by_rows)

@@ -25,7 +25,7 @@ class Step:
     ``playmode``: the mode announced at this cycle; ``score``: a new (left, right) score."""
 
     ball: tuple[float, float]
-    vel: tuple[float, float] = (0.0, 0.0)  # m per cycle, as the log stores it
+    vel: tuple[float, float] | None = None  # m per cycle; default: to the next step's ball
     players: dict = field(default_factory=dict)
     actions: dict = field(default_factory=dict)
     playmode: str | None = None
@@ -53,7 +53,7 @@ def scene_text(steps: list[Step], *, teams=("Alpha", "Beta"), types: dict | None
     lines.append(f"(team 1 {teams[0]} {teams[1]} 0 0)")
     cycle = 1
     last = {k: (0.0, -37.0) for k in roster}
-    for step in steps:
+    for n, step in enumerate(steps):
         if step.playmode:
             lines.append(f"(playmode {cycle} {step.playmode})")
         if step.score is not None:
@@ -69,11 +69,19 @@ def scene_text(steps: list[Step], *, teams=("Alpha", "Beta"), types: dict | None
                 state = 0x1 | (_BITS[step.actions[who]] if (r == 0 and who in step.actions) else 0)
                 blocks.append(_block(who[0], who[1], x, y, counts[who], state, types.get(who, 0)))
             bx, by = step.ball
-            vx, vy = step.vel
+            vx, vy = step.vel if step.vel is not None else _to_next(steps, n)
             lines.append(f"(show {cycle} ((b) {bx} {by} {vx} {vy}) " + " ".join(blocks) + ")")
         cycle += 1
     lines.append(f"(team {cycle - 1} {teams[0]} {teams[1]} {score[0]} {score[1]})")
     return "\n".join(lines) + "\n"
+
+
+def _to_next(steps: list[Step], n: int) -> tuple[float, float]:
+    """The log's ball velocity is what moves it to the next show line (m per cycle)."""
+    if n + 1 >= len(steps):
+        return (0.0, 0.0)
+    (x0, y0), (x1, y1) = steps[n].ball, steps[n + 1].ball
+    return (round(x1 - x0, 4), round(y1 - y0, 4))
 
 
 def scene(steps: list[Step], **kw):

@@ -124,11 +124,21 @@ class Measurement:
         return out
 
     def to_dict(self) -> dict:
-        """Everything, JSON-ready (NaN as None)."""
+        """Everything, JSON-ready (NaN as None); :meth:`from_dict` rebuilds the measurement."""
         return {**self.summary(), "variable_names": list(self.variables), "aliases": list(self.aliases),
-                "primitive_table": [p.to_dict() for p in self.primitives],
+                "primitive_table": [p.to_dict(intervals=True) for p in self.primitives],
                 "matrix": [[_num(x) for x in row] for row in self.matrix],
                 "match_sha256s": list(self.match_sha256s)}
+
+    @classmethod
+    def from_dict(cls, d: Mapping) -> "Measurement":
+        V = len(d["variable_names"])
+        rows = [[math.nan if x is None else float(x) for x in row] for row in d["matrix"]]
+        return cls(concept=d["concept"], catalogue=d["catalogue"], catalogue_version=d["catalogue_version"],
+                   variables=tuple(d["variable_names"]), aliases=tuple(d["aliases"]),
+                   primitives=tuple(Primitive.from_dict(p) for p in d["primitive_table"]),
+                   matrix=np.array(rows, dtype=np.float64).reshape(len(rows), V), input_hash=d["input_hash"],
+                   match_sha256s=tuple(d["match_sha256s"]))
 
 
 def _union(dicts: Iterable[Mapping]) -> tuple[str, ...]:

@@ -97,13 +97,24 @@ class Primitive:
             m[a:b] = True
         return m
 
-    def to_dict(self) -> dict:
-        return {
+    def to_dict(self, *, intervals: bool = False) -> dict:
+        d = {
             "concept": self.concept, "match_sha256": self.match_sha256, "match": self.match_name,
             "team": self.team, "team_name": self.team_name, "index": self.index,
             "start": self.start, "stop": self.stop, "frames": self.n_frames, "n_intervals": len(self.intervals),
             "relation": self.relation, "outcome": self.outcomes, "detail": self.details,
         }
+        if intervals:
+            d["intervals"] = [list(iv) for iv in self.intervals]
+        return d
+
+    @classmethod
+    def from_dict(cls, d: Mapping) -> "Primitive":
+        """Inverse of ``to_dict(intervals=True)``."""
+        return cls(concept=d["concept"], match_sha256=d["match_sha256"], match_name=d["match"], team=int(d["team"]),
+                   team_name=d["team_name"], intervals=tuple((int(a), int(b)) for a, b in d["intervals"]),
+                   relation=d["relation"], outcome=_items(d.get("outcome", {})), detail=_items(d.get("detail", {})),
+                   index=int(d.get("index", 0)))
 
 
 def intervals_from_mask(mask: np.ndarray) -> tuple[Interval, ...]:

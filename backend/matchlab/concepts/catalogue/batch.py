@@ -53,6 +53,13 @@ class Batch:
         self._roles = {r: np.array([int(dict(p.detail).get(r, -1)) for p in self.primitives], dtype=np.int64)
                        for r in ROLES}
         self._cums: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        self._memo: dict[str, object] = {}
+
+    def memo(self, key: str, build):
+        """``build()`` once per batch: per-primitive quantities several variables share."""
+        if key not in self._memo:
+            self._memo[key] = build()
+        return self._memo[key]
 
     def __len__(self) -> int:
         return len(self.primitives)

@@ -19,7 +19,7 @@ from matchlab.concepts.catalogue.frames import MAX_RANK, FrameTable, column
 from matchlab.concepts.catalogue.geometry import away_goal, home_goal
 
 
-def _ranks(counts: np.ndarray, present: np.ndarray) -> np.ndarray:
+def ranks(counts: np.ndarray, present: np.ndarray) -> np.ndarray:
     """(F, 2, N) counts for k = 1..N -> (F, 2, MAX_RANK): beyond N every present player counts."""
     F, _, N = counts.shape
     if N >= MAX_RANK:
@@ -37,7 +37,7 @@ def _dist_ball(t: FrameTable) -> np.ndarray:
 @column("closer_ball")
 def _closer_ball(t: FrameTable) -> np.ndarray:
     """(F, 2, K): home players closer to the ball than the k-th closest opponent (x22-x32)."""
-    return _ranks(spatial.closer_to_ball(t.players, t.ball), t.present)
+    return ranks(spatial.closer_to_ball(t.players, t.ball), t.present)
 
 
 @column("opp_closer_ball")
@@ -51,7 +51,7 @@ def _goal_counts(t: FrameTable, which) -> np.ndarray:
     # be read as one point per frame when the table happens to hold exactly two frames.
     goals = np.stack([which(t.pitch, 0), which(t.pitch, 1)])
     target = np.broadcast_to(goals, (t.n, 2, 2))
-    return _ranks(spatial.closer_than_kth_opponent(t.players, target), t.present)
+    return ranks(spatial.closer_than_kth_opponent(t.players, target), t.present)
 
 
 @column("closer_home_goal")
@@ -93,7 +93,7 @@ def _closer_player(t: FrameTable) -> np.ndarray:
             others[:, tt, ts] = np.nan
             present = t.present.copy()
             present[:, tt, ts] = False
-            c = _ranks(spatial.closer_than_kth_opponent(others, t.players[:, tt, ts]), present)
+            c = ranks(spatial.closer_than_kth_opponent(others, t.players[:, tt, ts]), present)
             out[:, :, tt, ts] = np.where(t.present[:, tt, ts, None, None], c, 0)
     return out
 

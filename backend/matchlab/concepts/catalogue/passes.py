@@ -22,8 +22,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from matchlab import spatial
 from matchlab.concepts.catalogue import build, regions
 from matchlab.concepts.catalogue.batch import Batch
+from matchlab.concepts.catalogue.counts import ranks
 from matchlab.concepts.catalogue.frames import MAX_RANK
 from matchlab.concepts.catalogue.geometry import attack_sign, lane_radius, point_segment_distance
 from matchlab.concepts.catalogue.spec import TeamSize, Variable
@@ -133,6 +135,34 @@ def _path(who: str):
         is_rec = np.linalg.norm(pl - rec[:, None, :], axis=-1) == 0
         n = ((d <= lane_radius(t.pitch)) & ~is_rec).sum(axis=1).astype(np.float64)
         return b.reduce_mean(n, prim)
+
+    return compute
+
+
+def _receiver_counts(b: Batch) -> np.ndarray:
+    """(P, K) mean over each pass of the home players (the receiver left out) closer to the
+    receiver than the k-th closest opponent (the receiver left out), k = 1..11.
+
+    Computed on the pass's own frames only, in one call of
+    :func:`matchlab.spatial.closer_than_kth_opponent` over every (pass, frame) row.
+    """
+    rows, prim = b.rows()
+    t = b.table
+    rt, rs = np.maximum(b.role("receiver_team")[prim], 0), np.maximum(b.role("receiver")[prim], 0)
+    R = rows.size
+    players = t.players[rows].copy()
+    target = players[np.arange(R), rt, rs].copy()
+    players[np.arange(R), rt, rs] = np.nan  # the receiver is neither a home player nor an opponent
+    present = ~np.isnan(players[..., 0])
+    counts = ranks(spatial.closer_than_kth_opponent(players, target), present)  # (R, 2, K)
+    home = counts[np.arange(R), b.team[prim]].astype(np.float64)  # (R, K)
+    home[np.isnan(target[:, 0])] = np.nan
+    return np.stack([b.reduce_mean(home[:, k], prim) for k in range(MAX_RANK)], axis=1)
+
+
+def _closer_to_receiver(k: int):
+    def compute(b: Batch) -> np.ndarray:
+        return b.memo("receiver_counts", lambda: _receiver_counts(b))[:, k - 1]
 
     return compute
 
@@ -274,7 +304,11 @@ def pass_variables() -> tuple[Variable, ...]:
            "players", "mean", True, build.mean("opps_near", *rec), size=OPP, region=regions.near_player("receiver"),
            columns=("opps_near",)),
     ]
-    v += _relational("receiver", "closer_player", "receiving player", 80, ("home", *rec), table="Table 4.14")
+    v += [_v(f"x{79 + k}", f"closer_to_receiver_than_opponent_{k}",
+             f"Home players closer to the receiving player than the {ordinal(k)} opponent (mean over the pass)",
+             "players", "mean", True, _closer_to_receiver(k), size=TeamSize(counts="home", rank_of="opponent", rank=k),
+             region=regions.closer_than_kth_opponent("receiver", k), table="Table 4.14")
+          for k in range(1, MAX_RANK + 1)]
     v += [
         _v("x91", "passer_opponent_neighbours", "Opponents in spaces neighbouring the passer", "players", "mean",
            True, build.mean("nbr_opp", *pas), size=OPP, columns=("nbr_opp",)),
