@@ -79,9 +79,10 @@ def _closer_player(t: FrameTable) -> np.ndarray:
     """(F, 2, 2, N, K) view h, target player (team, slot): home players (team h) other than the
     target closer to the target than the k-th closest opponent of h (the target left out).
 
-    Table 4.14 x80-x90 ("players closer to the receiving player than the k-th opponent"): home
-    and opponents are the passer's, whichever team received the ball. Each target is taken off
-    the pitch and its position used as the target of :func:`matchlab.spatial.closer_than_kth_opponent`.
+    Every player in turn is the target (taken off the pitch, his position the target of
+    :func:`matchlab.spatial.closer_than_kth_opponent`). The pass catalogue's x80-x90 compute the
+    same numbers for the receiver only, on each pass's own frames (``passes._receiver_counts``);
+    this column is for analyses over every player (and checks that computation).
     """
     F, _, N, _ = t.players.shape
     out = np.zeros((F, 2, 2, N, MAX_RANK), dtype=np.int16)
