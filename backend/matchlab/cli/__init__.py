@@ -24,6 +24,7 @@ _COMMAND_MODULES: tuple[str, ...] = (
     "matchlab.cli.space",
     "matchlab.cli.jobs",
     "matchlab.cli.hubs",
+    "matchlab.cli.game",
     "matchlab.cli.events",
 )
 
