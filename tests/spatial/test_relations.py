@@ -78,3 +78,17 @@ def test_marking_configurations():
     assert mk.configurations[0, 1].tolist() == [2, 0, 0]  # one player marks each of two
     far = marking(p, ts.adjacent, PITCH, distance=1.0)
     assert far.markers.sum() == 0
+
+
+def test_closer_to_goal_with_two_frames_regression():
+    # T == 2 once made the per-team goal pair look like per-frame targets
+    from matchlab.model.pitch import ROBOCUP_2D_PITCH
+    from matchlab.spatial import closer_to_goal
+
+    players = np.full((2, 2, 1, 2), np.nan)
+    players[:, 0, 0] = (-40.0, 0.0)   # left player near its own goal (x = -52.5)
+    players[:, 1, 0] = (40.0, 0.0)    # right player near its own goal (x = +52.5)
+    home = closer_to_goal(players, ROBOCUP_2D_PITCH, home=True)
+    away = closer_to_goal(players, ROBOCUP_2D_PITCH, home=False)
+    assert home[:, :, 0].tolist() == [[1, 1], [1, 1]]
+    assert away[:, :, 0].tolist() == [[0, 0], [0, 0]]

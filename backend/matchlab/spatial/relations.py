@@ -49,7 +49,9 @@ def closer_to_goal(players: np.ndarray, pitch: Pitch, *, home: bool = True) -> n
     """(T, 2, N): players closer to their home goal (x33-x43) or, with ``home=False``, to the
     opponents' goal (x44-x54) than the k-th closest opponent is."""
     goals = np.array([pitch.goal_centre(0), pitch.goal_centre(1)], dtype=np.float64)
-    return closer_than_kth_opponent(players, goals if home else goals[::-1])
+    goals = goals if home else goals[::-1]
+    # Per frame and team, explicitly: a bare (2, 2) would read as per-frame targets when T == 2.
+    return closer_than_kth_opponent(players, np.broadcast_to(goals, (players.shape[0], 2, 2)))
 
 
 def closer_to_player(players: np.ndarray, side: int, slot: int) -> np.ndarray:
