@@ -57,3 +57,26 @@ export function makeSortable(table, getRows, render) {
     });
   });
 }
+
+// -- viewer and plots (match page) ------------------------------------------------------------
+
+// Address of the browser viewer (GET /api/viewer gives host and port) showing a match or a live
+// channel, optionally at a frame. viser's client drops the page's query from its websocket URL,
+// so the selection travels in the websocket path (?websocket=ws://HOST:PORT/KIND/KEY[/FRAME]).
+export function viewerLink(viewer, kind, key, frame = null) {
+  const host = ["0.0.0.0", "::", ""].includes(viewer.host) ? location.hostname : viewer.host;
+  const k = encodeURIComponent(key);
+  const at = frame == null ? "" : `/${frame}`;
+  return `http://${host}:${viewer.port}/?${kind}=${k}${frame == null ? "" : `&frame=${frame}`}` +
+    `&websocket=ws://${host}:${viewer.port}/${kind}/${k}${at}`;
+}
+
+// Dark plotly layout matching style.css; `extra` is merged on top (one level deep for axes).
+export function plotTheme(extra = {}) {
+  const axis = { gridcolor: "#253140", zerolinecolor: "#3a4a5c", linecolor: "#3a4a5c" };
+  const base = { paper_bgcolor: "#182029", plot_bgcolor: "#0f1419", font: { color: "#c9d2dc", size: 12 },
+                 xaxis: { ...axis }, yaxis: { ...axis } };
+  const out = { ...base, ...extra };
+  for (const a of ["xaxis", "yaxis", "yaxis2"]) if (extra[a]) out[a] = { ...axis, ...extra[a] };
+  return out;
+}

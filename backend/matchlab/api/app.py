@@ -25,6 +25,9 @@ _STATUS = ((LogFormatError, 422), (NotFoundError, 404), (ConflictError, 409), (A
 _ROUTERS: tuple[str, ...] = (
     "matchlab.api.routes.matches",
     "matchlab.api.routes.jobs",
+    "matchlab.api.routes.space",
+    "matchlab.api.routes.export",
+    "matchlab.api.routes.live",
 )
 
 
@@ -43,7 +46,13 @@ def create_app(settings: Settings | None = None, *, migrate: bool = True) -> Fas
         settings.ensure_dirs()
         if migrate:
             upgrade(settings.resolved_database_url)
-        yield
+        from matchlab.api.routes.live import start_live_services, stop_live_services
+
+        start_live_services(app)  # the live hub and the browser viewer (viser)
+        try:
+            yield
+        finally:
+            stop_live_services(app)
 
     app = FastAPI(
         title="matchlab",

@@ -1,0 +1,286 @@
+"""Live channels and the viewer: list/start/stop channels, publish and subscribe over WebSockets.
+
+- ``GET /api/live``, ``GET /api/live/{name}``: channels with their measured rate;
+- ``POST /api/live/replay``: play a stored match in real time into a channel ("replay as live");
+- ``DELETE /api/live/{name}``: stop a channel (channels fed by ``/ws/publish`` need the token);
+- ``WS /ws/publish/{name}?token=...``: any process pushes frames (admin token: later these carry
+  robot targets). Send an optional ``{"type": "meta", ...}`` first (pitch, teams, player_ids,
+  league), then frames ``{"t", "ball": [x, y], "players": [[[x, y] | null, ...], [...]],
+  "targets"?, "playmode"?, "score"?}``; the channel closes when the publisher disconnects;
+- ``WS /ws/live/{name}?cells=1``: a ``meta`` message, then every frame with its Voronoi cells;
+  a slow client loses its oldest frames, never slows the source;
+- ``GET /api/viewer``: where the browser viewer listens.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import hmac
+import json
+import logging
+from typing import Annotated
+
+from fastapi import APIRouter, FastAPI, HTTPException, Query, Request, WebSocket, WebSocketDisconnect, status
+from pydantic import BaseModel, Field
+
+from matchlab.api.deps import SessionDep, require_token
+from matchlab.api.routes.matches import cached_match
+from matchlab.errors import ConflictError, MatchlabError, NotFoundError
+from matchlab.live import Channel, ChannelClosed, ChannelMeta, Frame, FrameFormatError, Hub, start_replay
+from matchlab.live.stream import frame_message, meta_message, ready_message
+from matchlab.store import crud
+
+log = logging.getLogger(__name__)
+router = APIRouter(tags=["live"])
+
+SUBSCRIBER_QUEUE = 4  # frames a /ws/live client may fall behind before its oldest are dropped
+MAX_MESSAGE_BYTES = 256 * 1024
+
+
+# -- app lifespan -------------------------------------------------------------------------------
+
+def start_live_services(app: FastAPI) -> None:
+    """The live hub and the browser viewer, started with the app (see app.py's lifespan)."""
+    settings = app.state.settings
+    app.state.live_hub = Hub()
+    app.state.viewer = None
+    try:
+        from matchlab.viewer.server import start_viewer
+
+        app.state.viewer = start_viewer(settings, match_cache=app.state.match_cache, hub=app.state.live_hub)
+    except OSError as exc:  # no free port: the dashboard and API still work
+        log.error("viewer not started: %s", exc)
+
+
+def stop_live_services(app: FastAPI) -> None:
+    viewer = getattr(app.state, "viewer", None)
+    if viewer is not None:
+        viewer.stop()
+    hub = getattr(app.state, "live_hub", None)
+    if hub is not None:
+        hub.close_all()
+
+
+def _hub(request_or_ws) -> Hub:
+    hub = getattr(request_or_ws.app.state, "live_hub", None)
+    if hub is None:
+        raise HTTPException(503, "live channels are not running (the app was started without its lifespan)")
+    return hub
+
+
+# -- schemas ------------------------------------------------------------------------------------
+
+class ChannelOut(BaseModel):
+    name: str
+    source: str = Field(description='"replay:<match id>" or "publish"')
+    league: str
+    teams: list[str]
+    frame_rate_hz: float = Field(description="nominal rate of the source")
+    rate_hz: float = Field(description="measured over the last two seconds")
+    frames: int
+    subscribers: int
+    dropped: int = Field(description="frames dropped for slow subscribers")
+    ws_url: str = Field(description="path of the WebSocket that streams its frames")
+    viewer_url: str | None
+
+    @classmethod
+    def of(cls, channel: Channel, viewer) -> "ChannelOut":
+        st = channel.stats()
+        meta = channel.meta
+        url = None
+        if viewer is not None:
+            from matchlab.viewer.server import viewer_url
+            from matchlab.viewer.session import Selection
+
+            url = viewer_url(viewer.host, viewer.port, Selection("live", channel.name))
+        return cls(name=channel.name, source=meta.source, league=meta.league, teams=list(meta.team_names),
+                   frame_rate_hz=meta.frame_rate_hz, rate_hz=round(st.rate_hz, 2), frames=st.frames,
+                   subscribers=st.subscribers, dropped=st.dropped, ws_url=f"/ws/live/{channel.name}",
+                   viewer_url=url)
+
+
+class ReplayIn(BaseModel):
+    match_id: int
+    channel: str | None = Field(default=None, description='default "replay-<match id>"')
+    speed: float = Field(default=1.0, gt=0, le=64, description="times real time")
+    rate_hz: float = Field(default=60.0, gt=0, le=240, description="frames published per second")
+    start: int = Field(default=0, ge=0, description="first frame")
+    loop: bool = True
+
+
+class ViewerClientOut(BaseModel):
+    client_id: int
+    source: str | None = Field(description='"match:<id>" or "live:<channel>"')
+    frame: int | None = Field(description="playback position of a replay")
+    draw_rate_hz: float = Field(description="scene updates sent per second, last two seconds")
+
+
+class ViewerOut(BaseModel):
+    running: bool
+    host: str | None
+    port: int | None
+    url: str | None
+    match_url_template: str | None = Field(description="replace {id} with a match id")
+    clients: list[ViewerClientOut] = []
+
+
+# -- HTTP ----------------------------------------------------------------------------------------
+
+@router.get("/api/viewer", response_model=ViewerOut, tags=["viewer"])
+def get_viewer(request: Request):
+    viewer = getattr(request.app.state, "viewer", None)
+    if viewer is None:
+        return ViewerOut(running=False, host=None, port=None, url=None, match_url_template=None)
+    from matchlab.viewer.server import viewer_url
+    from matchlab.viewer.session import Selection
+
+    clients = []
+    for cid, sess in sorted(viewer.client_sessions().items()):
+        sel = sess.selection
+        replay = sess.replay()
+        clients.append(ViewerClientOut(client_id=cid, source=None if sel is None else f"{sel.kind}:{sel.key}",
+                                       frame=None if replay is None else replay.playback.frame,
+                                       draw_rate_hz=round(sess.draw_rate_hz(), 1)))
+    return ViewerOut(running=True, host=viewer.host, port=viewer.port, url=viewer.url,
+                     match_url_template=viewer_url(viewer.host, viewer.port, Selection("match", "{id}")),
+                     clients=clients)
+
+
+@router.get("/api/live", response_model=list[ChannelOut])
+def list_channels(request: Request):
+    viewer = getattr(request.app.state, "viewer", None)
+    return [ChannelOut.of(c, viewer) for c in sorted(_hub(request).channels(), key=lambda c: c.name)]
+
+
+@router.get("/api/live/{name}", response_model=ChannelOut)
+def get_channel(name: str, request: Request):
+    return ChannelOut.of(_hub(request).get(name), getattr(request.app.state, "viewer", None))
+
+
+@router.post("/api/live/replay", response_model=ChannelOut, status_code=status.HTTP_201_CREATED,
+             responses={404: {"description": "no such match"}, 409: {"description": "channel name in use"}})
+def start_replay_channel(body: ReplayIn, request: Request, session: SessionDep):
+    crud.get_match_row(session, body.match_id)
+    match = cached_match(request, session, body.match_id)
+    name = body.channel or f"replay-{body.match_id}"
+    channel = start_replay(_hub(request), name, match, match_id=body.match_id, speed=body.speed,
+                           rate_hz=body.rate_hz, start=body.start, loop=body.loop)
+    return ChannelOut.of(channel, getattr(request.app.state, "viewer", None))
+
+
+@router.delete("/api/live/{name}", status_code=status.HTTP_204_NO_CONTENT,
+               responses={401: {"description": "a published channel needs the admin token"}})
+def stop_channel(name: str, request: Request):
+    hub = _hub(request)
+    channel = hub.get(name)
+    if channel.meta.source == "publish":
+        require_token(request, request.headers.get("authorization"), request.headers.get("x-matchlab-token"))
+    hub.close(name)
+
+
+# -- WebSockets ----------------------------------------------------------------------------------
+
+def _ws_token_ok(ws: WebSocket) -> bool:
+    expected = ws.app.state.token
+    given = ws.query_params.get("token") or ws.headers.get("x-matchlab-token") or ""
+    auth = ws.headers.get("authorization") or ""
+    if auth.lower().startswith("bearer "):
+        given = auth[7:].strip()
+    return bool(given) and hmac.compare_digest(given.encode(), expected.encode())
+
+
+@router.websocket("/ws/live/{name}")
+async def live_stream(ws: WebSocket, name: str, cells: Annotated[bool, Query()] = True):
+    await ws.accept()
+    try:
+        channel = _hub(ws).get(name)
+    except (NotFoundError, HTTPException) as exc:
+        await ws.close(code=4404, reason=str(getattr(exc, "detail", exc))[:120])
+        return
+    sub = channel.subscribe(maxlen=SUBSCRIBER_QUEUE)
+
+    async def send_frames() -> None:
+        await ws.send_text(meta_message(channel))
+        while True:
+            frame = await sub.next()
+            # the first listener computes the cells off the event loop; the others reuse them
+            text = ready_message(channel, frame, cells=cells)
+            if text is None:
+                text = await asyncio.to_thread(frame_message, channel, frame, cells=cells)
+            await ws.send_text(text)
+
+    async def until_client_leaves() -> None:
+        while True:
+            msg = await ws.receive()
+            if msg["type"] == "websocket.disconnect":
+                return
+
+    sender = asyncio.create_task(send_frames())
+    watcher = asyncio.create_task(until_client_leaves())
+    try:
+        done, _ = await asyncio.wait({sender, watcher}, return_when=asyncio.FIRST_COMPLETED)
+        if sender in done and not sender.cancelled() and isinstance(sender.exception(), ChannelClosed):
+            await ws.close(code=1000, reason="channel closed")
+    except (WebSocketDisconnect, RuntimeError):
+        pass
+    finally:
+        for task in (sender, watcher):
+            task.cancel()
+        await asyncio.wait({sender, watcher})  # never raises the tasks' own errors
+        sub.close()
+
+
+@router.websocket("/ws/publish/{name}")
+async def publish(ws: WebSocket, name: str):
+    if not _ws_token_ok(ws):
+        await ws.close(code=1008, reason="publishing needs the admin token (?token=... or Authorization: Bearer)")
+        return
+    await ws.accept()
+    hub = _hub(ws)
+    channel: Channel | None = None
+
+    async def open_channel(meta: dict) -> Channel | None:
+        try:
+            opened = hub.open(name, ChannelMeta.from_dict(meta, source="publish"))
+        except ConflictError as exc:
+            await ws.close(code=4409, reason=str(exc)[:120])
+            return None
+        await ws.send_json({"type": "ready", "channel": name})
+        return opened
+
+    try:
+        while True:
+            text = await ws.receive_text()
+            if len(text) > MAX_MESSAGE_BYTES:
+                await ws.send_json({"type": "error", "detail": f"message larger than {MAX_MESSAGE_BYTES} bytes"})
+                continue
+            try:
+                msg = json.loads(text)
+                if isinstance(msg, dict) and msg.get("type") == "meta":
+                    if channel is not None:
+                        raise FrameFormatError("meta must come before the first frame")
+                    channel = await open_channel(msg)
+                    if channel is None:
+                        return
+                    continue
+                frame = Frame.from_dict(msg)
+                if channel is None:  # no meta: a RoboCup-sized pitch and anonymous teams
+                    channel = await open_channel({})
+                    if channel is None:
+                        return
+                channel.publish(frame)
+            except json.JSONDecodeError as exc:
+                await ws.send_json({"type": "error", "detail": f"not JSON: {exc}"})
+            except ChannelClosed:
+                await ws.close(code=1000, reason="channel closed")
+                return
+            except MatchlabError as exc:  # a bad frame: say so and keep the channel going
+                await ws.send_json({"type": "error", "detail": str(exc)})
+    except WebSocketDisconnect:
+        pass
+    finally:
+        if channel is not None:
+            channel.close()
+
+
+__all__ = ["router", "start_live_services", "stop_live_services"]

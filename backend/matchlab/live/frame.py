@@ -1,0 +1,220 @@
+"""One moment of play as a source publishes it, and the channel's description (thesis §2.3, §5.2).
+
+A :class:`Frame` is what the strategy layer of a robot football system reads every vision cycle:
+the ball, every player and, when a controller is driving, the players' targets. Replays of a stored
+:class:`~matchlab.model.Match` produce the same frames (:func:`frame_at`), so the viewer and every
+live client draw a log and a running game with one code path.
+
+Shapes use N player slots per team as in the match model: ``players`` (2, N, 2) metres, team 0 =
+left, NaN where a player is absent. JSON uses ``null`` for absent players and an absent ball.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from matchlab.errors import MatchlabError
+from matchlab.model.match import Match
+from matchlab.model.pitch import Pitch, pitch_for
+
+MAX_SLOTS = 32  # per team; a published frame with more is refused (bounds the geometry per frame)
+
+
+class FrameFormatError(MatchlabError):
+    """A published frame or channel description is not what the live protocol expects."""
+
+
+@dataclass(frozen=True, eq=False)
+class Frame:
+    """Ball and players at one instant.
+
+    ``t`` s on the source's clock; ``ball`` (2,) m (NaN when unseen); ``players`` (2, N, 2) m;
+    ``targets`` (2, N, 2) m or None (where a controller wants each player, thesis §5.3);
+    ``cycle`` the source's frame number; ``seq`` is assigned by the channel on publishing.
+    """
+
+    t: float
+    ball: np.ndarray
+    players: np.ndarray
+    cycle: int = 0
+    playmode: str = ""
+    score: tuple[int, int] = (0, 0)
+    targets: np.ndarray | None = None
+    seq: int = 0
+
+    @property
+    def n_slots(self) -> int:
+        return int(self.players.shape[1])
+
+    def with_seq(self, seq: int) -> "Frame":
+        return replace(self, seq=seq)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-safe form (the wire format of ``/ws/publish`` and ``/ws/live``)."""
+        out: dict[str, Any] = {
+            "seq": self.seq,
+            "t": round(float(self.t), 4),
+            "cycle": int(self.cycle),
+            "ball": _point_or_none(self.ball),
+            "players": _slots_to_json(self.players),
+            "playmode": self.playmode,
+            "score": [int(self.score[0]), int(self.score[1])],
+        }
+        if self.targets is not None:
+            out["targets"] = _slots_to_json(self.targets)
+        return out
+
+    @classmethod
+    def from_dict(cls, d: Any) -> "Frame":
+        """Parse a published frame; raises :class:`FrameFormatError` naming the bad field."""
+        if not isinstance(d, dict):
+            raise FrameFormatError(f"a frame must be a JSON object, got {type(d).__name__}")
+        players = _slots_from_json(d.get("players"), "players")
+        targets = d.get("targets")
+        if targets is not None:
+            targets = _slots_from_json(targets, "targets")
+            if targets.shape != players.shape:
+                raise FrameFormatError(f"targets: expected the shape of players {players.shape}, got {targets.shape}")
+        score = d.get("score", (0, 0))
+        try:
+            t = float(d.get("t", 0.0))
+            cycle = int(d.get("cycle", 0))
+            score = (int(score[0]), int(score[1]))
+        except (TypeError, ValueError, IndexError, KeyError) as exc:
+            raise FrameFormatError(f"t, cycle or score malformed: {exc}") from None
+        if not math.isfinite(t):
+            raise FrameFormatError("t must be a finite number of seconds")
+        playmode = d.get("playmode", "")
+        if not isinstance(playmode, str):
+            raise FrameFormatError("playmode must be a string")
+        return cls(t=t, ball=_point(d.get("ball"), "ball"), players=players, cycle=cycle,
+                   playmode=playmode[:64], score=score, targets=targets)
+
+
+@dataclass(frozen=True)
+class ChannelMeta:
+    """What a channel carries: the pitch, the teams and each slot's uniform number."""
+
+    pitch: Pitch
+    team_names: tuple[str, str] = ("left", "right")
+    player_ids: tuple[tuple[int, ...], tuple[int, ...]] = ((), ())
+    league: str = ""
+    frame_rate_hz: float = 0.0  # nominal rate of the source, 0 when unknown
+    source: str = "publish"  # "replay:<match id>" or "publish"
+    kickable_distance: float = 0.0  # m, centre to centre; 0 = derive from the pitch size
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "pitch": self.pitch.to_dict(),
+            "teams": list(self.team_names),
+            "player_ids": [list(p) for p in self.player_ids],
+            "league": self.league,
+            "frame_rate_hz": self.frame_rate_hz,
+            "source": self.source,
+            "kickable_distance": self.kickable_distance,
+        }
+
+    @classmethod
+    def from_dict(cls, d: Any, *, source: str = "publish") -> "ChannelMeta":
+        """Parse a publisher's ``{"type": "meta", ...}`` message (every field optional)."""
+        if not isinstance(d, dict):
+            raise FrameFormatError("meta must be a JSON object")
+        league = str(d.get("league", "") or "")
+        try:
+            pitch = Pitch.from_dict(d["pitch"]) if d.get("pitch") else pitch_for(league or "robocup2d")
+            teams = d.get("teams") or ("left", "right")
+            ids = d.get("player_ids") or ((), ())
+            meta = cls(pitch=pitch, team_names=(str(teams[0]), str(teams[1])),
+                       player_ids=(tuple(int(i) for i in ids[0]), tuple(int(i) for i in ids[1])),
+                       league=league, frame_rate_hz=float(d.get("frame_rate_hz", 0.0) or 0.0),
+                       source=source, kickable_distance=float(d.get("kickable_distance", 0.0) or 0.0))
+        except (TypeError, ValueError, IndexError, KeyError) as exc:
+            raise FrameFormatError(f"meta malformed: {exc}") from None
+        if not (pitch.length > 0 and pitch.width > 0):
+            raise FrameFormatError("meta: pitch needs a positive length and width")
+        return meta
+
+    @classmethod
+    def of_match(cls, match: Match, *, source: str) -> "ChannelMeta":
+        m = match.meta
+        return cls(pitch=m.pitch, team_names=m.team_names,
+                   player_ids=(tuple(m.teams[0].player_ids), tuple(m.teams[1].player_ids)),
+                   league=m.league, frame_rate_hz=m.frame_rate_hz, source=source,
+                   kickable_distance=m.constants.kickable_distance)
+
+
+# -- frames of a stored match ---------------------------------------------------------------
+
+def frame_at(match: Match, position: float) -> Frame:
+    """The match at a fractional frame ``position`` (0 <= position <= T - 1).
+
+    Between two log frames ball and players move linearly (a player absent in either frame is
+    taken from the nearer one), so a 10 Hz log can be shown or published at 60 Hz; everything
+    discrete (cycle, play mode, score) comes from the frame at or before ``position``.
+    """
+    T = match.n_frames
+    position = min(max(float(position), 0.0), T - 1.0)
+    i = int(math.floor(position))
+    w = position - i
+    if w <= 1e-9 or i + 1 >= T:
+        ball, players = match.ball[i], match.players[i]
+    else:
+        ball = _lerp(match.ball[i], match.ball[i + 1], w)
+        players = _lerp(match.players[i], match.players[i + 1], w)
+    return Frame(t=float(match.t[i] + w * (match.t[min(i + 1, T - 1)] - match.t[i])), ball=ball,
+                 players=players, cycle=int(match.frame[i]), playmode=match.playmode_at(i),
+                 score=(int(match.score[i, 0]), int(match.score[i, 1])))
+
+
+def _lerp(a: np.ndarray, b: np.ndarray, w: float) -> np.ndarray:
+    mixed = a + (b - a) * w
+    nearer = b if w >= 0.5 else a
+    return np.where(np.isnan(mixed), nearer, mixed)
+
+
+# -- JSON helpers -----------------------------------------------------------------------------
+
+def _point_or_none(p: np.ndarray) -> list[float] | None:
+    if np.isnan(p).any():
+        return None
+    return [round(float(p[0]), 4), round(float(p[1]), 4)]
+
+
+def _slots_to_json(a: np.ndarray) -> list[list[list[float] | None]]:
+    return [[_point_or_none(p) for p in team] for team in a]
+
+
+def _point(v: Any, name: str) -> np.ndarray:
+    if v is None:
+        return np.full(2, np.nan)
+    try:
+        p = np.array([float(v[0]), float(v[1])])
+    except (TypeError, ValueError, IndexError, KeyError):
+        raise FrameFormatError(f"{name}: expected [x, y] in metres or null") from None
+    if not np.isfinite(p).all():
+        raise FrameFormatError(f"{name}: coordinates must be finite")
+    return p
+
+
+def _slots_from_json(v: Any, name: str) -> np.ndarray:
+    if not isinstance(v, (list, tuple)) or len(v) != 2:
+        raise FrameFormatError(f"{name}: expected two lists (left team, right team) of [x, y] or null")
+    n = max(len(v[0]), len(v[1])) if all(isinstance(t, (list, tuple)) for t in v) else -1
+    if n < 0 or n > MAX_SLOTS:
+        raise FrameFormatError(f"{name}: each team must be a list of at most {MAX_SLOTS} players")
+    out = np.full((2, n, 2), np.nan)
+    for side, team in enumerate(v):
+        for k, p in enumerate(team):
+            out[side, k] = _point(p, f"{name}[{side}][{k}]")
+    return out
+
+
+def empty_frame(n_slots: int) -> Frame:
+    return Frame(t=0.0, ball=np.full(2, np.nan), players=np.full((2, n_slots, 2), np.nan))
+
+
+__all__ = ["Frame", "ChannelMeta", "FrameFormatError", "frame_at", "empty_frame", "MAX_SLOTS"]

@@ -1,0 +1,347 @@
+"""The viewer's scene as small layers, one per thing drawn (viser scene tree named like paths).
+
+Each layer takes a viser ``SceneApi`` (a client's, so every tab has its own scene) and a root
+name, sends its heavy, unchanging geometry once, and in :meth:`update` changes only positions,
+colours, visibility or the few vertices of the current frame. Hiding a layer hides its root node,
+and with it every child. Geometry comes from :mod:`matchlab.viewer.scene`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from matchlab.live.frame import Frame
+from matchlab.model.pitch import Pitch
+from matchlab.viewer import scene as sc
+
+# Heights above the grass (m) that keep the flat layers in a fixed drawing order.
+Z = {"grass": -0.05, "cells": 0.0, "borders": 0.01, "lines": 0.02, "delaunay": 0.03, "trees": 0.04,
+     "trails": 0.05, "targets": 0.06, "owner": 0.07, "players": 0.1, "numbers": 0.15, "ball": 0.2}
+_FLAT = dict(cast_shadow=False, receive_shadow=False)  # top-down view: no shadows to distract
+
+
+def lighten(rgb, amount: float) -> tuple[int, int, int]:
+    return tuple(int(round(c + (255 - c) * amount)) for c in rgb)  # type: ignore[return-value]
+
+
+def darken(rgb, amount: float) -> tuple[int, int, int]:
+    return tuple(int(round(c * (1 - amount))) for c in rgb)  # type: ignore[return-value]
+
+
+def _xyz(points: np.ndarray, z: float) -> np.ndarray:
+    """(..., 2) -> (..., 3) at height z, float32 for the wire."""
+    out = np.empty(points.shape[:-1] + (3,), dtype=np.float32)
+    out[..., :2] = points
+    out[..., 2] = z
+    return out
+
+
+class Layer:
+    """A root node (a frame without axes) whose visibility switches the whole layer."""
+
+    def __init__(self, scene, root: str, *, visible: bool = True):
+        self.scene = scene
+        self.root = root
+        self._root = scene.add_frame(root, show_axes=False, visible=visible)
+
+    @property
+    def visible(self) -> bool:
+        return self._root.visible
+
+    @visible.setter
+    def visible(self, value: bool) -> None:
+        if self._root.visible != bool(value):
+            self._root.visible = bool(value)
+
+    def remove(self) -> None:
+        self._root.remove()
+
+
+class SegmentsNode:
+    """One line-segments node whose segments change every frame (hidden while empty)."""
+
+    def __init__(self, scene, name: str, z: float, rgb, thickness: float):
+        self.scene, self.name, self.z, self.rgb, self.thickness = scene, name, z, rgb, thickness
+        self._handle = None
+
+    def set(self, segments: np.ndarray, colours: np.ndarray | None = None) -> None:
+        if len(segments) == 0:
+            if self._handle is not None and self._handle.visible:
+                self._handle.visible = False
+            return
+        pts = _xyz(np.asarray(segments, dtype=np.float64), self.z)
+        cols = np.asarray(self.rgb, dtype=np.uint8) if colours is None else colours
+        if self._handle is None:
+            self._handle = self.scene.add_line_segments(self.name, pts, cols, thickness=self.thickness)
+            return
+        self._handle.points = pts
+        self._handle.colors = cols
+        if not self._handle.visible:
+            self._handle.visible = True
+
+
+class PitchLayer(Layer):
+    """Grass, markings and goals, to scale; sent once."""
+
+    def __init__(self, scene, root: str, pitch: Pitch):
+        super().__init__(scene, root)
+        L, W = pitch.half_length, pitch.half_width
+        m = max(pitch.margin, pitch.length / 25)
+        grass = np.array([[-L - m, -W - m], [L + m, -W - m], [L + m, W + m], [-L - m, W + m]])
+        self.scene.add_mesh_simple(f"{root}/grass", _xyz(grass, Z["grass"]), np.array([[0, 1, 2], [0, 2, 3]]),
+                                   color=sc.GRASS_RGB, material="toon3", **_FLAT)
+        width = pitch.length / 700
+        self.scene.add_line_segments(f"{root}/lines", _xyz(sc.pitch_lines(pitch), Z["lines"]), sc.LINE_RGB,
+                                     thickness=width)
+        self.scene.add_line_segments(f"{root}/goals", _xyz(sc.goal_lines(pitch), Z["lines"]), (255, 255, 255),
+                                     thickness=2.5 * width)
+
+    def update(self, _frame: Frame) -> None:
+        pass
+
+
+def disc_mesh(segments: int = 24) -> tuple[np.ndarray, np.ndarray]:
+    """A unit disc in the z = 0 plane (facing +z): vertices (segments+1, 3), faces (segments, 3)."""
+    a = 2 * np.pi * np.arange(segments) / segments
+    v = np.concatenate([[[0.0, 0.0, 0.0]], np.stack([np.cos(a), np.sin(a), np.zeros(segments)], axis=1)])
+    k = np.arange(segments)
+    f = np.stack([np.zeros(segments, dtype=int), 1 + k, 1 + (k + 1) % segments], axis=1)
+    return v, f
+
+
+class TeamLayer(Layer):
+    """One team: its players as discs (one batched node) in the team colour, with their numbers."""
+
+    def __init__(self, scene, root: str, side: int, player_ids: tuple[int, ...], n_slots: int, radius: float):
+        super().__init__(scene, root)
+        self.side, self.n = side, n_slots
+        self.radius = radius
+        ids = tuple(player_ids) + (0,) * (n_slots - len(player_ids))
+        v, f = disc_mesh()
+        rgb = sc.TEAM_RGB[side]
+        self._rim = scene.add_batched_meshes_simple(
+            f"{root}/rims", v, f, np.tile([1.0, 0, 0, 0], (n_slots, 1)), np.zeros((n_slots, 3)),
+            batched_scales=np.zeros(n_slots), batched_colors=darken(rgb, 0.55), material="toon3", lod="off",
+            **_FLAT)
+        self._discs = scene.add_batched_meshes_simple(
+            f"{root}/discs", v, f, np.tile([1.0, 0, 0, 0], (n_slots, 1)), np.zeros((n_slots, 3)),
+            batched_scales=np.zeros(n_slots), batched_colors=rgb, material="toon3", lod="off", **_FLAT)
+        self._numbers = Layer(scene, f"{root}/numbers")
+        # scene-sized, so a number stays inside its disc at any zoom (labels carry a white box)
+        self._labels = [scene.add_label(f"{root}/numbers/{ids[k] or k + 1}", str(ids[k] or k + 1),
+                                        position=(0.0, 0.0, Z["numbers"]), anchor="center-center",
+                                        font_size_mode="scene", font_scene_height=0.75 * radius, visible=False)
+                        for k in range(n_slots)]
+        self._shown = np.zeros(n_slots, dtype=bool)
+        self._last = np.full((n_slots, 2), np.nan)
+
+    @property
+    def numbers_visible(self) -> bool:
+        return self._numbers.visible
+
+    @numbers_visible.setter
+    def numbers_visible(self, value: bool) -> None:
+        self._numbers.visible = value
+
+    def update(self, frame: Frame) -> None:
+        pos = frame.players[self.side, : self.n]
+        present = ~np.isnan(pos).any(axis=1)
+        xyz = _xyz(np.where(present[:, None], pos, 0.0), Z["players"])
+        scales = np.where(present, self.radius, 0.0).astype(np.float32)
+        self._discs.batched_positions = xyz
+        self._discs.batched_scales = scales
+        rim = xyz.copy()
+        rim[:, 2] -= 0.005
+        self._rim.batched_positions = rim
+        self._rim.batched_scales = scales * 1.18
+        if not self._numbers.visible:
+            return
+        for k in range(self.n):
+            if present[k] != self._shown[k]:
+                self._labels[k].visible = bool(present[k])
+                self._shown[k] = present[k]
+            if present[k] and not np.array_equal(self._last[k], pos[k]):
+                self._labels[k].position = (float(pos[k, 0]), float(pos[k, 1]), Z["numbers"])
+                self._last[k] = pos[k]
+
+
+class BallLayer(Layer):
+    def __init__(self, scene, root: str, radius: float):
+        super().__init__(scene, root)
+        self._ball = scene.add_icosphere(f"{root}/ball", radius=radius, color=sc.BALL_RGB, subdivisions=2,
+                                         position=(0.0, 0.0, Z["ball"]), material="toon3", cast_shadow=False)
+        self._outline = scene.add_batched_meshes_simple(
+            f"{root}/outline", *disc_mesh(), np.array([[1.0, 0, 0, 0]]), np.array([[0.0, 0.0, Z["ball"] - 0.01]]),
+            batched_scales=np.array([radius * 1.35]), batched_colors=(20, 20, 20), material="toon3", lod="off", **_FLAT)
+
+    def update(self, frame: Frame) -> None:
+        seen = not np.isnan(frame.ball).any()
+        self._ball.visible = seen
+        self._outline.visible = seen
+        if seen:
+            x, y = float(frame.ball[0]), float(frame.ball[1])
+            self._ball.position = (x, y, Z["ball"])
+            self._outline.batched_positions = np.array([[x, y, Z["ball"] - 0.01]], dtype=np.float32)
+
+
+class VoronoiLayer(Layer):
+    """Each player's space filled in the team colour, one mesh per team (or, per player, one
+    shade of it for each player), with the cell borders as one line node."""
+
+    def __init__(self, scene, root: str, n_slots: int, *, per_player: bool = False, opacity: float = 0.72):
+        super().__init__(scene, root)
+        self.n = n_slots
+        self.per_player = per_player
+        self.opacity = opacity
+        self._meshes: dict[str, object] = {}
+        self._borders = SegmentsNode(scene, f"{root}/borders", Z["borders"], (20, 30, 20), 0.08)
+
+    def _colour(self, side: int, slot: int | None) -> tuple[int, int, int]:
+        base = lighten(sc.TEAM_RGB[side], 0.15)
+        if slot is None:
+            return base
+        # alternate lighter and darker shades so neighbouring team-mates stay apart
+        shade = (slot * 7 % self.n) / max(self.n - 1, 1)
+        return lighten(base, 0.45 * shade) if slot % 2 else darken(base, 0.35 * shade)
+
+    def _set_mesh(self, name: str, polys: list, rgb) -> None:
+        v, f, _ = sc.fan_mesh(polys)
+        handle = self._meshes.get(name)
+        if len(f) == 0:
+            if handle is not None and handle.visible:
+                handle.visible = False
+            return
+        vxyz = _xyz(v, Z["cells"])
+        if handle is None:
+            self._meshes[name] = self.scene.add_mesh_simple(
+                f"{self.root}/{name}", vxyz, f, color=rgb, opacity=self.opacity, material="toon3", side="double",
+                **_FLAT)
+            return
+        # the client resizes its buffers in place; inside server.atomic() both arrive together
+        handle.vertices = vxyz
+        handle.faces = f
+        if not handle.visible:
+            handle.visible = True
+
+    def update(self, fs: sc.FrameScene) -> None:
+        if not self.visible:
+            return
+        for side in (0, 1):
+            polys = fs.cells[side]
+            if self.per_player:
+                for k in range(self.n):
+                    self._set_mesh(f"{sc_side(side)}-{k}", [polys[k] if k < len(polys) else None],
+                                   self._colour(side, k))
+            else:
+                self._set_mesh(sc_side(side), polys, self._colour(side, None))
+        self._borders.set(sc.outline_segments(list(fs.cells[0]) + list(fs.cells[1])))
+
+    def set_per_player(self, per_player: bool) -> None:
+        if per_player == self.per_player:
+            return
+        for handle in self._meshes.values():
+            handle.remove()
+        self._meshes.clear()
+        self.per_player = per_player
+
+
+def sc_side(side: int) -> str:
+    return "left" if side == 0 else "right"
+
+
+class DelaunayLayer(Layer):
+    """Every Delaunay edge between neighbouring players, one node."""
+
+    def __init__(self, scene, root: str, thickness: float):
+        super().__init__(scene, root)
+        self._edges = SegmentsNode(scene, f"{root}/edges", Z["delaunay"], (235, 235, 235), thickness)
+
+    def update(self, fs: sc.FrameScene) -> None:
+        if self.visible:
+            self._edges.set(sc.edge_segments(fs.frame, fs.delaunay))
+
+
+class TeamTreeLayer(Layer):
+    """Each team's tree: the Delaunay edges joining team-mates, in the team's colour."""
+
+    def __init__(self, scene, root: str, thickness: float):
+        super().__init__(scene, root)
+        self._teams = [SegmentsNode(scene, f"{root}/{sc_side(s)}", Z["trees"], darken(sc.TEAM_RGB[s], 0.25),
+                                    thickness) for s in (0, 1)]
+
+    def update(self, fs: sc.FrameScene) -> None:
+        if self.visible:
+            for s in (0, 1):
+                self._teams[s].set(sc.edge_segments(fs.frame, fs.trees[s]))
+
+
+class TrailLayer(Layer):
+    """Where each player (and the ball) went in the last seconds, fading with age."""
+
+    def __init__(self, scene, root: str, thickness: float, max_step: float):
+        super().__init__(scene, root)
+        self.max_step = max_step
+        self._players = SegmentsNode(scene, f"{root}/players", Z["trails"], (255, 255, 255), thickness)
+        self._ball = SegmentsNode(scene, f"{root}/ball", Z["trails"], (255, 255, 255), thickness * 0.8)
+
+    def update(self, players: np.ndarray, ball: np.ndarray) -> None:
+        """``players`` (K, 2, N, 2) and ``ball`` (K, 2), oldest first."""
+        if not self.visible:
+            return
+        segs, side, age = sc.trail_segments(players, self.max_step)
+        team = np.asarray(sc.TEAM_RGB, dtype=np.float64)[side]
+        grass = np.asarray(sc.GRASS_RGB, dtype=np.float64)
+        cols = team + (grass - team) * (0.8 * age)[:, None]
+        self._players.set(segs, np.repeat(cols[:, None, :], 2, axis=1).astype(np.uint8))
+        bsegs, _, bage = sc.trail_segments(ball[:, None, None, :], self.max_step * 4)
+        white = np.array([250.0, 250.0, 250.0])
+        bcols = white + (grass - white) * (0.8 * bage)[:, None]
+        self._ball.set(bsegs, np.repeat(bcols[:, None, :], 2, axis=1).astype(np.uint8))
+
+
+class OwnerLayer(Layer):
+    """A ring around the player who has the ball."""
+
+    def __init__(self, scene, root: str, radius: float, thickness: float):
+        super().__init__(scene, root)
+        a = np.linspace(0, 2 * np.pi, 33)
+        ring = np.stack([np.cos(a), np.sin(a)], axis=1) * radius
+        self._segs = np.stack([ring[:-1], ring[1:]], axis=1)
+        self._ring = scene.add_line_segments(f"{root}/ring", _xyz(self._segs, Z["owner"]), (255, 255, 255),
+                                             thickness=thickness, visible=False)
+        self._side = -1
+
+    def update(self, fs: sc.FrameScene) -> None:
+        if fs.owner is None:
+            if self._ring.visible:
+                self._ring.visible = False
+            return
+        side, slot = fs.owner
+        x, y = fs.frame.players[side, slot]
+        self._ring.position = (float(x), float(y), 0.0)
+        if side != self._side:
+            self._ring.colors = np.asarray(lighten(sc.TEAM_RGB[side], 0.6), dtype=np.uint8)
+            self._side = side
+        if not self._ring.visible:
+            self._ring.visible = True
+
+
+class TargetLayer(Layer):
+    """Where a controller sends each player (live frames with targets, thesis §5.3)."""
+
+    def __init__(self, scene, root: str, thickness: float):
+        super().__init__(scene, root)
+        self._lines = SegmentsNode(scene, f"{root}/lines", Z["targets"], (255, 255, 255), thickness)
+
+    def update(self, frame: Frame) -> None:
+        if not self.visible:
+            return
+        if frame.targets is None:
+            self._lines.set(np.zeros((0, 2, 2)))
+            return
+        a = frame.players.reshape(-1, 2)
+        b = frame.targets.reshape(-1, 2)
+        ok = ~(np.isnan(a).any(axis=1) | np.isnan(b).any(axis=1))
+        side = np.repeat([0, 1], frame.n_slots)[ok]
+        cols = np.asarray([lighten(c, 0.5) for c in sc.TEAM_RGB], dtype=np.uint8)[side]
+        self._lines.set(np.stack([a[ok], b[ok]], axis=1), np.repeat(cols[:, None, :], 2, axis=1))

@@ -1,0 +1,249 @@
+"""Drawing frames with OpenCV (same geometry as the browser viewer) and writing clips as MP4/GIF.
+
+:class:`Renderer` turns a :class:`~matchlab.viewer.scene.FrameScene` into a BGR image: the pitch,
+each team's space (``cv2.fillPoly``, blended), Delaunay edges, team trees, trails, players as
+discs with their numbers, the ball, its owner and a line of text with the score, play mode and
+clock. :func:`render_clip` draws a segment of a stored match; :func:`encode` writes the images
+with OpenCV's ``VideoWriter`` (MP4, MPEG-4 part 2 "mp4v", the codec the pip wheels carry) or as
+an animated GIF.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, fields
+
+import cv2
+import numpy as np
+
+from matchlab.errors import AnalysisError
+from matchlab.live.frame import frame_at
+from matchlab.model.match import Match
+from matchlab.model.pitch import Pitch
+from matchlab.viewer import scene as sc
+
+FORMATS = {"mp4": "video/mp4", "gif": "image/gif"}
+MAX_CLIP_FRAMES = 3000  # 5 minutes of a 10 Hz log per request
+
+
+@dataclass(frozen=True)
+class Overlays:
+    """Which overlays are drawn (the viewer's toggles)."""
+
+    cells: bool = True
+    per_player: bool = False
+    delaunay: bool = False
+    trees: bool = True
+    trails: bool = False
+    owner: bool = True
+    numbers: bool = True
+    trail_seconds: float = 3.0
+
+    @classmethod
+    def parse(cls, text: str | None) -> "Overlays":
+        """From a comma-separated list such as ``"cells,trees,trails"`` (``"none"`` for none)."""
+        if text is None:
+            return cls()
+        names = {n.strip().replace("-", "_") for n in text.split(",") if n.strip()}
+        toggles = [f.name for f in fields(cls) if f.type in (bool, "bool")]
+        unknown = names - set(toggles) - {"none"}
+        if unknown:
+            raise AnalysisError(f"unknown overlay {', '.join(sorted(unknown))}; choose from {', '.join(toggles)}")
+        return cls(**{name: name in names for name in toggles})
+
+    def names(self) -> list[str]:
+        return [f.name for f in fields(self) if f.type in (bool, "bool") and getattr(self, f.name)]
+
+
+def _bgr(rgb) -> tuple[int, int, int]:
+    return (int(rgb[2]), int(rgb[1]), int(rgb[0]))
+
+
+class Renderer:
+    """Draws frames of one pitch at ``width`` pixels (height follows the pitch's aspect)."""
+
+    def __init__(self, pitch: Pitch, *, width: int = 960, player_ids=((), ()), player_radius: float = 0.0,
+                 overlays: Overlays = Overlays()):
+        self.pitch = pitch
+        self.overlays = overlays
+        self.player_ids = player_ids
+        self.margin = max(pitch.margin, pitch.length / 25)
+        self.scale = (width - 1) / (pitch.length + 2 * self.margin)
+        self.hud_px = 28
+        height = int(round((pitch.width + 2 * self.margin) * self.scale)) + self.hud_px
+        self.size = (width + width % 2, height + height % 2)  # (w, h); even sizes keep codecs happy
+        self.radius_px = max(4, int(round(max(player_radius, pitch.length / 110) * self.scale)))
+        self._background = self._draw_pitch()
+
+    def to_px(self, xy: np.ndarray) -> np.ndarray:
+        """(..., 2) m -> (..., 2) int32 pixels (+y drawn upwards, like the viewer)."""
+        L, W = self.pitch.half_length, self.pitch.half_width
+        px = (xy[..., 0] + L + self.margin) * self.scale
+        py = (W + self.margin - xy[..., 1]) * self.scale + self.hud_px
+        return np.round(np.stack([px, py], axis=-1)).astype(np.int32)
+
+    def _draw_pitch(self) -> np.ndarray:
+        w, h = self.size
+        img = np.empty((h, w, 3), dtype=np.uint8)
+        img[:] = _bgr(sc.GRASS_RGB)
+        img[: self.hud_px] = (24, 20, 15)
+        lw = max(1, int(round(self.scale * self.pitch.length / 700)))
+        for segs, colour, thick in ((sc.pitch_lines(self.pitch), sc.LINE_RGB, lw),
+                                    (sc.goal_lines(self.pitch), (255, 255, 255), 2 * lw)):
+            p = self.to_px(segs)
+            cv2.polylines(img, list(p), False, _bgr(colour), thick, cv2.LINE_AA)
+        return img
+
+    def draw(self, fs: sc.FrameScene, *, history: np.ndarray | None = None, ball_history: np.ndarray | None = None,
+             hud: str = "") -> np.ndarray:
+        """The image (h, w, 3) uint8 BGR of one frame; ``history`` (K, 2, N, 2) feeds the trails."""
+        o = self.overlays
+        img = self._background.copy()
+        if o.cells:
+            self._draw_cells(img, fs)
+        if o.delaunay:
+            self._lines(img, sc.edge_segments(fs.frame, fs.delaunay), (225, 225, 225), 1)
+        if o.trees:
+            for s in (0, 1):
+                colour = tuple(int(c * 0.75) for c in sc.TEAM_RGB[s])
+                self._lines(img, sc.edge_segments(fs.frame, fs.trees[s]), colour, 2)
+        if o.trails and history is not None:
+            segs, side, _ = sc.trail_segments(history, self.pitch.length / 10)
+            for s in (0, 1):
+                self._lines(img, segs[side == s], sc.TEAM_RGB[s], 1)
+            if ball_history is not None:
+                bsegs, _, _ = sc.trail_segments(ball_history[:, None, None, :], self.pitch.length / 2)
+                self._lines(img, bsegs, (250, 250, 250), 1)
+        self._draw_players(img, fs)
+        self._draw_ball(img, fs)
+        if hud:
+            cv2.putText(img, hud, (8, self.hud_px - 9), cv2.FONT_HERSHEY_SIMPLEX, 0.55, (235, 235, 235), 1, cv2.LINE_AA)
+        return img
+
+    def _lines(self, img, segs: np.ndarray, rgb, thick: int) -> None:
+        if len(segs):
+            cv2.polylines(img, list(self.to_px(segs)), False, _bgr(rgb), thick, cv2.LINE_AA)
+
+    def _draw_cells(self, img: np.ndarray, fs: sc.FrameScene) -> None:
+        layer = img.copy()
+        for side in (0, 1):
+            for k, poly in enumerate(fs.cells[side]):
+                if poly is None:
+                    continue
+                rgb = sc.TEAM_RGB[side]
+                if self.overlays.per_player:
+                    f = 0.55 * ((k * 7) % 11) / 10
+                    rgb = tuple(int(c + (255 - c) * f) for c in rgb)
+                cv2.fillPoly(layer, [self.to_px(poly)], _bgr(rgb), cv2.LINE_AA)
+        cv2.addWeighted(layer, 0.45, img, 0.55, 0, dst=img)
+        borders = sc.outline_segments(list(fs.cells[0]) + list(fs.cells[1]))
+        self._lines(img, borders, (25, 35, 25), 1)
+
+    def _draw_players(self, img: np.ndarray, fs: sc.FrameScene) -> None:
+        r = self.radius_px
+        for side in (0, 1):
+            ids = tuple(self.player_ids[side]) if self.player_ids else ()
+            for k, p in enumerate(fs.frame.players[side]):
+                if np.isnan(p).any():
+                    continue
+                c = tuple(int(v) for v in self.to_px(p))
+                cv2.circle(img, c, r + 1, (20, 20, 20), -1, cv2.LINE_AA)
+                cv2.circle(img, c, r, _bgr(sc.TEAM_RGB[side]), -1, cv2.LINE_AA)
+                if self.overlays.owner and fs.owner == (side, k):
+                    cv2.circle(img, c, r + 4, (255, 255, 255), 2, cv2.LINE_AA)
+                if self.overlays.numbers:
+                    text = str(ids[k] if k < len(ids) and ids[k] else k + 1)
+                    scale = max(0.3, r / 16)
+                    (tw, th), _ = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, scale, 1)
+                    cv2.putText(img, text, (c[0] - tw // 2, c[1] + th // 2), cv2.FONT_HERSHEY_SIMPLEX, scale,
+                                (15, 15, 15), 1, cv2.LINE_AA)
+
+    def _draw_ball(self, img: np.ndarray, fs: sc.FrameScene) -> None:
+        if np.isnan(fs.frame.ball).any():
+            return
+        c = tuple(int(v) for v in self.to_px(fs.frame.ball))
+        r = max(3, self.radius_px // 2)
+        cv2.circle(img, c, r + 1, (10, 10, 10), -1, cv2.LINE_AA)
+        cv2.circle(img, c, r, _bgr(sc.BALL_RGB), -1, cv2.LINE_AA)
+
+
+def hud_text(team_names: tuple[str, str], frame) -> str:
+    minutes, seconds = divmod(max(frame.t, 0.0), 60)
+    return (f"{team_names[0]} {frame.score[0]} - {frame.score[1]} {team_names[1]}   "
+            f"{frame.playmode}   cycle {frame.cycle}   {int(minutes):02d}:{seconds:04.1f}")
+
+
+def render_clip(match: Match, start: int, stop: int, *, overlays: Overlays = Overlays(), width: int = 960,
+                owner: tuple[np.ndarray, np.ndarray] | None = None) -> Iterator[np.ndarray]:
+    """Images of frames ``start:stop`` of ``match``. ``owner``: per-frame (team, slot) arrays
+    from the events engine; without them the nearest player within kickable distance owns the ball."""
+    if not 0 <= start < stop <= match.n_frames:
+        raise AnalysisError(f"need 0 <= start < stop <= {match.n_frames}, got start={start}, stop={stop}")
+    if stop - start > MAX_CLIP_FRAMES:
+        raise AnalysisError(f"at most {MAX_CLIP_FRAMES} frames per clip, asked for {stop - start}")
+    meta = match.meta
+    r = Renderer(meta.pitch, width=width, overlays=overlays, player_radius=meta.constants.player_radius,
+                 player_ids=(meta.teams[0].player_ids, meta.teams[1].player_ids))
+    k = max(2, int(round(overlays.trail_seconds * meta.frame_rate_hz)))
+    for i in range(start, stop):
+        frame = frame_at(match, i)
+        who = "nearest"
+        if owner is not None:
+            team = int(owner[0][i])
+            who = None if team < 0 else (team, int(owner[1][i]))
+        fs = sc.build_scene(frame, meta.pitch, cells=overlays.cells, edges=overlays.delaunay or overlays.trees,
+                            kickable_distance=meta.constants.kickable_distance, owner=who)
+        lo = max(0, i - k)
+        yield r.draw(fs, history=match.players[lo:i + 1], ball_history=match.ball[lo:i + 1],
+                     hud=hud_text(meta.team_names, frame))
+
+
+def encode(images: Iterable[np.ndarray], fps: float, fmt: str = "mp4") -> bytes:
+    """Write BGR images as an MP4 (OpenCV VideoWriter, 'mp4v') or an animated GIF."""
+    if fmt not in FORMATS:
+        raise AnalysisError(f"unknown video format {fmt!r}; choose from {', '.join(FORMATS)}")
+    if fmt == "gif":
+        anim = cv2.Animation()
+        anim.frames = list(images)
+        if not anim.frames:
+            raise AnalysisError("no frames to encode")
+        anim.durations = [int(round(1000 / fps))] * len(anim.frames)
+        anim.loop_count = 0
+        ok, buf = cv2.imencodeanimation(".gif", anim)
+        if not ok:
+            raise AnalysisError("OpenCV could not encode the GIF")
+        return bytes(buf)
+    fd, path = tempfile.mkstemp(suffix=".mp4", prefix="matchlab-clip-")
+    os.close(fd)
+    writer = None
+    try:
+        for img in images:
+            if writer is None:
+                h, w = img.shape[:2]
+                writer = cv2.VideoWriter(path, cv2.VideoWriter_fourcc(*"mp4v"), float(fps), (w, h))
+                if not writer.isOpened():
+                    raise AnalysisError("OpenCV's VideoWriter cannot write MP4 (mp4v) here")
+            writer.write(img)
+        if writer is None:
+            raise AnalysisError("no frames to encode")
+        writer.release()
+        writer = None
+        with open(path, "rb") as fh:
+            return fh.read()
+    finally:
+        if writer is not None:
+            writer.release()
+        os.unlink(path)
+
+
+def export_clip(match: Match, start: int, stop: int, *, overlays: Overlays = Overlays(), fmt: str = "mp4",
+                width: int = 960, speed: float = 1.0, owner=None) -> bytes:
+    """A clip of frames ``start:stop`` as MP4 or GIF bytes, played at ``speed`` × real time."""
+    if not 0 < speed <= 16:
+        raise AnalysisError(f"speed must be in (0, 16], got {speed}")
+    if not 160 <= width <= 1920:
+        raise AnalysisError(f"width must be between 160 and 1920 pixels, got {width}")
+    fps = match.meta.frame_rate_hz * speed
+    return encode(render_clip(match, start, stop, overlays=overlays, width=width, owner=owner), fps, fmt)

@@ -1,0 +1,176 @@
+// The match page: facts, viewer links, events timeline and the spatial report (thesis Figs. 3.17-3.18).
+import { $, api, esc, header, showMessage, plotTheme, viewerLink } from "/static/app.js";
+
+header("/");
+const id = new URLSearchParams(location.search).get("id");
+const COLORS = { left: "#f2c230", right: "#e0474c", neutral: "#8a96a3" };
+let match = null, viewer = null;
+
+function fmtTime(s) {
+  const m = Math.floor(s / 60);
+  return `${String(m).padStart(2, "0")}:${(s - 60 * m).toFixed(1).padStart(4, "0")}`;
+}
+
+async function loadMatch() {
+  if (!id || !/^\d+$/.test(id)) {
+    showMessage($("#page-msg"), "No match given: open a match from the list (match.html?id=NUMBER).");
+    return false;
+  }
+  try { match = await api(`/api/matches/${id}`); }
+  catch (e) {
+    showMessage($("#page-msg"), e.status === 404 ? `Match #${id} is not stored (it may have been deleted).` : `Could not load match #${id}: ${e.message}`);
+    return false;
+  }
+  document.title = `matchlab — ${match.teams[0]} ${match.score[0]}–${match.score[1]} ${match.teams[1]}`;
+  $("#title").innerHTML = `<span class="team-left">${esc(match.teams[0])}</span> ${match.score[0]} – ${match.score[1]} <span class="team-right">${esc(match.teams[1])}</span>`;
+  const duration = match.frames / match.frame_rate_hz;
+  const facts = [
+    ["League", `${match.league} <span class="muted">${esc(match.format)} v${esc(match.format_version)}</span>`],
+    ["Frames", `${match.frames} at ${match.frame_rate_hz} Hz (${fmtTime(duration)})`],
+    ["Pitch", `${match.pitch.length} × ${match.pitch.width} m, goal ${match.pitch.goal_width} m`],
+    ["Players", `${match.players[0].filter(Boolean).length} v ${match.players[1].filter(Boolean).length}`],
+    ["Played", esc((match.played_at || "unknown").replace("T", " "))],
+    ["File", `${esc(match.name)} <span class="muted">${esc(match.sha256.slice(0, 12))}…</span>`],
+  ];
+  $("#facts").innerHTML = facts.map(([k, v]) => `<dt>${k}</dt><dd>${v}</dd>`).join("");
+  $("#content").hidden = false;
+  return true;
+}
+
+async function loadViewer() {
+  const btn = $("#open-viewer");
+  try { viewer = await api("/api/viewer"); } catch { viewer = { running: false }; }
+  if (!viewer.running) {
+    btn.removeAttribute("href");
+    btn.classList.add("disabled");
+    $("#viewer-note").textContent = "the viewer is not running (see the server log)";
+    return;
+  }
+  btn.href = viewerLink(viewer, "match", id);
+  $("#viewer-note").textContent = `viewer on port ${viewer.port}`;
+}
+
+function clipLinks() {
+  const start = Math.max(0, parseInt($("#clip-start").value || "0", 10));
+  const stop = Math.max(start + 1, parseInt($("#clip-stop").value || "1", 10));
+  for (const fmt of ["mp4", "gif"]) {
+    $(`#clip-${fmt}`).href = `/api/matches/${id}/export.${fmt}?start=${start}&stop=${stop}&overlays=cells,trees,owner,numbers`;
+  }
+}
+
+async function watchLive() {
+  const name = `replay-${id}`;
+  showMessage($("#live-msg"), "");
+  let channel;
+  try {
+    channel = await api("/api/live/replay", { method: "POST", headers: { "Content-Type": "application/json" },
+      body: JSON.stringify({ match_id: Number(id), channel: name }) });
+  } catch (e) {
+    if (e.status !== 409) { showMessage($("#live-msg"), `Could not start the live replay: ${e.message}`); return; }
+    channel = await api(`/api/live/${name}`);
+  }
+  const link = viewer && viewer.running ? viewerLink(viewer, "live", channel.name) : null;
+  $("#live-msg").innerHTML = `channel <code>${esc(channel.name)}</code> running` +
+    (link ? ` · <a href="${esc(link)}" target="_blank" rel="noopener">open it in the viewer</a>` : "") +
+    ` · <a href="#" id="stop-live">stop</a>`;
+  $("#stop-live").addEventListener("click", async ev => {
+    ev.preventDefault();
+    try { await api(`/api/live/${name}`, { method: "DELETE" }); $("#live-msg").textContent = "stopped"; }
+    catch (e) { $("#live-msg").textContent = e.message; }
+  });
+  if (link) window.open(link, "_blank", "noopener");
+}
+
+async function loadEvents() {
+  let tl;
+  try { tl = await api(`/api/matches/${id}/timeline`); }
+  catch (e) { showMessage($("#events-msg"), `Events could not be detected: ${e.message}`); return; }
+  const c = tl.counts;
+  $("#event-counts").textContent = `${c.goal} goals · ${c.shot} shots · ${c.pass} passes · ${c.kick_off} kick-offs`;
+  if (!tl.moments.length) { showMessage($("#events-msg"), "No events found in this match.", "ok"); return; }
+  const lanes = ["pass", "shot", "goal", "kick_off"];
+  const traces = [];
+  for (const kind of lanes) {
+    for (const team of [0, 1, -1]) {
+      const ms = tl.moments.filter(m => m.kind === kind && m.team === team);
+      if (!ms.length) continue;
+      const side = team === 0 ? "left" : team === 1 ? "right" : "neutral";
+      const name = team < 0 ? kind.replace("_", "-") : `${kind.replace("_", "-")} ${match.teams[team]}`;
+      traces.push({
+        type: "scatter", mode: "markers", name, x: ms.map(m => m.t / 60), y: ms.map(() => kind.replace("_", "-")),
+        customdata: ms.map(m => m.frame),
+        text: ms.map(m => `${kind.replace("_", "-")} ${team >= 0 ? esc(match.teams[team]) : ""} ${esc(m.label)}<br>cycle ${m.cycle} · ${fmtTime(m.t)}`),
+        hovertemplate: "%{text}<extra></extra>",
+        marker: { color: COLORS[side], size: kind === "goal" ? 13 : kind === "pass" ? 6 : 9,
+                  symbol: ms.map(m => kind === "goal" ? "star" : m.label === "lost" ? "circle-open" : "circle") },
+      });
+    }
+  }
+  const layout = plotTheme({ height: 230, margin: { l: 70, r: 10, t: 10, b: 40 }, xaxis: { title: { text: "minutes" } },
+    yaxis: { categoryorder: "array", categoryarray: lanes.map(k => k.replace("_", "-")) }, showlegend: false });
+  await Plotly.newPlot("events-plot", traces, layout, { displaylogo: false, responsive: true });
+  $("#events-plot").on("plotly_click", ev => {
+    const frame = ev.points && ev.points[0] && ev.points[0].customdata;
+    if (frame != null && viewer && viewer.running) window.open(viewerLink(viewer, "match", id, frame), "_blank", "noopener");
+  });
+}
+
+async function loadSpace() {
+  showMessage($("#space-msg"), "Computing team space for every frame… (once per match; stored afterwards)", "ok");
+  let out;
+  try { out = await api(`/api/matches/${id}/space`); }
+  catch (e) { showMessage($("#space-msg"), `The spatial report could not be computed: ${e.message}`); return; }
+  showMessage($("#space-msg"), "");
+  const r = out.report;
+  const dt = 1 / match.frame_rate_hz;
+  const pct = v => v == null ? "—" : `${v.toFixed(1)} %`;
+  const corr = v => v == null ? "—" : v.toFixed(2);
+  const facts = [
+    ["Average team area", `<span class="team-left">${pct(r.team_area_mean_pct[0])}</span> / <span class="team-right">${pct(r.team_area_mean_pct[1])}</span> of ${out.pitch_area_m2.toFixed(0)} m²`],
+    ["Largest team area", `<span class="team-left">${pct(r.team_area_max_pct[0])}</span> / <span class="team-right">${pct(r.team_area_max_pct[1])}</span>`],
+    ["Possession margin", pct(r.possession_margin_pct)],
+    ["Area follows the ball", `best lag <strong>${r.ball_area_lag_frames} frames</strong> (${(r.ball_area_lag_frames * dt).toFixed(1)} s), r = ${corr(r.ball_area_corr)}; at lag 0 r = ${corr(r.ball_area_corr_lag0)}`],
+    ["Frames counted", `${r.frames} of open play (${r.frames_excluded} excluded: stopped clock, kick-offs, goals)`],
+  ];
+  $("#space-facts").innerHTML = facts.map(([k, v]) => `<dt>${k}</dt><dd>${v}</dd>`).join("");
+  if (!r.series_frame.length) { showMessage($("#space-msg"), "No frames of open play to plot.", "ok"); return; }
+
+  const lag = r.ball_area_lag_frames;
+  const series = [
+    { type: "scatter", mode: "lines", name: "ball x (m)", x: r.series_frame, y: r.series_ball_x, line: { color: "#e6e9ed", width: 1 }, connectgaps: false },
+    { type: "scatter", mode: "lines", name: `${match.teams[0]} area (%)`, x: r.series_frame, y: r.series_left_area_pct, yaxis: "y2", line: { color: COLORS.left, width: 1.5 }, connectgaps: false },
+    { type: "scatter", mode: "lines", name: `area shifted back ${lag} frames (best lag, r = ${corr(r.ball_area_corr)})`, x: r.series_frame.map(f => f - lag), y: r.series_left_area_pct, yaxis: "y2", line: { color: COLORS.left, width: 1, dash: "dot" }, visible: "legendonly" },
+  ];
+  const seriesLayout = plotTheme({
+    height: 340, margin: { l: 55, r: 55, t: 30, b: 45 }, legend: { orientation: "h", y: 1.12 },
+    xaxis: { title: { text: "cycle" } }, yaxis: { title: { text: "ball x (m)" }, zeroline: true },
+    yaxis2: { title: { text: "area (% of pitch)" }, overlaying: "y", side: "right", range: [0, 100], showgrid: false,
+              tickmode: "linear", tick0: 0, dtick: 20 },
+  });
+  const edges = r.histogram_edges_pct;
+  const centres = edges.slice(0, -1).map((e, i) => (e + edges[i + 1]) / 2);
+  const hist = [0, 1].map(s => ({ type: "bar", name: match.teams[s], x: centres, y: s ? r.histogram_right : r.histogram_left,
+    marker: { color: s ? COLORS.right : COLORS.left } }));
+  const histLayout = plotTheme({ height: 340, barmode: "group", bargap: 0.1, margin: { l: 55, r: 15, t: 30, b: 45 },
+    legend: { orientation: "h", y: 1.12 }, xaxis: { title: { text: "team area (% of pitch)" }, range: [0, 100] },
+    yaxis: { title: { text: "frames" } } });
+  const cfg = { displaylogo: false, responsive: true };
+  await Plotly.newPlot("series-plot", series, seriesLayout, cfg);
+  await Plotly.newPlot("hist-plot", hist, histLayout, cfg);
+}
+
+async function main() {
+  if (typeof Plotly === "undefined") {
+    showMessage($("#page-msg"), "plotly.js did not load (/vendor/plotly.min.js); plots are unavailable.");
+  }
+  if (!(await loadMatch())) return;
+  await loadViewer();
+  clipLinks();
+  $("#clip-start").addEventListener("input", clipLinks);
+  $("#clip-stop").addEventListener("input", clipLinks);
+  $("#watch-live").addEventListener("click", watchLive);
+  if (typeof Plotly === "undefined") return;
+  await Promise.all([loadEvents(), loadSpace()]);
+}
+
+main();

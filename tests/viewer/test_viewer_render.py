@@ -1,0 +1,53 @@
+"""The OpenCV renderer and clip encoding."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from factories import rcg_bytes
+from matchlab.errors import AnalysisError
+from matchlab.io import read_match
+from matchlab.live.frame import Frame
+from matchlab.model.pitch import Pitch
+from matchlab.viewer import render
+from matchlab.viewer import scene as sc
+
+SMALL = Pitch(length=10.0, width=6.0, goal_width=2.0)
+
+
+def test_cells_are_filled_in_their_team_colour():
+    f = Frame(t=0.0, ball=np.array([0.0, 2.5]), players=np.array([[[-2.0, 0.0]], [[2.0, 0.0]]]))
+    r = render.Renderer(SMALL, width=400, overlays=render.Overlays(numbers=False, trees=False))
+    img = r.draw(sc.build_scene(f, SMALL))
+    assert img.shape == (r.size[1], r.size[0], 3)
+    # a point inside each half, away from players, lines and the ball
+    left = img[tuple(r.to_px(np.array([-4.0, -2.0]))[::-1])].astype(int)  # BGR
+    right = img[tuple(r.to_px(np.array([4.0, -2.0]))[::-1])].astype(int)
+    grass = np.array(sc.GRASS_RGB[::-1])
+    for px, rgb in ((left, sc.TEAM_RGB[0]), (right, sc.TEAM_RGB[1])):
+        blend = 0.45 * np.array(rgb[::-1]) + 0.55 * grass
+        assert np.abs(px - blend).max() <= 2
+    # cells off: the same points are grass
+    bare = render.Renderer(SMALL, width=400, overlays=render.Overlays.parse("none")).draw(sc.build_scene(f, SMALL))
+    assert np.abs(bare[tuple(r.to_px(np.array([-4.0, -2.0]))[::-1])].astype(int) - grass).max() <= 1
+
+
+def test_overlay_names():
+    o = render.Overlays.parse("cells, trails,delaunay")
+    assert (o.cells, o.trails, o.delaunay, o.trees, o.numbers) == (True, True, True, False, False)
+    assert render.Overlays.parse("none").names() == []
+    with pytest.raises(AnalysisError, match="unknown overlay voronoi"):
+        render.Overlays.parse("voronoi")
+
+
+def test_clips_encode_as_mp4_and_gif():
+    m = read_match(rcg_bytes(), name="tiny.rcg")
+    mp4 = render.export_clip(m, 0, m.n_frames, fmt="mp4", width=320)
+    assert mp4[4:8] == b"ftyp"  # an ISO media file
+    gif = render.export_clip(m, 0, 3, fmt="gif", width=320)
+    assert gif[:6] == b"GIF89a"
+    with pytest.raises(AnalysisError, match="start < stop"):
+        render.export_clip(m, 3, 3)
+    with pytest.raises(AnalysisError, match="video format"):
+        render.encode([], 10, "avi")
