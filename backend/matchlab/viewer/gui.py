@@ -28,7 +28,7 @@ class ViewerGui:
         self.gui_source = g.add_dropdown("Source", ("(loading)",), hint="a stored match or a live channel")
         self.gui_refresh = g.add_button("Refresh list", hint="re-read stored matches and live channels")
         self.gui_hud = g.add_markdown("")
-        with g.add_folder("Playback") as self.gui_playback:
+        with g.add_folder("Playback", visible=False) as self.gui_playback:  # shown for stored matches
             self.gui_timeline = g.add_slider("Frame", 0, 1, 1, 0, hint="drag to scrub")
             self.gui_play = g.add_button("Play", hint="space")
             self.gui_transport = g.add_button_group("", TRANSPORT)
@@ -45,7 +45,7 @@ class ViewerGui:
             self.gui_trail_s = g.add_slider("  trail seconds", 0.5, 10.0, 0.5, o.trail_seconds)
             self.gui_owner = g.add_checkbox("Ball owner", o.owner)
             self.gui_numbers = g.add_checkbox("Numbers", o.numbers)
-        with g.add_folder("Export clip", expand_by_default=False) as self.gui_export:
+        with g.add_folder("Export clip", expand_by_default=False, visible=False) as self.gui_export:
             self.gui_clip = g.add_multi_slider("Frames", 0, 1, 1, (0, 1), hint="the segment to export")
             self.gui_clip_here = g.add_button("Clip around current frame")
             self.gui_export_mp4 = g.add_button("Export MP4")
@@ -135,7 +135,8 @@ class ViewerGui:
             self.gui_timeline.max = last
             self.gui_timeline.value = feed.playback.frame
             self.gui_clip.max = last
-            self.gui_clip.value = (0, min(last, int(20 * feed.playback.frame_rate_hz)))
+            start = feed.playback.frame
+            self.gui_clip.value = (min(start, last - 1), min(last, start + int(20 * feed.playback.frame_rate_hz)))
             self.gui_speed.value = pb.speed_label(feed.playback.speed)
         label = next((k for k, v in self.session._choices.items() if v == self.session.selection), None)
         if label is not None and self.gui_source.value != label:

@@ -142,6 +142,9 @@ class ViewerSession:
         current = select or self.selection
         labels = list(choices) or ["(no matches stored yet)"]
         self.gui.set_sources(labels, next((k for k, v in choices.items() if v == current), None))
+        if not choices:
+            self.gui.set_hud("**No matches stored yet.** Upload a log on the dashboard (or run "
+                             "`matchlab import FILES`), then press *Refresh list*.")
         if select is not None and select not in choices.values():
             self.gui.notify("Not found", f"There is no {select.kind} {select.key!r}; pick one from the list.")
         elif current is None and choices:
