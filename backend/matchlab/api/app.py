@@ -38,7 +38,8 @@ def _status_for(exc: MatchlabError) -> int:
     return 400
 
 
-def create_app(settings: Settings | None = None, *, migrate: bool = True) -> FastAPI:
+def create_app(settings: Settings | None = None, *, migrate: bool = True, worker_pool: bool = False) -> FastAPI:
+    """The app. ``worker_pool`` starts ``settings.workers`` job workers with it (what `serve` does)."""
     settings = settings or get_settings()
 
     @asynccontextmanager
@@ -47,12 +48,16 @@ def create_app(settings: Settings | None = None, *, migrate: bool = True) -> Fas
         if migrate:
             upgrade(settings.resolved_database_url)
         from matchlab.api.routes.live import start_live_services, stop_live_services
+        from matchlab.jobs.pool import start_pool, stop_pool
 
+        pool = start_pool(settings) if worker_pool else None
         start_live_services(app)  # the live hub and the browser viewer (viser)
         try:
             yield
         finally:
             stop_live_services(app)
+            if pool is not None:
+                stop_pool(pool)
 
     app = FastAPI(
         title="matchlab",

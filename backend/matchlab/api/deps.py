@@ -32,7 +32,9 @@ def get_session(settings: SettingsDep) -> Iterator[Session]:
         session.close()
 
 
-SessionDep = Annotated[Session, Depends(get_session)]
+# scope="function": commit before the response is sent, so a client that reads right after a
+# write (the dashboard re-listing after an upload) sees it.
+SessionDep = Annotated[Session, Depends(get_session, scope="function")]
 
 
 def require_token(

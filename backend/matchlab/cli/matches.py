@@ -66,16 +66,10 @@ def register(app: typer.Typer) -> None:
             _import_paths(import_dir, as_json=False, quiet=True)
         typer.echo(f"matchlab dashboard on http://{settings.host}:{settings.port}/  (API docs at /docs)", err=True)
         typer.echo(f"admin token in {settings.data_dir / 'token'}" if not settings.token else "admin token from MATCHLAB_TOKEN", err=True)
-        pool = _start_worker_pool(settings)
-        try:
-            uvicorn.run(create_app(settings, migrate=False), host=settings.host, port=settings.port, log_level="info")
-        finally:
-            if pool is not None:
-                pool.terminate()
-                try:
-                    pool.wait(timeout=10)
-                except Exception:  # noqa: BLE001
-                    pool.kill()
+        # The app's lifespan starts the job worker pool and stops it again on shutdown (uvicorn
+        # re-raises SIGTERM after shutting down, so code after uvicorn.run would never run).
+        uvicorn.run(create_app(settings, migrate=False, worker_pool=True), host=settings.host,
+                    port=settings.port, log_level="info")
 
     @app.command()
     def migrate():
@@ -143,19 +137,6 @@ def register(app: typer.Typer) -> None:
             fail(f"--out must end in .npz or .csv, not '{out.suffix}'")
         report = {"out": str(out), "frames": match.n_frames, "format": suffix[1:]}
         echo_json(report) if as_json else typer.echo(f"wrote {out} ({match.n_frames} frames)")
-
-
-def _start_worker_pool(settings):
-    """The embedded default: `matchlab worker` as a child process sharing our settings."""
-    import os
-    import subprocess
-
-    if settings.workers <= 0:
-        return None
-    env = dict(os.environ, MATCHLAB_DATA_DIR=str(settings.data_dir.resolve()),
-               DATABASE_URL=settings.resolved_database_url)
-    typer.echo(f"starting {settings.workers} job worker process(es)", err=True)
-    return subprocess.Popen([sys.executable, "-m", "matchlab", "worker", "--workers", str(settings.workers)], env=env)
 
 
 def _expand(paths: list[Path]) -> list[Path]:

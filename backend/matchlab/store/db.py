@@ -26,7 +26,10 @@ def _sqlite_pragmas(dbapi_conn, _record) -> None:
 
 
 def _sqlite_begin(conn) -> None:
-    conn.exec_driver_sql("BEGIN")
+    # IMMEDIATE takes the write lock up front: a deferred transaction that reads, then writes
+    # after another connection committed, fails at once instead of waiting (SQLITE_BUSY on the
+    # lock upgrade ignores busy_timeout). WAL keeps readers of other connections unblocked.
+    conn.exec_driver_sql("BEGIN IMMEDIATE")
 
 
 @lru_cache(maxsize=8)
