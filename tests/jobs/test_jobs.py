@@ -164,3 +164,20 @@ def test_cli_run_wait(env):
     bad = subprocess.run([sys.executable, "-m", "matchlab", "jobs", "run", "count", "-p", "n=oops"],
                          capture_output=True, text=True, env=env, timeout=60)
     assert bad.returncode == 2 and "n:" in bad.stderr
+
+
+def test_analyse_match_job_stores_what_the_match_page_reads(client, worker, shared_rcg, rcg_facts):
+    path = shared_rcg[0]
+    up = client.post("/api/matches", files={"file": (path.name, path.read_bytes(), "application/gzip")}).json()
+    mid = up["match"]["id"]
+    job = submit(client, "analyse-match", match_id=mid).json()
+    done = wait_for(client, job["id"], lambda d: d["status"] in TERMINAL, timeout=120)
+    assert done["status"] == "succeeded", done.get("traceback")
+    goals = [t["goals"] for t in done["result"]["teams"]]
+    assert tuple(goals) == rcg_facts[path.name]["score"]
+    assert set(done["result"]["artifacts"]) == {"spatial-report", "events", "timeline"}
+    space = client.get(f"/api/matches/{mid}/space").json()
+    assert space["cached"] is True
+    assert space["report"]["team_area_mean_pct"] == done["result"]["spatial_report"]["team_area_mean_pct"]
+    events = client.get(f"/api/matches/{mid}/events").json()
+    assert events["cached"] is True and [t["goals"] for t in events["teams"]] == goals

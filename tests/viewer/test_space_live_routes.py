@@ -52,9 +52,9 @@ def test_space_report_is_computed_once_and_stored(client, settings):
     assert again["cached"] is True and again["report"] == rep
     with session_scope(settings.resolved_database_url) as s:
         row = crud.get_match_row(s, mid)
-        from matchlab.api.routes.space import REPORT_CODE_VERSION
+        from matchlab.services.match_analysis import artifact_key_for
 
-        art = crud.get_artifact(s, "spatial-report", crud.artifact_key(row.sha256, REPORT_CODE_VERSION))
+        art = crud.get_artifact(s, "spatial-report", artifact_key_for("spatial-report", row.sha256))
         assert art is not None and art.match_id == mid
     assert client.get("/api/matches/999/space").status_code == 404
 

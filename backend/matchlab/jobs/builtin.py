@@ -18,19 +18,13 @@ def _match_inputs(session, p: AnalyseMatchParams) -> list[str]:
 
 
 def _analyse_match(ctx, p: AnalyseMatchParams) -> JobOutput:
-    from matchlab.services.analysis import analyse_match
+    from matchlab.services.match_analysis import analyse_match
 
     with ctx.session() as s:
-        row = crud.get_match_row(s, p.match_id)
-        sha = row.sha256
         match = crud.load_match(s, p.match_id)
-    ctx.progress(0.1, "match loaded")
-    result = analyse_match(match, progress=lambda f, m: ctx.progress(0.1 + 0.85 * f, m))
-
-    def write(session) -> dict:
-        return result.store(session, match_id=p.match_id, match_sha256=sha)
-
-    return JobOutput(summary=result.summary(), write=write)
+        ctx.progress(0.1, "match loaded")
+        result = analyse_match(s, p.match_id, match, progress=lambda f, m: ctx.progress(0.1 + 0.85 * f, m))
+    return JobOutput(summary=result.summary(), write=result.store)
 
 
 register(JobKind(
