@@ -67,7 +67,7 @@ def pyfim_miners(matrix, min_support, skip=()):
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--matrix", help=".npz with X (n, m) float and labels (n,) int")
+    ap.add_argument("--matrix", help=".npz with X (n, m) float, labels (n,) int and optionally names (m,) str")
     ap.add_argument("--n", type=int, default=2000)
     ap.add_argument("--m", type=int, default=100)
     ap.add_argument("--seed", type=int, default=0)
@@ -80,11 +80,13 @@ def main() -> None:
     if args.matrix:
         data = np.load(args.matrix)
         X, labels = np.asarray(data["X"], float), np.asarray(data["labels"], np.int8)
+        names = [str(n) for n in data["names"]] if "names" in data else None
         source = args.matrix
     else:
         X, labels = synthetic(args.n, args.m, args.seed)
+        names = None
         source = f"synthetic {args.n} x {args.m} (seed {args.seed})"
-    classes, dt = timed(lambda: classify_variables(X, labels))
+    classes, dt = timed(lambda: classify_variables(X, labels, names))
     inc = labelled_incidence(X, labels, classes)
     print(f"corpus: {source}: {len(X)} primitives ({inc.desirable.shape[0]} desirable, "
           f"{inc.undesirable.shape[0]} undesirable), {X.shape[1]} variables, "

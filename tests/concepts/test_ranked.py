@@ -11,7 +11,7 @@ from matchlab.concepts.incidence import LabelledIncidence
 from matchlab.concepts.ranked import RankedHubs, top_hubs
 
 
-def brute_force(inc, sizes, top, min_broadness, closed=False):
+def brute_force(inc, sizes, top, min_broadness, closed=False, min_specificity=0.0):
     nd, nu = len(inc.desirable), len(inc.undesirable)
     c_min = max(1, math.ceil(min_broadness * (nd + nu) - 1e-9))
     k = inc.desirable.shape[1]
@@ -22,7 +22,7 @@ def brute_force(inc, sizes, top, min_broadness, closed=False):
             rows = inc.desirable[:, combo].all(axis=1)
             g = int(rows.sum())
             b = int(inc.undesirable[:, combo].all(axis=1).sum())
-            if g + b < c_min or g < 1:
+            if g + b < c_min or g < 1 or g / (g + b) < min_specificity:
                 continue
             if closed:
                 shared = inc.desirable[rows].all(axis=0)
@@ -62,3 +62,13 @@ def test_counts_and_json():
     b = inc.undesirable[:, list(best.indices)].all(axis=1).sum()
     assert (best.support, best.undesirable) == (g, b) and best.broadness >= 0.2
     assert RankedHubs.from_dict(json.loads(json.dumps(result.to_dict()))) == result
+
+
+def test_minimum_specificity():
+    inc = random_incidence(np.random.default_rng(21), 60, 60, 8)
+    result = top_hubs(inc, sizes=range(1, 5), top=50, min_broadness=0.05, min_specificity=0.56)
+    expected = brute_force(inc, range(1, 5), 50, 0.05, min_specificity=0.56)
+    for size in range(1, 5):
+        assert [h.indices for h in result.by_size[size]] == expected[size]
+        assert all(h.specificity >= 0.56 for h in result.by_size[size])
+    assert result.by_size[1] == () and len(result.by_size[3]) > 5  # the floor removes some sizes, not all

@@ -85,3 +85,14 @@ def test_edge_cases():
     assert closed_sets(np.ones((3, 2), bool)) == [((0, 1), 3)]
     assert closed_sets(np.ones((3, 2), bool), 4) == []
     assert resolve_support(0.1, 1000) == 100 and resolve_support(0, 10) == 1
+
+
+def test_wide_matrix_uses_both_expansion_paths_and_agrees_with_pyfim():
+    # 40 frequent variables: the first nodes are expanded with numpy bitsets, deep ones with ints
+    rng = np.random.default_rng(8)
+    latent = rng.random((200, 5))
+    matrix = (latent[:, rng.integers(0, 5, 40)] + 0.5 * rng.random((200, 40))) > 0.75
+    assert (matrix.sum(axis=0) >= 60).sum() > 24
+    found = closed_sets(matrix, 60, "bitset")
+    assert found == closed_sets(matrix, 60, "pyfim")
+    assert len(found) > 200

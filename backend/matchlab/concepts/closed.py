@@ -10,8 +10,10 @@ LCM's prefix-preserving closure extension (Uno et al., 2004) over numpy bitsets:
 - one AND of the later variables' bitsets with all of the node's bitsets gives the supports of
   all pairs; a child P + j is accepted when its closure adds no variable before j (so each closed
   set is produced exactly once), and its own bitsets are a slice of that product;
+- nodes with few frequent variables (deep in the search, most of the nodes) are expanded with
+  Python ints as bitsets instead, where one int AND costs less than one numpy call;
 - the search is depth first and yields closed sets in batches, so memory stays bounded by the
-  depth times the number of frequent variables, however many hubs there are.
+  depth times the square of the number of frequent variables, however many hubs there are.
 
 ``engine="pyfim"`` uses pyfim's closed FP-growth instead (C, faster at low support, but it builds
 the whole result list in memory before the first hub is seen). ``benchmarks/hubs.py`` compares the
@@ -21,6 +23,7 @@ two.
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 from collections.abc import Iterator, Sequence
 
 import numpy as np
@@ -66,55 +69,136 @@ def iter_closed(
     yield from (_lcm(m, minsup) if engine == "bitset" else _pyfim(m, minsup))
 
 
+_SMALL = 24  # nodes with at most this many frequent variables are expanded with Python ints
+
+
 def _lcm(matrix: np.ndarray, minsup: int) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    """LCM over the (n, k) matrix; yields (masks, supports) batches in the input's column order."""
     n, k = matrix.shape
     support = matrix.sum(axis=0)
     perm = np.argsort(-support, kind="stable")  # mine in decreasing support, report in input order
     full = support[perm] == n
-    buffer: list[tuple[np.ndarray, np.ndarray]] = []
-    count = 0
-
-    def flush():
-        masks = np.concatenate([b[0] for b in buffer])
-        out = np.empty_like(masks)
-        out[:, perm] = masks
-        return out, np.concatenate([b[1] for b in buffer]).astype(np.int64)
-
+    found = _Found(perm)
     if full.any():
-        buffer.append((full[None, :].copy(), np.array([n])))
-        count += 1
+        found.add_masks(full[None, :], np.array([n]))
     frequent = np.flatnonzero((support[perm] >= minsup) & ~full)
     stack = [(full, -1, frequent, pack_bits(matrix[:, perm[frequent]].T))]
     while stack:
-        closed, core, items, bits = stack.pop()
-        first = int(np.searchsorted(items, core, side="right"))  # items are ascending
-        n_later = len(items) - first
-        if n_later == 0:
-            continue
-        pair_bits = bits[first:, None, :] & bits[None, :, :]
-        pair_support = np.bitwise_count(pair_bits).sum(axis=-1, dtype=np.int32)  # (later, items)
-        own = np.diagonal(pair_support, offset=first)
-        in_closure = pair_support == own[:, None]
-        # prefix-preserving: the first variable of the child's closure must be the child's own
-        accepted = np.flatnonzero(in_closure.argmax(axis=1) == np.arange(first, first + n_later))
-        if len(accepted) == 0:
-            continue
-        closure = in_closure[accepted]
-        masks = np.repeat(closed[None, :], len(accepted), axis=0)
-        masks[:, items] = closure
-        buffer.append((masks, own[accepted]))
-        count += len(accepted)
-        extend = pair_support[accepted] >= minsup
-        extend &= ~closure
-        for a in np.flatnonzero(extend.any(axis=1)):
-            r = accepted[a]
-            keep = extend[a]
-            stack.append((masks[a], items[first + r], items[keep], pair_bits[r][keep]))
-        if count >= _BATCH:
-            yield flush()
-            buffer, count = [], 0
-    if buffer:
-        yield flush()
+        node = stack.pop()
+        if len(node[2]) <= _SMALL:
+            closed, core, items, bits = node
+            root = (_mask_to_int(closed), int(core), items.tolist(), [int.from_bytes(b.tobytes(), "little") for b in bits])
+            _expand_small([root], minsup, found)
+        else:
+            stack.extend(_expand_large(node, minsup, found))
+        if found.count >= _BATCH:
+            yield found.flush()
+    if found.count:
+        yield found.flush()
+
+
+def _expand_large(node, minsup: int, found: "_Found") -> list:
+    """One LCM node with numpy bitsets (closed mask, core, ascending items (K,), bitsets (K, W)).
+
+    One AND of the later variables' bitsets with all K gives every child's support and closure;
+    returns the children that can still be extended.
+    """
+    closed, core, items, bits = node
+    first = int(np.searchsorted(items, core, side="right"))
+    n_later = len(items) - first
+    if n_later == 0:
+        return []
+    pair_bits = bits[first:, None, :] & bits[None, :, :]
+    pair_support = np.bitwise_count(pair_bits).sum(axis=-1, dtype=np.int32)  # (later, K)
+    own = np.diagonal(pair_support, offset=first)
+    in_closure = pair_support == own[:, None]
+    # prefix-preserving: the first variable of the child's closure must be the child's own
+    accepted = np.flatnonzero(in_closure.argmax(axis=1) == np.arange(first, first + n_later))
+    if len(accepted) == 0:
+        return []
+    closure = in_closure[accepted]
+    masks = np.repeat(closed[None, :], len(accepted), axis=0)
+    masks[:, items] = closure
+    found.add_masks(masks, own[accepted])
+    extend = pair_support[accepted] >= minsup
+    extend &= ~closure
+    # a child with no frequent variable after its own is a leaf: reported above, not pushed
+    later = extend & (np.arange(len(items))[None, :] > (first + accepted)[:, None])
+    children = []
+    for a in np.flatnonzero(later.any(axis=1)):
+        keep = extend[a]
+        children.append((masks[a], items[first + accepted[a]], items[keep], pair_bits[accepted[a]][keep]))
+    return children
+
+
+def _expand_small(stack: list, minsup: int, found: "_Found") -> None:
+    """The whole subtree of small nodes with Python ints (closed mask, core, items, row bitsets).
+
+    Deep nodes have few variables, where numpy's per-call cost would dominate; an int AND and
+    bit_count on a few hundred bits cost less.
+    """
+    while stack:
+        closed, core, items, tids = stack.pop()
+        for a in range(bisect_right(items, core), len(items)):
+            t, own_item = tids[a], items[a]
+            closure = closed | (1 << own_item)
+            ext_items, ext_tids = [], []
+            for b, tb in enumerate(tids):
+                if b == a:
+                    continue
+                u = tb & t
+                if u == t:
+                    if b < a:  # an earlier variable is in the closure: not prefix-preserving
+                        break
+                    closure |= 1 << items[b]
+                elif u.bit_count() >= minsup:
+                    ext_items.append(items[b])
+                    ext_tids.append(u)
+            else:
+                found.add_int(closure, t.bit_count())
+                if ext_items and ext_items[-1] > own_item:
+                    stack.append((closure, own_item, ext_items, ext_tids))
+
+
+def _mask_to_int(mask: np.ndarray) -> int:
+    return sum(1 << int(i) for i in np.flatnonzero(mask))
+
+
+class _Found:
+    """Closed sets found so far, as mask batches and as int masks (over the mining order)."""
+
+    def __init__(self, perm: np.ndarray):
+        self.perm = perm
+        self.k = len(perm)
+        self.masks: list[np.ndarray] = []
+        self.supports: list[np.ndarray] = []
+        self.ints: list[int] = []
+        self.int_supports: list[int] = []
+        self.count = 0
+
+    def add_masks(self, masks: np.ndarray, supports: np.ndarray) -> None:
+        self.masks.append(masks)
+        self.supports.append(np.asarray(supports, dtype=np.int64))
+        self.count += len(masks)
+
+    def add_int(self, mask: int, support: int) -> None:
+        self.ints.append(mask)
+        self.int_supports.append(support)
+        self.count += 1
+
+    def flush(self) -> tuple[np.ndarray, np.ndarray]:
+        if self.ints:
+            nbytes = (self.k + 7) // 8
+            raw = np.frombuffer(b"".join(x.to_bytes(nbytes, "little") for x in self.ints), dtype=np.uint8)
+            bits = np.unpackbits(raw.reshape(len(self.ints), nbytes), axis=1, bitorder="little")[:, : self.k]
+            self.add_masks(bits.astype(bool), np.array(self.int_supports))
+            self.count -= len(self.ints)
+        ordered = np.concatenate(self.masks)
+        out = np.empty_like(ordered)
+        out[:, self.perm] = ordered
+        supports = np.concatenate(self.supports)
+        self.masks, self.supports, self.ints, self.int_supports, self.count = [], [], [], [], 0
+        return out, supports
 
 
 def _pyfim(matrix: np.ndarray, minsup: int) -> Iterator[tuple[np.ndarray, np.ndarray]]:

@@ -9,7 +9,8 @@ requested size the search returns the ``top`` combinations by
 2. broadness (more primitives containing is better), then
 3. the variable indices (lexicographically smaller first),
 
-among combinations with broadness >= ``min_broadness`` and desirable support >= ``min_support``.
+among combinations with broadness >= ``min_broadness``, desirable support >= ``min_support`` and
+specificity >= ``min_specificity``.
 With ``closed=True`` only combinations that are maximal hubs of the desirable primitives are
 reported (no further variable is shared by all the desirable primitives containing the hub, as
 in Listing 4.8); the others are still searched through, since their supersets may be closed.
@@ -74,8 +75,9 @@ class RankedHubs:
 
 
 class _Search:
-    def __init__(self, inc: LabelledIncidence, sizes, top, min_broadness, min_support, closed):
+    def __init__(self, inc: LabelledIncidence, sizes, top, min_broadness, min_support, closed, min_specificity=0.0):
         self.inc = inc
+        self.min_specificity = float(min_specificity)
         self.sizes = sorted(set(sizes))
         self.top = top
         self.closed = closed
@@ -98,7 +100,7 @@ class _Search:
         heap = self.heaps.get(size)
         if heap is None:
             return math.inf  # size not requested
-        return heap[0][0] if len(heap) >= self.top else -1.0
+        return max(self.min_specificity, heap[0][0] if len(heap) >= self.top else -1.0)
 
     def deeper_threshold(self, size: int) -> float:
         """Lowest specificity still useful for any requested size above ``size``."""
@@ -186,6 +188,7 @@ def top_hubs(
     min_broadness: float = 0.2,
     min_support: int = 1,
     closed: bool = False,
+    min_specificity: float = 0.0,
 ) -> RankedHubs:
     """The ``top`` hubs of each size in ``sizes`` by specificity (see the module docstring), exactly."""
     sizes = sorted(set(int(s) for s in sizes))
@@ -195,10 +198,11 @@ def top_hubs(
         raise AnalysisError(f"top must be at least 1, got {top}")
     if not 0 <= min_broadness <= 1:
         raise AnalysisError(f"min_broadness must be in [0, 1], got {min_broadness}")
-    search = _Search(incidence, sizes, top, min_broadness, min_support, closed)
+    search = _Search(incidence, sizes, top, min_broadness, min_support, closed, min_specificity)
     if incidence.n_labelled and incidence.desirable.shape[1]:
         search.run(max(sizes))
     return RankedHubs(
         search.result(), top, float(min_broadness), search.min_support, closed,
-        search.evaluated, search.expanded, params={"sizes": sizes, "c_min": search.c_min},
+        search.evaluated, search.expanded,
+        params={"sizes": sizes, "c_min": search.c_min, "min_specificity": float(min_specificity)},
     )
