@@ -25,6 +25,7 @@ _STATUS = ((LogFormatError, 422), (NotFoundError, 404), (ConflictError, 409), (A
 _ROUTERS: tuple[str, ...] = (
     "matchlab.api.routes.matches",
     "matchlab.api.routes.jobs",
+    "matchlab.api.routes.games",
     "matchlab.api.routes.space",
     "matchlab.api.routes.export",
     "matchlab.api.routes.live",

@@ -78,7 +78,7 @@ class FramesOut(BaseModel):
     step: int
     frame: list[int]
     t: list[float]
-    ball: list[list[float]]
+    ball: list[list[float | None]] = Field(description="(frames, 2) metres; null when the log has no ball position")
     players: list = Field(description="(frames, 2, N, 2) metres; null where a player is absent")
     playmode: list[str]
     score: list[list[int]]

@@ -1,0 +1,201 @@
+"""Job kinds of the spatial games (thesis chapter 3): one Space-Time Possession Game (stored as a
+match the viewer replays), STPG tournaments (Tables 3.3-3.4), one-round Voronoi series
+(Table 3.5, Fig. 3.16) and N-round comparisons (§3.5). Their games fan out through
+``ctx.map``: over Dask when ``MATCHLAB_DASK_ADDRESS`` is set, in the worker otherwise."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+
+from pydantic import BaseModel, Field, field_validator, model_validator
+
+from matchlab.errors import AnalysisError
+from matchlab.jobs.kinds import JobKind, JobOutput, register
+from matchlab.store import crud
+from matchlab.store.models import GameRunRow
+
+
+class StpgRules(BaseModel):
+    width: int = Field(31, ge=4, le=200)
+    height: int = Field(21, ge=3, le=200)
+    players: int = Field(5, ge=1, le=20)
+    ticks: int = Field(100, ge=1, le=2000)
+    condition: str = Field("i", description="winning condition i..vii (thesis §3.2.1)")
+    cells: int = Field(0, ge=0, description="M for conditions iii-vi")
+    hold: int = Field(0, ge=0, description="N for conditions v-vi")
+
+    @model_validator(mode="after")
+    def _rules(self):
+        self.config()  # the winning condition's own checks (M and N present where needed)
+        return self
+
+    def config(self):
+        from matchlab.games import StpgConfig, WinCondition
+
+        try:
+            cond = WinCondition(kind=self.condition, cells=self.cells, hold=self.hold)
+        except AnalysisError as exc:
+            raise ValueError(str(exc)) from None
+        return StpgConfig(width=self.width, height=self.height, players=self.players, ticks=self.ticks, condition=cond)
+
+    @field_validator("condition")
+    @classmethod
+    def _known(cls, v: str) -> str:
+        from matchlab.games import WINNING_CONDITIONS
+
+        if v not in WINNING_CONDITIONS and v not in WINNING_CONDITIONS.values():
+            raise ValueError(f"unknown winning condition {v!r}; expected one of {sorted(WINNING_CONDITIONS)}")
+        return v
+
+
+def _stpg_names(names: list[str] | None) -> list[str] | None:
+    from matchlab.games import STPG_STRATEGIES
+
+    if names is None:
+        return None
+    known = {n.lower(): n for n in STPG_STRATEGIES}
+    bad = [n for n in names if n.lower() not in known]
+    if bad:
+        raise ValueError(f"unknown strategy {bad[0]!r}; expected one of {sorted(STPG_STRATEGIES)}")
+    return [known[n.lower()] for n in names]
+
+
+class StpgGameParams(StpgRules):
+    home: str = "Cooperative"
+    away: str = "Team Grow"
+    seed: int = 0
+
+    @field_validator("home", "away")
+    @classmethod
+    def _strategy(cls, v: str) -> str:
+        return _stpg_names([v])[0]
+
+
+class TournamentParams(StpgRules):
+    games: int = Field(10, ge=1, le=200, description="games per pairing (the thesis plays 10)")
+    seed: int = 0
+    strategies: list[str] | None = Field(None, description="default: all ten of §3.2.2")
+    ordered: bool = Field(False, description="play both orders of each pair (the thesis plays 45 unordered pairs)")
+
+    @field_validator("strategies")
+    @classmethod
+    def _strategies(cls, v):
+        return _stpg_names(v)
+
+
+class VoronoiSeriesParams(BaseModel):
+    strategies: list[str] | None = Field(None, description="default: all ten of Table 3.5")
+    games: int = Field(100, ge=1, le=2000)
+    seed: int = 0
+
+    @field_validator("strategies")
+    @classmethod
+    def _strategies(cls, v):
+        from matchlab.games import VORONOI_STRATEGIES
+
+        if v is None:
+            return v
+        known = {n.lower(): n for n in VORONOI_STRATEGIES}
+        bad = [n for n in v if n.lower() not in known]
+        if bad:
+            raise ValueError(f"unknown strategy {bad[0]!r}; expected one of {sorted(VORONOI_STRATEGIES)}")
+        return [known[n.lower()] for n in v]
+
+
+class RoundsParams(BaseModel):
+    strategies: list[str] | None = Field(None, description="default: strong, weak and mixed markers")
+    games: int = Field(10, ge=1, le=200)
+    rounds: int = Field(50, ge=1, le=500)
+    max_step: float = Field(2.0, gt=0, le=64)
+    seed: int = 0
+
+
+def _store_run(game: str, params: BaseModel, results: dict, match=None):
+    def write(session) -> dict:
+        match_id = None
+        if match is not None:
+            row, _ = crud.add_match(session, match, name=match.meta.source_name)
+            match_id = row.id
+        text = json.dumps(params.model_dump(mode="json"), sort_keys=True)
+        run = GameRunRow(game=game, params_json=text, input_hash=hashlib.sha256(f"{game}:{text}".encode()).hexdigest(),
+                         results_json=json.dumps(results), match_id=match_id)
+        session.add(run)
+        session.flush()
+        return {"game_run_id": run.id, "match_id": match_id}
+
+    return write
+
+
+def _run_stpg_game(ctx, p: StpgGameParams) -> JobOutput:
+    from dataclasses import replace
+
+    from matchlab.games import run_game, stpg_match
+
+    game = run_game(p.config(), p.home, p.away, p.seed)
+    ctx.progress(0.9, f"played {game.end_tick} ticks")
+    match = stpg_match(game)
+    # A game is a pure function of its parameters: that is its identity in the store.
+    digest = hashlib.sha256(json.dumps({"stpg": p.model_dump(mode="json")}, sort_keys=True).encode()).hexdigest()
+    match = replace(match, meta=replace(match.meta, source_sha256=digest,
+                                        source_name=f"STPG {p.home} v {p.away} (seed {p.seed})"))
+    home_pct, away_pct = game.final_area_pct
+    results = {"home": p.home, "away": p.away, "seed": p.seed, "winner": game.winner, "end_tick": game.end_tick,
+               "final_area_pct": [round(home_pct, 2), round(away_pct, 2)],
+               "area_pct_by_tick": (100.0 * game.areas / (p.width * p.height)).round(2).tolist()}
+    return JobOutput(summary={k: v for k, v in results.items() if k != "area_pct_by_tick"},
+                     write=_store_run("stpg", p, results, match))
+
+
+def _run_tournament(ctx, p: TournamentParams) -> JobOutput:
+    from matchlab.games import STPG_STRATEGIES, play_task, tabulate, tournament_tasks
+
+    strategies = p.strategies or list(STPG_STRATEGIES)
+    pairing = "ordered" if p.ordered else "unordered"
+    tasks = tournament_tasks(strategies, p.games, p.seed, p.config(), pairing)
+    outcomes = ctx.map(play_task, tasks, label="games", stop=0.98)
+    from matchlab.games.reference import TABLE_3_3_TOTAL_WINS, TABLE_3_4_AVERAGE_AREA
+
+    result = tabulate(strategies, outcomes, p.games, pairing).to_dict()
+    result["thesis"] = {"total_wins": TABLE_3_3_TOTAL_WINS, "average_area_pct": TABLE_3_4_AVERAGE_AREA}
+    return JobOutput(summary={"totals": result.get("totals"), "ranking": result.get("ranking")},
+                     write=_store_run("stpg-tournament", p, result))
+
+
+def _run_voronoi_series(ctx, p: VoronoiSeriesParams) -> JobOutput:
+    from matchlab.games import VORONOI_STRATEGIES, one_round_series
+    from matchlab.games.reference import TABLE_3_5
+
+    names = p.strategies or list(VORONOI_STRATEGIES)
+    rows = []
+    for i, name in enumerate(names):
+        lo, hi = i / len(names), (i + 1) / len(names)
+        series = one_round_series(name, p.games, p.seed,
+                                  map=lambda fn, items: ctx.map(fn, list(items), label=name, start=lo, stop=hi))
+        row = series.to_dict()
+        thesis = TABLE_3_5.get(series.strategy)
+        row["thesis"] = dict(zip(("wins", "mean_pct", "median_pct"), thesis)) if thesis else None
+        rows.append(row)
+    result = {"games": p.games, "seed": p.seed, "strategies": rows}
+    summary = {r["strategy"]: {"wins": r["wins"], "mean_pct": r["mean_pct"], "median_pct": r["median_pct"]} for r in rows}
+    return JobOutput(summary=summary, write=_store_run("voronoi", p, result))
+
+
+def _run_rounds(ctx, p: RoundsParams) -> JobOutput:
+    from matchlab.games import STRONG_WEAK_MIX, RoundsConfig, compare_rounds
+
+    cfg = RoundsConfig(rounds=p.rounds, max_step=p.max_step)
+    cmp = compare_rounds(p.strategies or STRONG_WEAK_MIX, games=p.games, seed=p.seed, config=cfg,
+                         map=lambda fn, items: ctx.map(fn, list(items), label="games", stop=0.98))
+    result = cmp.to_dict()
+    return JobOutput(summary={"ranking": result["ranking"]}, write=_store_run("voronoi-rounds", p, result))
+
+
+register(JobKind(name="stpg-game", params=StpgGameParams, run=_run_stpg_game, time_limit_s=600,
+                 description="one Space-Time Possession Game, stored as a match for the viewer (thesis §3.2)"))
+register(JobKind(name="stpg-tournament", params=TournamentParams, run=_run_tournament, time_limit_s=6 * 3600,
+                 description="every pairing of STPG strategies: Tables 3.3 (wins) and 3.4 (areas)"))
+register(JobKind(name="voronoi-series", params=VoronoiSeriesParams, run=_run_voronoi_series, time_limit_s=6 * 3600,
+                 description="one-round Voronoi games per strategy: Table 3.5 and Fig. 3.16"))
+register(JobKind(name="voronoi-rounds", params=RoundsParams, run=_run_rounds, time_limit_s=6 * 3600,
+                 description="N-round Voronoi games: strong vs weak vs mixed marking over time (§3.5)"))
