@@ -1,7 +1,9 @@
+import json
+
 import numpy as np
 import pytest
 
-from matchlab.concepts.leagues import common_hubs, scale_counts, scale_variable, shared_variables
+from matchlab.concepts.leagues import CommonHubs, common_hubs, scale_counts, scale_variable, shared_variables
 from matchlab.concepts.variables import SignificantVariable, classify_variables
 
 
@@ -30,3 +32,4 @@ def test_common_hubs_need_both_leagues():
     assert result.support_a[0] == 6 and result.support_b[0] == 6
     assert all(sa >= 1 and sb >= 1 for sa, sb in zip(result.support_a, result.support_b))
     assert same[0].value == max(same[0].threshold_a, same[0].threshold_b)
+    assert CommonHubs.from_dict(json.loads(json.dumps(result.to_dict()))) == result

@@ -1,7 +1,7 @@
 import pytest
 
 from matchlab.concepts.hubs import HubSet, make_hub
-from matchlab.concepts.multilevel import aggregate_match, map_variables, match_fraction
+from matchlab.concepts.multilevel import AggregateMatch, aggregate_match, map_variables, match_fraction
 
 NAMES = tuple(f"x{i}" for i in range(1, 11))
 
@@ -28,6 +28,7 @@ def test_or_aggregates_and_bins():
     # x1x2|x3 exact; 4-variable gamma misses x4 (75 %); x5|x6x7 matches 3 of 5 (60 %); x10 x1 vs x1 x2|x3: 1 - 3/2 -> 0
     assert result.best == pytest.approx((1.0, 0.75, 0.6, 0.0))
     assert result.exact == 1
+    assert AggregateMatch.from_dict(result.to_dict()) == result
     h = result.histogram()
     assert h["95-100"] == 1 and h["70-80"] == 1 and h["60-70"] == 1 and h["below 50"] == 1
     # Table 4.17: ignoring x4 makes the second gamma hub exact

@@ -5,7 +5,7 @@ import numpy as np
 from matchlab.concepts.hubs import HubSet, make_hub
 from matchlab.concepts.hypothesis import Hypothesis, hypothesis_from_hub
 from matchlab.concepts.representative import (
-    Representative, robot_count, robot_targets, select_representatives,
+    Representative, RobotTarget, robot_count, robot_targets, select_representatives,
 )
 from matchlab.concepts.variables import classify_variables
 
@@ -59,4 +59,5 @@ def test_representatives_by_rectangle_number():
     assert select_representatives([small, large], vc, exclude=["x2"])[0].variables[0].name == "x1"
     targets = reps[0].targets()
     assert targets[-1].relation == "=" and targets[-1].robots == 5  # common x4 = 7 clipped to 5 robots
+    assert RobotTarget.from_dict(targets[0].to_dict()) == targets[0]
     assert Representative.from_dict(json.loads(json.dumps(reps[0].to_dict()))) == reps[0]

@@ -69,6 +69,10 @@ class SharedVariable:
         return {"name": self.name, "relation": self.relation, "threshold_a": self.threshold_a,
                 "threshold_b": self.threshold_b, "value": self.value}
 
+    @classmethod
+    def from_dict(cls, d: dict) -> "SharedVariable":
+        return cls(str(d["name"]), str(d["relation"]), float(d["threshold_a"]), float(d["threshold_b"]))
+
 
 def shared_variables(a: VariableClasses, b: VariableClasses) -> tuple[list[SharedVariable], list[str]]:
     """(variables significant in both with the same relation, names on opposite sides in the two)."""
@@ -100,6 +104,13 @@ class CommonHubs:
             "hubs": self.hubs.to_dict(), "support_a": list(self.support_a), "support_b": list(self.support_b),
             "variables": [v.to_dict() for v in self.variables], "opposite": list(self.opposite),
         }
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "CommonHubs":
+        return cls(
+            HubSet.from_dict(d["hubs"]), tuple(int(x) for x in d["support_a"]), tuple(int(x) for x in d["support_b"]),
+            tuple(SharedVariable.from_dict(v) for v in d["variables"]), tuple(d["opposite"]),
+        )
 
 
 def common_hubs(

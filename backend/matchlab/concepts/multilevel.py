@@ -92,6 +92,10 @@ class AggregateMatch:
     def to_dict(self) -> dict:
         return {"best": list(self.best), "n_gamma": self.n_gamma, "exact": self.exact, "histogram": self.histogram()}
 
+    @classmethod
+    def from_dict(cls, d: dict) -> "AggregateMatch":
+        return cls(tuple(float(x) for x in d["best"]), int(d["n_gamma"]))
+
 
 def match_fraction(gamma_items: set, aggregate_items: set) -> float:
     """§4.9.1's measure for one pair: 1 - |G Δ A| / |G|, at least 0."""

@@ -39,6 +39,10 @@ class RobotTarget:
     def to_dict(self) -> dict:
         return {"name": self.name, "relation": self.relation, "robots": self.robots}
 
+    @classmethod
+    def from_dict(cls, d: dict) -> "RobotTarget":
+        return cls(str(d["name"]), str(d["relation"]), int(d["robots"]))
+
 
 def round_half_up(x: float) -> int:
     """Nearest integer, halves upwards (Table 5.3 never meets a half; Python's round() would go to even)."""
