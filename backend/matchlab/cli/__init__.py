@@ -26,6 +26,7 @@ _COMMAND_MODULES: tuple[str, ...] = (
     "matchlab.cli.hubs",
     "matchlab.cli.game",
     "matchlab.cli.events",
+    "matchlab.cli.abstract",
 )
 
 

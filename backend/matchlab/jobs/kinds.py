@@ -42,7 +42,7 @@ class UnknownJobKind(MatchlabError):
 
 
 _REGISTRY: dict[str, JobKind] = {}
-_BUILTIN_MODULES = ("matchlab.jobs.builtin", "matchlab.jobs.games")
+_BUILTIN_MODULES = ("matchlab.jobs.builtin", "matchlab.jobs.games", "matchlab.jobs.analysis")
 _loaded: set[str] = set()
 
 

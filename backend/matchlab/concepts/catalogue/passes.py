@@ -38,10 +38,10 @@ OPP = TeamSize(counts="opponent")
 
 
 def _v(alias, name, description, units, aggregate, controllable, compute, *, size=None, region=None,
-       columns=(), table="pass table"):
+       columns=(), table="pass table", reveals_outcome=False):
     return Variable(name=name, alias=alias, description=description, units=units, aggregate=aggregate,
                     controllable=controllable, compute=compute, team_size=size or TeamSize(), region=region,
-                    source=f"{table} {alias}", columns=tuple(columns))
+                    source=f"{table} {alias}", columns=tuple(columns), reveals_outcome=reveals_outcome)
 
 
 # -- custom measurements ---------------------------------------------------------------------
@@ -329,7 +329,9 @@ def pass_variables() -> tuple[Variable, ...]:
            size=HOME, region=regions.closer_than_kth_opponent("ball", 1), columns=("closer_ball",)),
         _v("x99", "closer_to_ball_than_opponent_1_end", "Home players closer to the ball than the closest "
            "opponent, at the arrival", "players", "end", True, build.at("closer_ball", "end", "home", 0),
-           size=HOME, region=regions.closer_than_kth_opponent("ball", 1), columns=("closer_ball",)),
+           size=HOME, region=regions.closer_than_kth_opponent("ball", 1), columns=("closer_ball",),
+           # at the arrival the receiver is at the ball: a home player there means a completed pass
+           reveals_outcome=True),
         _v("x100", "opponents_closer_to_ball_than_home_1", "Opponents closer to the ball than the closest home "
            "player", "players", "mean", False, build.mean("opp_closer_ball", "home"), size=OPP,
            columns=("opp_closer_ball",)),

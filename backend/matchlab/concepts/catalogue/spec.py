@@ -73,6 +73,10 @@ class Variable:
     region: Callable[[Any], Any] | None = field(default=None, repr=False, compare=False)
     source: str = ""  # where it comes from, e.g. "Table 4.4 x22"
     columns: tuple[str, ...] = ()  # per-frame columns it needs (for planning the measurement)
+    # True when the value restates the primitive's outcome (e.g. who is at the ball when a
+    # pass arrives is who received it): fine to describe a concept, but a classifier trained
+    # on it learns the label, so the abstraction leaves such variables out unless asked.
+    reveals_outcome: bool = False
 
     def __post_init__(self):
         if self.aggregate not in AGGREGATES:
@@ -82,7 +86,7 @@ class Variable:
         return {
             "name": self.name, "alias": self.alias, "description": self.description, "units": self.units,
             "aggregate": self.aggregate, "controllable": self.controllable, "team_size": self.team_size.to_dict(),
-            "has_region": self.region is not None, "source": self.source,
+            "has_region": self.region is not None, "source": self.source, "reveals_outcome": self.reveals_outcome,
         }
 
 

@@ -1,0 +1,102 @@
+"""`matchlab abstract FILES... --concept NAME` (thesis Fig. 4.1 end to end) and
+`matchlab multilevel FILES...` (§4.9, Tables 4.15-4.17)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from matchlab.cli.output import echo_json, fail, progress
+from matchlab.errors import MatchlabError
+
+
+def _read(files: list[Path], quiet: bool):
+    from matchlab.io import read_match
+
+    return [read_match(f) for f in progress(files, "reading", enabled=not quiet)]
+
+
+def _pct(x) -> str:
+    return "–" if x is None else f"{100 * x:.1f} %"
+
+
+def register(app: typer.Typer) -> None:
+    @app.command()
+    def abstract(
+        files: Annotated[list[Path], typer.Argument(help="log files (the corpus)")],
+        concept: Annotated[str, typer.Option(help="PASS, WINNING STRATEGY, IN HOME, ..., IAOP")] = "PASS",
+        desirable: Annotated[str | None, typer.Option(help="desirable primitives, e.g. 'goal_difference > 0'")] = None,
+        undesirable: Annotated[str | None, typer.Option(help="undesirable primitives (default: the rest)")] = None,
+        compare_with: Annotated[str | None, typer.Option(help="classify against this opposite concept (§4.6)")] = None,
+        top: Annotated[int, typer.Option(help="hubs shown per size / list")] = 5,
+        min_broadness: Annotated[float, typer.Option(help="broadness floor of ranked hubs and validation")] = 0.2,
+        n_train: Annotated[int, typer.Option(help="training primitives per class for validation")] = 25,
+        seed: Annotated[int, typer.Option(help="seed of the training sample")] = 0,
+        include_outcome_variables: Annotated[bool, typer.Option(
+            help="keep variables that restate the outcome (e.g. who is at the ball when a pass arrives)")] = False,
+        as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+    ):
+        """Primitives, significant and common variables, hubs and held-out validation of a concept."""
+        from matchlab.services.abstraction import AbstractionSettings, abstract as run
+
+        settings = AbstractionSettings(concept=concept, desirable=desirable, undesirable=undesirable,
+                                       compare_with=compare_with, min_broadness=min_broadness, n_train=n_train,
+                                       seed=seed, include_outcome_variables=include_outcome_variables)
+        try:
+            result = run(_read(files, as_json), settings)
+        except MatchlabError as exc:
+            fail(str(exc))
+        rep = result.report(top=top)
+        if as_json:
+            echo_json(rep)
+            return
+        typer.echo(f"{rep['concept']}: {rep['primitives']} primitives from {rep['matches']} matches "
+                   f"({rep['desirable']} desirable, {rep['undesirable']} undesirable, {rep['indifferent']} indifferent)")
+        typer.echo(f"{len(rep['significant'])} significant and {len(rep['common'])} common of {rep['variables']} variables"
+                   + (f" (left out: {', '.join(rep['excluded_variables'])})" if rep["excluded_variables"] else ""))
+        if rep["hubs"]:
+            typer.echo(f"{rep['hubs']['count']} maximal hubs{' (truncated)' if rep['hubs']['truncated'] else ''}; "
+                       "largest per support:")
+            for support, h in list(rep["hubs"]["largest_per_support"].items())[:top]:
+                typer.echo(f"  {support:>5}  spec {_pct(h['specificity'])}  broad {_pct(h['broadness'])}  "
+                           f"<{', '.join(h['variables'])}; R>")
+        if any(rep["ranked_hubs"].values()):
+            share = rep["desirable"] / max(rep["desirable"] + rep["undesirable"], 1)
+            typer.echo(f"best hub of each size over all labelled primitives ({_pct(share)} desirable), "
+                       f"broadness >= {_pct(min_broadness)}:")
+        for size, hubs in rep["ranked_hubs"].items():
+            if hubs:
+                h = hubs[0]
+                typer.echo(f"  {size}: spec {_pct(h['specificity'])} broad {_pct(h['broadness'])} "
+                           f"<{', '.join(h['variables'])}; R>")
+        v = rep["validation"]
+        if v:
+            typer.echo(f"held out, balanced ({v['n_test'][0]} + {v['n_test'][1]}, trained on {v['n_train'][0]} + "
+                       f"{v['n_train'][1]}): best single {_pct(v['best_single'])}, "
+                       f"pair {_pct(v['best_pair'])}, triple {_pct(v['best_triple'])}; sign test p = {v['sign_test_p']:.3g}")
+        for note in rep["notes"]:
+            typer.echo(f"note: {note}", err=True)
+
+    @app.command()
+    def multilevel(
+        files: Annotated[list[Path], typer.Argument(help="log files (the corpus)")],
+        as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+    ):
+        """Tables 4.15-4.17: variables and hubs of the four level N+1 plays against their level N plays."""
+        from matchlab.services.abstraction import multilevel as run
+
+        try:
+            report = run(_read(files, as_json)).to_dict()
+        except MatchlabError as exc:
+            fail(str(exc))
+        if as_json:
+            echo_json(report)
+            return
+        typer.echo(f"{'level N+1':<18} {'alpha':<5} {'beta':<5} insig partial signif conflict  hubs  exact  "
+                   "exact without partial variables")
+        for r in report["rows"]:
+            typer.echo(f"{r['gamma']:<18} {r['alpha']:<5} {r['beta']:<5} {r['n_insignificant']:>5} {r['n_partial']:>7} "
+                       f"{r['n_significant']:>6} {r['n_conflicting']:>8} {r['gamma_hubs']:>5} {r['exact']:>6}  "
+                       f"{r['refined_exact']:>6}")

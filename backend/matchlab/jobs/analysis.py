@@ -1,0 +1,98 @@
+"""Job kinds of the abstraction architecture (thesis chapter 4): an abstraction run of one
+concept over stored matches, and the multilevel comparison of the eight plays (§4.9)."""
+
+from __future__ import annotations
+
+import json
+
+from pydantic import BaseModel, Field, field_validator
+
+from matchlab.jobs.kinds import JobKind, JobOutput, register
+from matchlab.store import crud
+
+
+class AbstractParams(BaseModel):
+    concept: str = Field("PASS", description="PASS, WINNING STRATEGY, IN HOME, IN AWAY, IN POSSESSION, "
+                                             "OUT OF POSSESSION, IHIP, IAIP, IHOP or IAOP")
+    match_ids: list[int] = Field(min_length=1, description="the corpus: stored matches")
+    desirable: str | None = Field(None, description="criterion over the outcome columns, e.g. 'goal_difference > 0'")
+    undesirable: str | None = None
+    compare_with: str | None = Field(None, description="classify against this bipolar opposite concept (§4.6)")
+    common_tolerance: float = Field(0.05, gt=0, lt=1)
+    min_broadness: float = Field(0.2, ge=0, le=1)
+    top: int = Field(20, ge=1, le=200)
+    closed_min_support: float | None = Field(None, gt=0, description="list maximal hubs with at least this support")
+    n_train: int = Field(25, ge=2)
+    seed: int = 0
+    include_outcome_variables: bool = False
+
+    @field_validator("concept", "compare_with")
+    @classmethod
+    def _known(cls, v):
+        from matchlab.concepts.primitives import concepts
+
+        if v is None:
+            return v
+        names = {c.name.lower(): c.name for c in concepts()}
+        if v.lower() not in names:
+            raise ValueError(f"unknown concept {v!r}; expected one of {sorted(names.values())}")
+        return names[v.lower()]
+
+    def settings(self):
+        from matchlab.services.abstraction import AbstractionSettings
+
+        d = self.model_dump()
+        d.pop("match_ids")
+        if d["closed_min_support"] is not None and d["closed_min_support"] >= 1:
+            d["closed_min_support"] = int(d["closed_min_support"])
+        return AbstractionSettings(**d)
+
+
+class MultilevelParams(BaseModel):
+    match_ids: list[int] = Field(min_length=1)
+
+
+def _corpus_inputs(session, p) -> list[str]:
+    return [crud.get_match_row(session, i).sha256 for i in p.match_ids]
+
+
+def _load(ctx, match_ids: list[int], stop: float):
+    matches = []
+    with ctx.session() as s:
+        for k, i in enumerate(match_ids):
+            matches.append(crud.load_match(s, i))
+            ctx.progress(stop * (k + 1) / len(match_ids), f"loaded match {k + 1}/{len(match_ids)}")
+    return matches
+
+
+def _abstract(ctx, p: AbstractParams) -> JobOutput:
+    from matchlab.services.abstraction import abstract, store_run
+
+    matches = _load(ctx, p.match_ids, 0.15)
+    result = abstract(matches, p.settings(), progress=lambda f, m: ctx.progress(0.15 + 0.8 * f, m))
+    report = result.report(top=5)
+    summary = {k: report[k] for k in ("concept", "matches", "primitives", "desirable", "undesirable", "indifferent")}
+    summary["n_significant"], summary["n_common"] = len(report["significant"]), len(report["common"])
+    summary["validation"] = None if report["validation"] is None else {
+        k: report["validation"][k] for k in ("best_single", "best_pair", "best_triple", "sign_test_p")}
+
+    def write(session) -> dict:
+        return {"run_id": store_run(session, result, p.match_ids, job_id=ctx.job_id)}
+
+    return JobOutput(summary=summary, write=write)
+
+
+def _multilevel(ctx, p: MultilevelParams) -> JobOutput:
+    from matchlab.services.abstraction import multilevel
+
+    matches = _load(ctx, p.match_ids, 0.15)
+    report = multilevel(matches, progress=lambda f, m: ctx.progress(0.15 + 0.85 * f, m)).to_dict()
+    return JobOutput(summary={"multilevel": report})
+
+
+register(JobKind(name="abstract", params=AbstractParams, run=_abstract, inputs=_corpus_inputs,
+                 time_limit_s=6 * 3600,
+                 description="abstraction run of a concept over stored matches: variables, hubs, validation (Fig. 4.1)"))
+register(JobKind(name="multilevel", params=MultilevelParams, run=_multilevel, inputs=_corpus_inputs,
+                 time_limit_s=6 * 3600,
+                 description="Tables 4.15-4.17: the four level N+1 plays against their level N plays (§4.9)"))

@@ -1,0 +1,66 @@
+"""Abstraction runs as jobs: stored run, hubs paged and filtered, representatives; the same
+numbers as the domain function on the same corpus."""
+
+from __future__ import annotations
+
+import pytest
+
+from conftest import wait_for
+
+TERMINAL = ("succeeded", "failed", "cancelled")
+
+
+@pytest.fixture()
+def corpus(client, shared_rcg):
+    ids = []
+    for path in shared_rcg[:3]:
+        r = client.post("/api/matches", files={"file": (path.name, path.read_bytes(), "application/gzip")})
+        ids.append(r.json()["match"]["id"])
+    return ids
+
+
+def run_job(client, kind, **params):
+    r = client.post("/api/jobs", json={"kind": kind, "params": params})
+    assert r.status_code == 201, r.text
+    d = wait_for(client, r.json()["id"], lambda d: d["status"] in TERMINAL, timeout=180)
+    assert d["status"] == "succeeded", d.get("traceback")
+    return d
+
+
+def test_pass_abstraction_job(client, worker, corpus, shared_matches, shared_rcg):
+    from matchlab.services.abstraction import AbstractionSettings, abstract
+
+    done = run_job(client, "abstract", concept="PASS", match_ids=corpus)
+    run = client.get(f"/api/analyses/{done['result']['run_id']}").json()
+    direct = abstract([shared_matches[p.name] for p in shared_rcg[:3]], AbstractionSettings(concept="PASS")).report()
+    assert run["primitives"] == direct["primitives"] and run["desirable"] == direct["desirable"]
+    assert run["significant"] == len(direct["significant"])
+    v = run["validation"]
+    assert v["best_single"] == pytest.approx(direct["validation"]["best_single"])
+    assert 0.5 < v["best_single"] <= v["best_pair"] <= 1.0 and v["sign_test_p"] < 0.01
+    assert "closer_to_ball_than_opponent_1_end" in run["report"]["excluded_variables"]
+
+    hubs = client.get(f"/api/analyses/{run['id']}/hubs", params={"source": "ranked", "sort": "specificity",
+                                                                 "limit": 50}).json()
+    specs = [h["specificity"] for h in hubs["items"]]
+    assert hubs["total"] > 0 and specs == sorted(specs, reverse=True)
+    pairs = client.get(f"/api/analyses/{run['id']}/hubs", params={"size": 2, "min_broadness": 0.2}).json()
+    assert pairs["items"] and all(h["size"] == 2 and h["broadness"] >= 0.2 for h in pairs["items"])
+    assert all(t is not None for t in pairs["items"][0]["thresholds"])
+    reps = client.get(f"/api/analyses/{run['id']}/representatives", params={"kind": "representative"}).json()
+    assert reps and reps[0]["payload"]["concept"] == "PASS"
+
+
+def test_strategy_abstraction_lists_maximal_hubs(client, worker, corpus):
+    done = run_job(client, "abstract", concept="winning strategy", match_ids=corpus)
+    run = client.get(f"/api/analyses/{done['result']['run_id']}").json()
+    assert run["concept"] == "WINNING STRATEGY" and run["primitives"] == 6  # 3 matches x 2 teams
+    assert run["hubs"] > 0 and run["validation"] is None
+    page = client.get(f"/api/analyses/{run['id']}/hubs", params={"source": "closed", "sort": "support"}).json()
+    assert page["total"] == run["hubs"]
+    supports = [h["support"] for h in page["items"]]
+    assert supports == sorted(supports, reverse=True) and supports[0] <= run["desirable"]
+    bad = client.post("/api/jobs", json={"kind": "abstract", "params": {"concept": "DRIBBLE", "match_ids": corpus}})
+    assert bad.status_code == 422 and "unknown concept" in str(bad.json()["detail"])
+    bad = client.post("/api/jobs", json={"kind": "abstract", "params": {"concept": "PASS", "match_ids": [999]}})
+    assert bad.status_code == 404

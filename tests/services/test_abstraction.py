@@ -1,0 +1,81 @@
+"""The abstraction run end to end on the shared logs, and the CLI that prints it."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from matchlab.services.abstraction import MULTILEVEL_TRIPLES, AbstractionSettings, abstract, multilevel
+
+
+@pytest.fixture(scope="module")
+def corpus(shared_matches):
+    return list(shared_matches.values())
+
+
+def test_pass_abstraction_on_all_shared_logs(corpus):
+    r = abstract(corpus, AbstractionSettings(concept="PASS"))
+    rep = r.report()
+    assert rep["primitives"] == rep["desirable"] + rep["undesirable"] and rep["indifferent"] == 0
+    # outcome-revealing variables are left out of the classifier by default
+    assert rep["excluded_variables"] == ["closer_to_ball_than_opponent_1_end"]
+    assert "closer_to_ball_than_opponent_1_end" not in r.variables
+    v = rep["validation"]
+    # the method beats chance by far on held-out balanced passes (thesis §4.3.4: 80 / 90.7 / 93.9 %)
+    assert 0.75 < v["best_single"] <= v["best_pair"] <= v["best_triple"] <= 1.0
+    assert v["sign_test_p"] < 1e-6 and v["more_desirable"] > 5 * v["more_undesirable"]
+    assert v["n_test"][0] == v["n_test"][1]  # balanced held-out set
+    # ranked hubs: best specificity never falls as hubs grow (every superset was searched)
+    best = [hs[0]["specificity"] for _, hs in sorted(rep["ranked_hubs"].items(), key=lambda kv: int(kv[0])) if hs]
+    assert len(best) == 8 and all(b >= 0.2 for b in best)
+    assert rep["hubs"] is None  # too many desirable primitives to list every maximal hub
+
+
+def test_including_outcome_variables_is_an_explicit_choice(corpus):
+    r = abstract(corpus[:3], AbstractionSettings(concept="PASS", include_outcome_variables=True, validate=False))
+    assert "closer_to_ball_than_opponent_1_end" in r.variables and r.excluded == ()
+
+
+def test_plays_classified_by_goal_difference_and_by_comparison(corpus):
+    r = abstract(corpus, AbstractionSettings(concept="IN HOME"))
+    c = r.counts
+    # one primitive per team and match; the drawn match's two teams are indifferent (Listing 4.4)
+    assert c["primitives"] == 2 * len(corpus) and c["indifferent"] == 2 * sum(
+        m.meta.final_score[0] == m.meta.final_score[1] for m in corpus)
+    assert r.closed is not None and len(r.closed) > 0
+    # every maximal hub is a closed set of the desirable incidence: support = rows containing it
+    inc = r.closed
+    assert all(h.support <= c["desirable"] for h in inc.hubs)
+    cmp = abstract(corpus, AbstractionSettings(concept="IN HOME", compare_with="IN AWAY"))
+    assert cmp.counts["desirable"] == cmp.counts["undesirable"] == 2 * len(corpus)
+    # the ball's half is the criterion itself, so it separates IN HOME from IN AWAY perfectly
+    top = cmp.closed.ranked("support")[0]
+    assert top.support == 2 * len(corpus) and top.specificity == 1.0
+
+
+def test_multilevel_table_for_the_four_plays(corpus):
+    rep = multilevel(corpus).to_dict()
+    assert [(r["gamma"], r["alpha"], r["beta"]) for r in rep["rows"]] == list(MULTILEVEL_TRIPLES)
+    for r in rep["rows"]:
+        n_vars = r["n_insignificant"] + r["n_partial"] + r["n_significant"]
+        assert n_vars == 66  # every strategy-table variable lands in one of the three groups
+        assert sum(r["accuracy_histogram"].values()) == r["gamma_hubs"] == rep["hub_counts"][r["gamma"]]
+        assert r["exact"] <= r["accuracy_histogram"]["95-100"]
+
+
+def test_abstract_cli_json(shared_rcg):
+    files = [str(p) for p in shared_rcg[:2]]
+    p = subprocess.run([sys.executable, "-m", "matchlab", "abstract", *files, "--concept", "PASS", "--json"],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    d = json.loads(p.stdout)
+    assert {"significant", "common", "ranked_hubs", "validation"} <= set(d)
+    assert set(d["validation"]) >= {"best_single", "best_pair", "best_triple", "sign_test_p"}
+    assert all(s["relation"] in (">", "<", "in") for s in d["significant"])
+    bad = subprocess.run([sys.executable, "-m", "matchlab", "abstract", *files, "--concept", "DRIBBLE"],
+                         capture_output=True, text=True, timeout=300)
+    assert bad.returncode == 2 and "DRIBBLE" in bad.stderr
