@@ -73,7 +73,9 @@ def server(tmp_path_factory) -> Server:
             proc.wait()
 
 
-@pytest.fixture(scope="session")
+# Module scope, not session: Playwright's sync API keeps an asyncio loop running on the main
+# thread while it is open, and later tests calling asyncio.run() would fail.
+@pytest.fixture(scope="module")
 def browser():
     if not CHROMIUM.exists():
         pytest.skip(f"Debian Chromium not found at {CHROMIUM} (apt-get install chromium; `make test` does it)")

@@ -31,7 +31,7 @@ def cached_match(request: Request, session, match_id: int):
 async def upload_match(session: SessionDep, settings: SettingsDep, file: Annotated[UploadFile, File()]):
     data = await file.read(settings.max_upload_bytes + 1)
     if len(data) > settings.max_upload_bytes:
-        raise HTTPException(status.HTTP_413_REQUEST_ENTITY_TOO_LARGE,
+        raise HTTPException(413,
                             f"upload larger than the limit of {settings.max_upload_bytes} bytes")
     name = file.filename or "upload"
     match = read_match(data, name=name)  # LogFormatError -> 422 (see app.py)
