@@ -64,3 +64,34 @@ def test_strategy_abstraction_lists_maximal_hubs(client, worker, corpus):
     assert bad.status_code == 422 and "unknown concept" in str(bad.json()["detail"])
     bad = client.post("/api/jobs", json={"kind": "abstract", "params": {"concept": "PASS", "match_ids": [999]}})
     assert bad.status_code == 404
+
+
+def test_primitives_api_measures_once_and_serves_csv(client, corpus):
+    ids = ",".join(map(str, corpus[:2]))
+    first = client.get("/api/primitives", params={"match_ids": ids, "concept": "PASS", "limit": 5})
+    assert first.status_code == 200, first.text
+    d = first.json()
+    assert d["cached"] is False and d["total"] == d["summary"]["primitives"] and len(d["rows"]) == 5
+    assert d["aliases"][0] == "x1" and d["variables"][0] == "pass_duration"
+    again = client.get("/api/primitives", params={"match_ids": ids, "concept": "PASS", "limit": 5}).json()
+    assert again["cached"] is True and again["rows"] == d["rows"]
+    csv = client.get("/api/primitives.csv", params={"match_ids": ids, "concept": "PASS", "aliases": True})
+    assert csv.headers["content-type"].startswith("text/csv")
+    lines = csv.text.strip().splitlines()
+    assert len(lines) == d["total"] + 1 and "x99" in lines[0].split(",")
+    assert client.get("/api/primitives", params={"match_ids": "1,x"}).status_code == 422
+    assert client.get("/api/primitives", params={"match_ids": ids, "concept": "DRIBBLE"}).status_code == 422
+
+
+def test_cli_runs_the_abstraction_on_all_stored_matches(client, worker, corpus, env):
+    import json
+    import subprocess
+    import sys
+
+    p = subprocess.run([sys.executable, "-m", "matchlab", "jobs", "run", "abstract", "--all-matches",
+                        "-p", "concept=PASS", "--wait", "--json"], capture_output=True, text=True, env=env, timeout=300)
+    assert p.returncode == 0, p.stderr
+    d = json.loads(p.stdout)
+    assert d["status"] == "succeeded" and d["params"]["match_ids"] == corpus
+    run = client.get(f"/api/analyses/{d['result']['run_id']}").json()
+    assert run["match_ids"] == corpus and run["validation"]["best_single"] == d["result"]["validation"]["best_single"]

@@ -27,6 +27,7 @@ _ROUTERS: tuple[str, ...] = (
     "matchlab.api.routes.jobs",
     "matchlab.api.routes.games",
     "matchlab.api.routes.analyses",
+    "matchlab.api.routes.primitives",
     "matchlab.api.routes.space",
     "matchlab.api.routes.export",
     "matchlab.api.routes.live",

@@ -150,6 +150,7 @@ def run(
     wait: Annotated[bool, typer.Option(help="wait and show a progress bar")] = False,
     local: Annotated[bool, typer.Option(help="run here instead of on the queue (implies --wait)")] = False,
     no_reuse: Annotated[bool, typer.Option("--no-reuse", help="run again even if an identical job succeeded")] = False,
+    all_matches: Annotated[bool, typer.Option("--all-matches", help="set match_ids to every stored match")] = False,
     as_json: Annotated[bool, typer.Option("--json")] = False,
 ):
     """Submit a job of KIND; with --wait, follow it to the end."""
@@ -158,9 +159,16 @@ def run(
     from matchlab.store.db import session_scope
 
     settings = _settings()
+    values = _parse_params(param, params)
     try:
         with session_scope(settings.resolved_database_url) as s:
-            job, reused = service.submit(s, settings, kind, _parse_params(param, params), reuse=not no_reuse)
+            if all_matches:
+                from sqlalchemy import select
+
+                from matchlab.store.models import MatchRow
+
+                values["match_ids"] = list(s.scalars(select(MatchRow.id).order_by(MatchRow.id)))
+            job, reused = service.submit(s, settings, kind, values, reuse=not no_reuse)
             job_id = job.id
     except service.JobParamsError as exc:
         fail(f"{exc}: " + "; ".join(f"{'.'.join(map(str, e['loc']))}: {e['msg']}" for e in exc.errors))

@@ -67,9 +67,19 @@ def _load(ctx, match_ids: list[int], stop: float):
 
 def _abstract(ctx, p: AbstractParams) -> JobOutput:
     from matchlab.services.abstraction import abstract, store_run
+    from matchlab.services.measurements import measurement_for
 
-    matches = _load(ctx, p.match_ids, 0.15)
-    result = abstract(matches, p.settings(), progress=lambda f, m: ctx.progress(0.15 + 0.8 * f, m))
+    settings = p.settings()
+    ctx.progress(0.02, f"measuring {settings.concept} primitives (or reading them from the store)")
+    # Stored measurements are keyed by their inputs, so writing them early is idempotent.
+    with ctx.session() as s:
+        measured, _ = measurement_for(s, p.match_ids, settings.concept, each=settings.each)
+        opposite = None
+        if settings.compare_with:
+            opposite, _ = measurement_for(s, p.match_ids, settings.compare_with, each=settings.each)
+    ctx.progress(0.3, "measured")
+    result = abstract([], settings, measurement=measured, opposite=opposite,
+                      progress=lambda f, m: ctx.progress(0.3 + 0.65 * f, m))
     report = result.report(top=5)
     summary = {k: report[k] for k in ("concept", "matches", "primitives", "desirable", "undesirable", "indifferent")}
     summary["n_significant"], summary["n_common"] = len(report["significant"]), len(report["common"])

@@ -1,0 +1,41 @@
+"""Primitives × variables of a concept over stored matches, measured once and kept (thesis
+Listings 4.1-4.2). The artifact's key is the measurement's own input hash (the matches'
+sha256s, the concept, the cut and the catalogue version), so any change to those measures
+afresh and an identical request reads the stored matrix."""
+
+from __future__ import annotations
+
+import gzip
+import json
+from collections.abc import Callable, Sequence
+
+from sqlalchemy.orm import Session
+
+from matchlab.concepts.catalogue import catalogue as get_catalogue
+from matchlab.concepts.measure import Measurement, input_hash, measure
+from matchlab.concepts.primitives import get_concept
+from matchlab.model.match import Match
+from matchlab.store import crud
+
+KIND = "measurement"
+
+
+def measurement_key(session: Session, match_ids: Sequence[int], concept: str, each: bool | None) -> str:
+    c = get_concept(concept)
+    shas = [crud.get_match_row(session, i).sha256 for i in match_ids]
+    return input_hash(shas, c.name, each=each, catalogue=get_catalogue(c.catalogue).name)
+
+
+def measurement_for(session: Session, match_ids: Sequence[int], concept: str, *, each: bool | None = None,
+                    load: Callable[[int], Match] | None = None) -> tuple[Measurement, bool]:
+    """(measurement, cached): the stored one, or measured now and stored (committed at once)."""
+    key = measurement_key(session, match_ids, concept, each)
+    row = crud.get_artifact(session, KIND, key)
+    if row is not None:
+        return Measurement.from_dict(json.loads(gzip.decompress(row.blob))), True
+    load = load or (lambda i: crud.load_match(session, i))
+    m = measure([load(i) for i in match_ids], get_concept(concept), each=each)
+    crud.put_artifact(session, KIND, key, blob=gzip.compress(json.dumps(m.to_dict()).encode()),
+                      match_id=match_ids[0] if len(match_ids) == 1 else None)
+    session.commit()
+    return m, False
