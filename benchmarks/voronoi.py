@@ -18,27 +18,12 @@ import time
 from pathlib import Path
 
 import numpy as np
-import shapely
 
 from matchlab.io import read_match
 from matchlab.spatial import team_cell_areas
+from matchlab.spatial.reference import shapely_areas
 
 DEFAULT = Path(__file__).resolve().parents[2] / "shared" / "data" / "rcg" / "m05_HELIOS_base_21-vs-0_WEBase.rcg.gz"
-
-
-def shapely_areas(points: np.ndarray, bounds) -> np.ndarray:
-    """(T, P) reference areas, one frame at a time."""
-    box = shapely.box(*bounds)
-    out = np.full(points.shape[:2], np.nan)
-    for t, pts in enumerate(points):
-        ok = ~np.isnan(pts).any(axis=1)
-        cells = shapely.get_parts(shapely.voronoi_polygons(shapely.multipoints(pts[ok]), extend_to=box, ordered=True))
-        bad = ~shapely.is_valid(cells)
-        if bad.any():
-            cells[bad] = shapely.make_valid(cells[bad])
-        out[t, ok] = shapely.area(shapely.intersection(cells, box))
-    return out
-
 
 def best_of(f, n: int) -> float:
     times = []
@@ -47,7 +32,6 @@ def best_of(f, n: int) -> float:
         f()
         times.append(time.perf_counter() - t0)
     return min(times)
-
 
 def main() -> None:
     path = Path(sys.argv[1]) if len(sys.argv) > 1 else DEFAULT
@@ -74,7 +58,6 @@ def main() -> None:
     print(f"ratio_vs_shapely: {t_ref / t_ours:.1f}")
     if diff > 1e-6 or not same_nan:
         raise SystemExit("matchlab and shapely disagree")
-
 
 if __name__ == "__main__":
     main()

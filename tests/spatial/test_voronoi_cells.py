@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import shapely
 
-from conftest import shapely_areas
+from matchlab.spatial.reference import shapely_areas
 from matchlab.errors import AnalysisError
 from matchlab.model import ROBOCUP_2D_PITCH
 from matchlab.spatial import cell_areas, cell_polygons, diagram, team_cell_areas, team_share

@@ -7,7 +7,7 @@ import pytest
 import shapely
 from scipy.spatial import Delaunay
 
-from conftest import shapely_areas
+from matchlab.spatial.reference import shapely_areas
 from matchlab.spatial import diagram, team_cell_areas, team_space
 
 pytestmark = pytest.mark.shared_data
