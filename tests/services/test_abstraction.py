@@ -79,3 +79,18 @@ def test_abstract_cli_json(shared_rcg):
     bad = subprocess.run([sys.executable, "-m", "matchlab", "abstract", *files, "--concept", "DRIBBLE"],
                          capture_output=True, text=True, timeout=300)
     assert bad.returncode == 2 and "DRIBBLE" in bad.stderr
+
+
+def test_cross_league_common_hubs_are_shared_by_both_corpora(corpus):
+    from matchlab.services.abstraction import cross_league, team_size
+
+    a, b = corpus[:6], corpus[6:]
+    rep = cross_league(a, b, "IN AWAY")
+    assert rep["team_size"] == [team_size(a), team_size(b)] == [11, 11] and rep["scaled_to"] == 11
+    shared = {v["name"] for v in rep["shared_variables"]}
+    assert rep["common_hubs"] > 0
+    for h in rep["largest_per_support"]:
+        assert set(h["variables"]) <= shared
+        assert 1 <= h["support_a"] <= rep["desirable"][0] and 1 <= h["support_b"] <= rep["desirable"][1]
+    # a variable on opposite sides of the mean in the two corpora never enters a common hub
+    assert not shared & set(rep["opposite_variables"])

@@ -23,6 +23,8 @@ def _pct(x) -> str:
 
 
 def register(app: typer.Typer) -> None:
+    register_crossleague(app)
+
     @app.command()
     def abstract(
         files: Annotated[list[Path], typer.Argument(help="log files (the corpus)")],
@@ -100,3 +102,34 @@ def register(app: typer.Typer) -> None:
             typer.echo(f"{r['gamma']:<18} {r['alpha']:<5} {r['beta']:<5} {r['n_insignificant']:>5} {r['n_partial']:>7} "
                        f"{r['n_significant']:>6} {r['n_conflicting']:>8} {r['gamma_hubs']:>5} {r['exact']:>6}  "
                        f"{r['refined_exact']:>6}")
+
+
+def _paths(items: list[Path]) -> list[Path]:
+    from matchlab.cli.matches import _expand
+
+    return _expand(items)
+
+
+def register_crossleague(app: typer.Typer) -> None:
+    @app.command()
+    def crossleague(
+        a: Annotated[list[Path], typer.Option("--a", help="a log (or folder) of the first league; repeat")],
+        b: Annotated[list[Path], typer.Option("--b", help="a log (or folder) of the second league; repeat")],
+        concept: Annotated[str, typer.Option(help="the concept in both, e.g. IN HOME or IN AWAY (§4.10)")] = "IN HOME",
+        as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+    ):
+        """Variables and hubs common to a concept in two leagues, team-size variables scaled (§4.10)."""
+        from matchlab.services.abstraction import cross_league
+
+        try:
+            report = cross_league(_read(_paths(a), as_json), _read(_paths(b), as_json), concept)
+        except MatchlabError as exc:
+            fail(str(exc))
+        if as_json:
+            echo_json(report)
+            return
+        typer.echo(f"{report['concept']}: team sizes {report['team_size'][0]} and {report['team_size'][1]}, counts "
+                   f"scaled to {report['scaled_to']}; {len(report['shared_variables'])} variables significant in both "
+                   f"({len(report['opposite_variables'])} on opposite sides), {report['common_hubs']} common hubs")
+        for h in report["largest_per_support"][:10]:
+            typer.echo(f"  {h['support_a']:>3} + {h['support_b']:<3} <{', '.join(h['variables'])}; R>")

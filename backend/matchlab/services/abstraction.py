@@ -364,3 +364,48 @@ def _json_default(o):
     if isinstance(o, np.ndarray):
         return o.tolist()
     raise TypeError(type(o).__name__)
+
+
+def team_size(matches: Sequence[Match]) -> int:
+    """Players a side: the most slots of one team ever on the pitch in these matches."""
+    return max(int(m.present.any(axis=0).sum(axis=1).max()) for m in matches)
+
+
+def cross_league(matches_a: Sequence[Match], matches_b: Sequence[Match], concept: str = "IN HOME", *,
+                 settings: AbstractionSettings | None = None) -> dict:
+    """§4.10: variables and hubs common to the same concept in two corpora (e.g. RoboCup 11 a
+    side and Mirosot 5 a side). Count variables of the larger-team corpus are scaled to the
+    smaller team size first (catalogue :class:`TeamSize`, ``counts``); each corpus is classified
+    on its own (its own Ma) and hubs shared by at least one desirable primitive of each are kept."""
+    from matchlab.concepts.catalogue.scaling import rescale_matrix
+    from matchlab.concepts.leagues import common_hubs
+
+    s = settings or AbstractionSettings(concept=concept)
+    c = get_concept(concept)
+    size_a, size_b = team_size(matches_a), team_size(matches_b)
+    to = min(size_a, size_b)
+    out = {"concept": c.name, "team_size": [size_a, size_b], "scaled_to": to}
+    sides = []
+    for matches, size in ((matches_a, size_a), (matches_b, size_b)):
+        m = measure(matches, c, each=s.each)
+        cat = get_catalogue(m.catalogue)
+        by_name = {v.name: v for v in cat.variables}
+        X = rescale_matrix(tuple(by_name[n] for n in m.variables), m.matrix, home=(size, to))
+        labels = _labels(m, s, c.level)
+        classes = classify_variables(X, labels, m.variables, s.common_tolerance)
+        sides.append((X, labels == DESIRABLE, classes, m))
+    (Xa, da, ca, ma), (Xb, db, cb, mb) = sides
+    common = common_hubs(Xa, da, ca, Xb, db, cb)
+    out.update({
+        "primitives": [int(ma.shape[0]), int(mb.shape[0])],
+        "desirable": [int(da.sum()), int(db.sum())],
+        "significant": [len(ca.significant), len(cb.significant)],
+        "shared_variables": [v.to_dict() for v in common.variables],
+        "opposite_variables": list(common.opposite),
+        "common_hubs": len(common.hubs),
+        "largest_per_support": [
+            {"variables": list(h.variables), "support_a": a, "support_b": b, "size": h.size}
+            for h, a, b in sorted(zip(common.hubs.hubs, common.support_a, common.support_b),
+                                  key=lambda x: (-(x[1] + x[2]), -x[0].size))[:20]],
+    })
+    return out
