@@ -151,3 +151,24 @@ def test_publishing_needs_the_token_and_reaches_subscribers(client):
         assert client.delete("/api/live/lab").status_code == 401
         assert client.delete("/api/live/lab", headers=AUTH).status_code == 204
     assert client.get("/api/live").json() == []
+
+
+def test_cells_of_one_frame(client, shared_rcg):
+    import numpy as np
+
+    from matchlab.io import read_match
+    from matchlab.spatial import team_cell_areas
+
+    path = shared_rcg[0]
+    mid = client.post("/api/matches", files={"file": (path.name, path.read_bytes(), "application/gzip")}).json()["match"]["id"]
+    d = client.get(f"/api/matches/{mid}/cells", params={"frame": 1500}).json()
+    m = read_match(path)
+    expected = team_cell_areas(m.players[1500:1501], m.pitch)[0]
+    got = np.array([[np.nan if a is None else a for a in team] for team in d["areas"]])
+    np.testing.assert_allclose(got, expected, atol=1e-3, equal_nan=True)
+    assert abs(np.nansum(got) - m.pitch.area) < 1e-2
+    for (ta, sa), (tb, sb) in d["neighbours"]:
+        assert d["cells"][ta][sa] is not None and d["cells"][tb][sb] is not None
+    own = {tuple(sorted((sa, sb))) for (ta, sa), (tb, sb) in d["neighbours"] if ta == tb == 0}
+    assert own == {tuple(sorted(e)) for e in d["team_trees"][0]}
+    assert client.get(f"/api/matches/{mid}/cells", params={"frame": 10 ** 6}).status_code == 422

@@ -11,8 +11,9 @@ The results are computed and stored by :mod:`matchlab.services.match_analysis`.
 from __future__ import annotations
 
 import json
+from typing import Annotated
 
-from fastapi import APIRouter, Request
+from fastapi import APIRouter, HTTPException, Query, Request
 from pydantic import BaseModel, Field
 
 from matchlab.api.deps import SessionDep
@@ -103,3 +104,49 @@ def get_events(match_id: int, request: Request, session: SessionDep):
     payload, cached = computed_once(session, EVENTS, match_id, lambda: cached_match(request, session, match_id))
     return EventsOut(match_id=match_id, cached=cached, teams=[TeamEventsOut(**t) for t in payload["teams"]],
                      events=payload)
+
+
+class CellsOut(BaseModel):
+    match_id: int
+    frame: int
+    cycle: int
+    cells: list[list[list[list[float]] | None]] = Field(
+        description="[team][slot]: the player's bounded Voronoi cell, counter-clockwise (x, y) m; null if absent")
+    areas: list[list[float | None]] = Field(description="[team][slot] cell area, m²")
+    neighbours: list[list[list[int]]] = Field(
+        description="Delaunay edges restricted to the pitch, as [[team, slot], [team, slot]] pairs")
+    team_trees: list[list[list[int]]] = Field(description="[team]: slot pairs of that team's tree edges")
+
+
+@router.get("/{match_id}/cells", response_model=CellsOut, responses={404: {"description": "no such match"}})
+def get_cells(match_id: int, request: Request, session: SessionDep,
+              frame: Annotated[int, Query(ge=0, description="frame index (0-based)")] = 0):
+    """One frame's player space and structure (thesis §3.3.1, Fig. 3.13), for other clients."""
+    import numpy as np
+
+    from matchlab.live.frame import Frame
+    from matchlab.viewer.scene import delaunay_edges, team_cells, team_tree_edges
+
+    crud.get_match_row(session, match_id)
+    m = cached_match(request, session, match_id)
+    if frame >= m.n_frames:
+        raise HTTPException(422, f"frame {frame} is past the match's last frame ({m.n_frames - 1})")
+    f = Frame(t=float(m.t[frame]), ball=m.ball[frame], players=m.players[frame], cycle=int(m.frame[frame]))
+    polys = team_cells(f, m.pitch.bounds)
+    n = f.n_slots
+    edges = delaunay_edges(f, m.pitch)
+    trees = team_tree_edges(edges, n)
+
+    def area(p) -> float | None:
+        if p is None:
+            return None
+        x, y = p[:, 0], p[:, 1]
+        return round(float(0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))), 4)
+
+    return CellsOut(
+        match_id=match_id, frame=frame, cycle=int(m.frame[frame]),
+        cells=[[None if p is None else np.round(p, 4).tolist() for p in team] for team in polys],
+        areas=[[area(p) for p in team] for team in polys],
+        neighbours=[[[int(a // n), int(a % n)], [int(b // n), int(b % n)]] for a, b in edges.tolist()],
+        team_trees=[[[int(a % n), int(b % n)] for a, b in t.tolist()] for t in trees],
+    )
