@@ -9,7 +9,10 @@ the home team wins when it owns more than half of it.
 all strategies were played against the same set of random opponents": game g of a series
 with seed s always meets the opponents drawn from ``default_rng([s, g])``, whatever the
 strategy; a strategy's own random choices come from a separate stream ``[s, g, 1]``.
-Opponents are continuous points (the thesis does not say they were integer).
+Opponents are continuous points (the thesis does not say they were integer). Random draws
+its pieces from the same distribution, so its expected share is exactly 50 % whatever the
+distribution: Table 3.5's 51.9 % (and our 48.9 % on seed 0) is sampling noise, about two (one)
+standard errors of a 100-game mean from 50.
 
 Areas come from ``cell_areas(points (T, P, 2), bounds) -> (T, P)`` (NaN rows for absent
 points), by default :func:`matchlab.spatial.voronoi.cell_areas`; pass ``areas=`` to use

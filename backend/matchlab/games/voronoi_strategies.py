@@ -21,41 +21,63 @@ Readings of §3.3.3 (each strategy's description there, with §3.3.1-§3.3.2's s
 - Two-on-one — the takeover of Cheong et al. (Fig. 3.15): two pieces on opposite sides of each
   of the strongest (largest-cell) opponents, along the same O-P line; the odd piece marks the
   next strongest one-on-one. For five pieces: 2 + 2 + 1 on the three largest cells.
-- Radius — weak marking: pieces at the centres (centroids, moved onto the segment when they
-  fall outside it) of the *segments* the empty circles cut the arena into — maximal connected
-  regions covered by the same set of circles, the "overlapping segments" of Figs. 3.9-3.11 —
-  best segment first by cumulative radius (sum of the radii of the circles covering it), one
-  piece per segment.
-- Overlap — as Radius, ranking segments by how many circles overlap there (ties: larger
-  segment first).
-- Exclusive Radius / Exclusive Overlap — as above, but "as more pieces are placed, radii of
-  circles used in previous placements are discarded": after each placement the circles
-  covering its segment stop counting for the next ones (when every circle is used, all count
-  again). The non-exclusive versions only consume the segment itself, so they can stack
-  pieces in neighbouring segments of the same large circles ("focus more resources on larger
-  opponent areas").
+- Radius — weak marking (§3.3.2): "pieces are placed in overlapping segments of Delaunay
+  circumcircles with the largest cumulative radius". The circles are the opponents' empty
+  circles (below); an *overlapping segment* is the whole common part of a group of them, a
+  region of the arena no further circle enters (:func:`.voronoi_structures.whole_overlaps`).
+  Segments are ranked by cumulative radius (the sum of their circles' radii), one piece per
+  segment, at its centre (its centroid; the segment is convex).
+- Overlap — as Radius, ranking by how many circles overlap there (ties: larger segment
+  first): "the centre of the most overlapped circumcircle segments".
+- Exclusive Radius / Exclusive Overlap — "as more pieces are placed, [radii of] circles used
+  in previous placements are discarded from any new placement calculations": after each
+  placement the circles of its segment are dropped and the segments of the remaining circles
+  recomputed (a dropped circle no longer cuts them). A placement uses up about three of the
+  dozen circles, so in about half the games they run out before the fifth piece; then every
+  circle counts again, and, as in the standard versions, a segment that already holds a piece
+  is passed over. (The thesis does not say what happens then; restarting from the top
+  segment brings the exclusive figures down to the thesis's, see the README, but puts late
+  pieces on or beside the first, against the stated aim "to avoid overly populating one area
+  of pitch".)
 - Vertices — pieces on the Voronoi vertices of the opponents' bounded diagram (corners and
   boundary crossings included) farthest from their nearest opponent.
 - Grid — Fekete and Meijer's 1 x n grid: n pieces evenly spaced along the long axis of the
   arena, on its centre line, whatever the opponents do.
 
 Which circles (documented reading, ``Arena.circles``). The default, ``"bounded"``, takes the
-empty circles of the *bounded* diagram (:func:`.voronoi_structures.empty_circles`): the
-Delaunay circumcircles whose centres, Voronoi vertices, lie in the arena, plus one empty circle
-on every vertex the boundary adds. ``"delaunay"`` takes every circumcircle of the opponents'
-Delaunay triangles. The hull triangles of five random points are often thin, their circles
-enormous and centred far off the arena; ranked by radius or overlap they pull the pieces into
-slivers along the edges, and all four weak strategies then average 40-45 %, below Random —
-against §3.5's summary that the structures are "at worst, above average". The bounded circles
-keep the four above Random and Grid's rivals, but not in Table 3.5's order: see the games
-README for the figures.
+empty circles of the *bounded* diagram (:func:`.voronoi_structures.empty_circles`): one on
+every vertex of the opponents' Voronoi diagram clipped to the arena — the Delaunay
+circumcircles centred in the arena, plus those the boundary adds; they are the circumcircles,
+centred in the arena, of the opponents triangulated together with their mirror images in the
+four sides (the usual way to bound a diagram, §3.3: "it is straightforward to implement a
+boundary"). ``"delaunay"`` takes every circumcircle of the opponents' own Delaunay triangles.
+The hull triangles of five random points are often thin, their circles enormous and centred
+far off the arena, and they dominate the cumulative radius: a single piece in the segment of
+largest cumulative radius takes 15 % of the arena on average against 28 % with the bounded
+circles (the best integer point takes 31 %), and the four weak strategies average 40-45 %,
+below Random, against §3.5's summary that the structures are "at worst, above average".
+
+Which segments (documented reading, ``Arena.segments``). The default, ``"overlaps"``, takes
+only the whole overlaps. §3.3.1 draws an overlapping segment as the region where circles
+"intersect to form a common segment" (Fig. 3.11(b)), the lens of two empty circles in
+Fig. 3.9(a): a region bounded by arcs of its own circles. A cell of the arrangement that a
+further circle bites into is not such a segment but the fringe of a larger overlap (the one
+including that circle), and its cumulative radius is nearly that overlap's. ``"cells"`` (the
+earlier reading) ranks every cell, and the top five are then mostly neighbouring fringes of the
+same few large circles: the pieces crowd one empty space and take area from each other (Radius
+52.4 %, Overlap 53.5 % over 100 games, both below their exclusive versions, the reverse of
+Table 3.5). With whole overlaps the pieces go to distinct local maxima of overlap and radius —
+"large but highly neighboured spaces", often around one large opponent cell ("focus more
+resources on larger opponent areas"). Figures for both readings, the raster's effect and the
+readings that were rejected are in the games README.
 
 Strong-marking distance (documented choice): ``mark_distance`` = 1 unit by default, the one
 cell of adjacency of the Space-Time Possession Game carried over to the 64 x 48 arena ("players
 move closely adjacent to opponents", §3.2.2).
 
-When there are fewer segments than pieces, the remaining pieces go round the ranking again,
-each at the segment pixel farthest from the pieces already in that segment.
+Segments are found on a raster of ``SEGMENT_STEP`` = 0.5 units. When there are fewer
+segments than pieces, the remaining pieces go round the ranking again, each at the segment
+pixel farthest from the pieces already in that segment.
 """
 
 from __future__ import annotations
@@ -73,6 +95,7 @@ from matchlab.games.voronoi_structures import (
     empty_circles,
     segments,
     summarise_cells,
+    whole_overlaps,
 )
 
 SEGMENT_STEP = 0.5  # raster pixel of the circle arrangement, arena units
@@ -87,10 +110,14 @@ class Arena:
     height: float = 48.0
     mark_distance: float = 1.0
     circles: str = "bounded"  # weak marking's circles: "bounded" or "delaunay" (see above)
+    segments: str = "overlaps"  # weak marking's segments: "overlaps" or "cells" (see above)
 
     def __post_init__(self) -> None:
         if self.circles not in ("bounded", "delaunay"):
             raise AnalysisError(f"circles must be 'bounded' or 'delaunay', got {self.circles!r}")
+        if self.segments not in ("overlaps", "cells"):
+            raise AnalysisError(
+                f"segments must be 'overlaps' or 'cells', got {self.segments!r}")
         if self.width <= 0 or self.height <= 0:
             raise AnalysisError(
                 f"arena must have a positive size, got {self.width} x {self.height}")
@@ -186,9 +213,77 @@ def two_on_one(opp, n, arena, rng, areas):
 
 
 # -- weak marking -----------------------------------------------------------------------
+def _circles(opp: np.ndarray, arena: Arena) -> tuple[np.ndarray, np.ndarray]:
+    if arena.circles == "bounded":
+        return empty_circles(opp, arena.bounds)
+    return circumcircles(opp)
+
+
+def _point_in(segs: Segments, s: int, pieces: list[np.ndarray]) -> np.ndarray:
+    """Segment s's centre, or, when it already holds pieces, its pixel farthest from them."""
+    held = [p for p, t in zip(pieces, segs.at(np.array(pieces)) if pieces else []) if t == s]
+    if not held:
+        return segs.centres[s]
+    cand = segs.pixels[segs.labels == s + 1]
+    gap = np.min(((cand[:, None, :] - np.array(held)[None]) ** 2).sum(-1), axis=1)
+    return cand[int(np.argmax(gap))]
+
+
+def _best_overlap(segs: Segments, whole: np.ndarray, radii: np.ndarray, by: str,
+                  pieces: list[np.ndarray]) -> int | None:
+    """The best segment holding none of ``pieces``: whole overlaps first, then the other
+    cells (only when every whole overlap is taken); ties go to the larger segment. None when
+    every segment holds a piece."""
+    if len(segs) == 0:
+        return None
+    key = segs.cover @ radii if by == "radius" else segs.cover.sum(1).astype(float)
+    free = np.ones(len(segs), bool)
+    if pieces:
+        held = segs.at(np.array(pieces))
+        free[held[held >= 0]] = False
+    for cand in (whole & free, free):
+        if cand.any():
+            k = np.where(cand, key, -np.inf)
+            best = np.flatnonzero(k == k.max())
+            return int(best[np.argmax(segs.areas[best])])
+    return None
+
+
+def _overlap_marking(centres: np.ndarray, radii: np.ndarray, n: int, bounds: Bounds, by: str,
+                     exclusive: bool) -> np.ndarray | None:
+    """Weak marking on whole overlaps (the default reading): (n, 2), or None without circles.
+
+    Standard: one piece per segment of the opponents' circles, best first. Exclusive: each
+    placement drops the circles of its segment and recomputes the segments of the rest; when
+    no segment of the remaining circles is free, every circle counts again.
+    """
+    full = segments(centres, radii, bounds, SEGMENT_STEP)
+    if len(full) == 0:
+        return None
+    full_whole = whole_overlaps(full)
+    used = np.zeros(len(radii), bool)  # the exclusive versions' discarded circles
+    pieces: list[np.ndarray] = []
+    for _ in range(n):
+        s = None
+        if exclusive and not used.all():
+            live = np.flatnonzero(~used)
+            segs = segments(centres[live], radii[live], bounds, SEGMENT_STEP)
+            s = _best_overlap(segs, whole_overlaps(segs), radii[live], by, pieces)
+        if s is None:  # the standard versions, or the exclusive ones out of circles
+            used[:] = False
+            live, segs = np.arange(len(radii)), full
+            s = _best_overlap(segs, full_whole, radii, by, pieces)
+            if s is None:  # more pieces than segments: round the ranking again
+                s = _best_overlap(segs, full_whole, radii, by, [])
+        pieces.append(_point_in(segs, s, pieces))
+        used[live[segs.cover[s]]] = True
+    return np.array(pieces)
+
+
 def _segment_picks(segs: Segments, radii: np.ndarray, n: int, by: str, exclusive: bool
                    ) -> np.ndarray:
-    """Indices of the segments the n pieces go to, in placement order (may repeat)."""
+    """The earlier reading (``segments="cells"``): indices of the cells the n pieces go to,
+    in placement order (may repeat), every cell of the arrangement a candidate."""
     S = len(segs)
     used_circles = np.zeros(len(radii), bool)
     used_segments = np.zeros(S, bool)
@@ -211,24 +306,24 @@ def _segment_picks(segs: Segments, radii: np.ndarray, n: int, by: str, exclusive
     return np.array(picks)
 
 
-def _weak_marking(opp, n, arena, by: str, exclusive: bool) -> np.ndarray:
-    if arena.circles == "bounded":
-        centres, radii = empty_circles(opp, arena.bounds)
-    else:
-        centres, radii = circumcircles(opp)
-    segs = segments(centres, radii, arena.bounds, SEGMENT_STEP)
-    if len(segs) == 0:  # no triangle (fewer than 3 or collinear opponents): mark instead
-        return one_on_one(opp, n, arena, None, None)
-    pieces = []
+def _cell_marking(centres: np.ndarray, radii: np.ndarray, n: int, bounds: Bounds, by: str,
+                  exclusive: bool) -> np.ndarray | None:
+    segs = segments(centres, radii, bounds, SEGMENT_STEP)
+    if len(segs) == 0:
+        return None
+    pieces: list[np.ndarray] = []
     for s in _segment_picks(segs, radii, n, by, exclusive):
-        already = [p for p, t in pieces if t == s]
-        if not already:
-            pieces.append((segs.centres[s], s))
-            continue
-        cand = segs.pixels[segs.labels == s + 1]
-        gap = np.min(((cand[:, None, :] - np.array(already)[None]) ** 2).sum(-1), axis=1)
-        pieces.append((cand[int(np.argmax(gap))], s))
-    return np.array([p for p, _ in pieces])
+        pieces.append(_point_in(segs, int(s), pieces))
+    return np.array(pieces)
+
+
+def _weak_marking(opp, n, arena, by: str, exclusive: bool) -> np.ndarray:
+    centres, radii = _circles(opp, arena)
+    mark = _overlap_marking if arena.segments == "overlaps" else _cell_marking
+    pieces = mark(centres, radii, n, arena.bounds, by, exclusive)
+    if pieces is None:  # no circle (raw Delaunay of < 3 or collinear opponents): mark instead
+        return one_on_one(opp, n, arena, None, None)
+    return pieces
 
 
 def radius(opp, n, arena, rng, areas):

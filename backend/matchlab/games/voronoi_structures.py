@@ -5,8 +5,10 @@
   centred on the vertices of the bounded diagram: a piece placed inside one neighbours every
   opponent on it, and inside several overlapping circles neighbours all of their opponents
   (Figs. 3.8-3.10);
-- the *segments* of the arena cut out by those circles: maximal connected regions covered by
-  the same set of circles (the shaded "overlapping segments" of Figs. 3.9-3.11).
+- the *cells* of the arena cut out by those circles: maximal connected regions covered by the
+  same set of circles;
+- among them the *whole overlaps*: cells that are the entire common part of their circles (no
+  further circle enters them), the shaded "overlapping segments" of Figs. 3.9(a) and 3.11(b).
 
 These are per-layout geometry for a strategy's one decision (a handful of points), so they
 use shapely and a raster of the arena; the bulk scoring of many layouts goes through
@@ -118,6 +120,13 @@ class Segments:
     def __len__(self) -> int:
         return int(self.cover.shape[0])
 
+    def at(self, points: np.ndarray) -> np.ndarray:
+        """(P,) int: the segment holding each of ``points`` (P, 2), by its nearest pixel; -1
+        outside every circle."""
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        i, j = _pixel_index(pts, self.pixels)
+        return self.labels[i, j] - 1
+
 
 def raster(bounds: Bounds, step: float) -> np.ndarray:
     """(Hpx, Wpx, 2) centres of square pixels of side ``step`` covering the arena."""
@@ -177,14 +186,50 @@ def _label_same_cover(inside: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return out, cover
 
 
+def whole_overlaps(segs: Segments) -> np.ndarray:
+    """(S,) bool: the segments that are the whole overlap of their circles.
+
+    A segment is cut out of the common part of its circles by any further circle entering it;
+    it is the whole common part when no neighbouring segment (8-neighbour pixels) lies in all of
+    its circles and more — leaving it in any direction leaves one of its own circles. Such a
+    segment is convex (discs and the arena are), so its centroid lies inside it, and both the
+    number of circles and their cumulative radius are locally greatest there. A lone circle not
+    entered by any other is the whole overlap of itself.
+    """
+    S = len(segs)
+    if S == 0:
+        return np.zeros(0, bool)
+    H, W = segs.labels.shape
+    padded = np.pad(segs.labels, 1)
+    cover = np.concatenate([np.zeros((1, segs.cover.shape[1]), bool), segs.cover])
+    size = cover.sum(1)
+    core = padded[1:-1, 1:-1]
+    cut = np.zeros(S + 1, bool)
+    for dy, dx in ((0, 1), (1, 0), (1, 1), (1, -1), (0, -1), (-1, 0), (-1, -1), (-1, 1)):
+        nb = padded[1 + dy: H + 1 + dy, 1 + dx: W + 1 + dx]
+        pair = (nb != core) & (core > 0) & (nb > 0)
+        a, b = core[pair], nb[pair]
+        # b's circles include all of a's and at least one more.
+        superset = ((cover[a] & cover[b]).sum(1) == size[a]) & (size[b] > size[a])
+        cut[a[superset]] = True
+    return ~cut[1:]
+
+
+def _pixel_index(points: np.ndarray, pix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Row and column (P,) of the pixel nearest each of ``points`` (P, 2), clipped to the raster."""
+    step = pix[0, 1, 0] - pix[0, 0, 0] if pix.shape[1] > 1 else 1.0
+    ij = np.floor((points[:, ::-1] - pix[0, 0, ::-1]) / step + 0.5).astype(int)
+    i = np.clip(ij[:, 0], 0, pix.shape[0] - 1)
+    j = np.clip(ij[:, 1], 0, pix.shape[1] - 1)
+    return i, j
+
+
 def _snap_inside(points: np.ndarray, labels: np.ndarray, pix: np.ndarray) -> np.ndarray:
     """Move each segment's centroid to its nearest pixel of that segment when outside it."""
     out = points.copy()
-    step = pix[0, 1, 0] - pix[0, 0, 0] if pix.shape[1] > 1 else 1.0
-    origin = pix[0, 0]
+    rows, cols = _pixel_index(points, pix)
     for s, p in enumerate(points):
-        i, j = np.floor((p[::-1] - origin[::-1]) / step + 0.5).astype(int)
-        if 0 <= i < labels.shape[0] and 0 <= j < labels.shape[1] and labels[i, j] == s + 1:
+        if labels[rows[s], cols[s]] == s + 1:
             continue
         mask = labels == s + 1
         cand = pix[mask]
