@@ -122,7 +122,9 @@ def register(app: typer.Typer) -> None:
         games: Annotated[int, typer.Option(min=1)] = 100,
         seed: int = 0,
         players: int = 5,
-        circles: Annotated[str, typer.Option(help="weak marking: bounded|delaunay")] = "bounded",
+        circles: Annotated[str, typer.Option(help="weak marking's circles: bounded|delaunay")] = "bounded",
+        segments: Annotated[str, typer.Option(help="weak marking's segments: overlaps (whole common parts "
+                                                   "of circles) | cells (every cell of the arrangement)")] = "overlaps",
         workers: Workers = 1,
         as_json: Json = False,
     ):
@@ -132,7 +134,7 @@ def register(app: typer.Typer) -> None:
         names = list(TABLE_3_5) if strategy.lower() == "all" else [strategy]
         out = []
         try:
-            arena = Arena(circles=circles)
+            arena = Arena(circles=circles, segments=segments)
             with _mapper(workers) as mapper:
                 for name in names:
                     s = one_round_series(name, games, seed, players, arena, map=mapper,
