@@ -3,8 +3,9 @@
     python benchmarks/hubs.py                       # synthetic PASS-like corpus, 2000 x 100
     python benchmarks/hubs.py --matrix passes.npz   # arrays X (n, m) float and labels (n,) int (1 / -1 / 0)
 
-Prints wall times and, for enumeration, the ratio of the numpy bitset miner to pyfim's fastest
-closed-set miner measured in the same run (the machine is shared: read ratios, not seconds).
+Prints wall times and, for enumeration, the ratios of the numpy bitset miner and of the C kernel
+(engine "c", when built) to pyfim's fastest closed-set miner measured in the same run (the machine
+is shared: read ratios, not seconds).
 
 Synthetic corpus: n primitives, half desirable; m variables in 12 groups, each variable a mix of
 its group's latent Gaussian (within-group correlation drawn from 0.2-0.9, like the chains of
@@ -19,7 +20,7 @@ import time
 import numpy as np
 
 from matchlab.concepts.classify import DESIRABLE
-from matchlab.concepts.closed import iter_closed, resolve_support
+from matchlab.concepts.closed import DEFAULT_ENGINE, iter_closed, resolve_support
 from matchlab.concepts.incidence import labelled_incidence
 from matchlab.concepts.ranked import top_hubs
 from matchlab.concepts.variables import classify_variables
@@ -42,8 +43,8 @@ def timed(fn):
     return out, time.perf_counter() - t
 
 
-def count_bitset(matrix, min_support):
-    return sum(len(s) for _, s in iter_closed(matrix, min_support, "bitset"))
+def count_closed(matrix, min_support, engine="bitset"):
+    return sum(len(s) for _, s in iter_closed(matrix, min_support, engine))
 
 
 def pyfim_miners(matrix, min_support, skip=()):
@@ -114,7 +115,9 @@ def main() -> None:
           " minutes at 30 % support here)")
     for pct in sorted((float(s) for s in args.supports.split(",")), reverse=True):
         minsup = resolve_support(pct / 100, len(inc.desirable))
-        found, dt_ours = timed(lambda: count_bitset(inc.desirable, minsup))
+        found, dt_ours = timed(lambda: count_closed(inc.desirable, minsup))
+        if DEFAULT_ENGINE == "c":
+            found_c, dt_c = timed(lambda: count_closed(inc.desirable, minsup, "c"))
         theirs = pyfim_miners(inc.desirable, minsup, skip)
         fastest = min(theirs, key=lambda k: theirs[k][1])
         agree = all(c == found for c, _ in theirs.values())
@@ -123,6 +126,12 @@ def main() -> None:
         for name, (c, dt) in sorted(theirs.items(), key=lambda kv: kv[1][1]):
             print(f"    pyfim {name:9s} {dt:7.2f} s (builds the list of {c} hubs)")
         print(f"    ratio bitset / fastest pyfim ({fastest}): {dt_ours / theirs[fastest][1]:.2f}")
+        if DEFAULT_ENGINE == "c":
+            print(f"    C kernel {dt_c:.2f} s (streaming, masks decoded to numpy); {found_c} closed hubs, "
+                  f"agrees with bitset: {found_c == found}")
+            print(f"    ratio_c_vs_pyfim: {dt_c / theirs[fastest][1]:.3f}")
+        else:
+            print("    ratio_c_vs_pyfim: n/a (C kernel matchlab.concepts._lcm not built)")
 
 
 if __name__ == "__main__":

@@ -15,9 +15,11 @@ LCM's prefix-preserving closure extension (Uno et al., 2004) over numpy bitsets:
 - the search is depth first and yields closed sets in batches, so memory stays bounded by the
   depth times the square of the number of frequent variables, however many hubs there are.
 
-``engine="pyfim"`` uses pyfim's closed FP-growth instead (C, faster at low support, but it builds
-the whole result list in memory before the first hub is seen). ``benchmarks/hubs.py`` compares the
-two.
+``engine="c"`` (the default when it is built) runs the same search in C (``_lcm.c``: the node's
+bitsets compressed to its own primitives, so deep nodes work on a few words), streaming in chunks
+too; ``engine="bitset"`` is the numpy/Python version it is tested against. ``engine="pyfim"`` uses
+pyfim's closed FP-growth (C, but it builds the whole result list in memory before the first hub is
+seen). ``benchmarks/hubs.py`` compares them.
 """
 
 from __future__ import annotations
@@ -33,8 +35,15 @@ from matchlab.concepts.hubs import Hub, HubSet, make_hub
 from matchlab.concepts.incidence import LabelledIncidence
 from matchlab.errors import AnalysisError
 
-ENGINES = ("bitset", "pyfim")
+try:  # pragma: no cover - which branch runs depends on the build
+    from matchlab.concepts import _lcm as _kernel
+except ImportError:  # pragma: no cover
+    _kernel = None
+
+ENGINES = ("c", "bitset", "pyfim")
+DEFAULT_ENGINE = "c" if _kernel is not None else "bitset"
 _BATCH = 32768
+_C_CHUNK = 65536  # closed sets per chunk of the C kernel: (65536, k) bool masks, a few MB
 
 
 def resolve_support(min_support: int | float, n: int) -> int:
@@ -50,12 +59,13 @@ def resolve_support(min_support: int | float, n: int) -> int:
 
 
 def iter_closed(
-    matrix: np.ndarray, min_support: int | float = 1, engine: str = "bitset"
+    matrix: np.ndarray, min_support: int | float = 1, engine: str = DEFAULT_ENGINE
 ) -> Iterator[tuple[np.ndarray, np.ndarray]]:
     """Yield batches ``(masks (b, k) bool, supports (b,) int64)`` of all non-empty closed sets.
 
     ``matrix`` is an (n, k) 0/1 incidence matrix (rows = desirable primitives). Each closed set is
-    yielded once, in no particular order.
+    yielded once, in no particular order; the variables shared by every row are one of them when
+    there are any (support n), the empty set never. ``engine``: one of :data:`ENGINES`.
     """
     m = np.asarray(matrix)
     if m.ndim != 2:
@@ -63,10 +73,28 @@ def iter_closed(
     m = m.astype(bool)
     if engine not in ENGINES:
         raise AnalysisError(f"unknown engine {engine!r}; expected one of {ENGINES}")
+    if engine == "c" and _kernel is None:
+        raise AnalysisError("the C closed-set kernel (matchlab.concepts._lcm) is not built; use engine='bitset'")
     minsup = resolve_support(min_support, len(m))
     if len(m) < minsup or m.shape[1] == 0:
         return
-    yield from (_lcm(m, minsup) if engine == "bitset" else _pyfim(m, minsup))
+    miner = {"c": _c, "bitset": _lcm, "pyfim": _pyfim}[engine]
+    yield from miner(m, minsup)
+
+
+def _c(
+    matrix: np.ndarray, minsup: int, chunk: int = _C_CHUNK, compress: bool = True
+) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    """The C kernel's chunks (packed uint64 masks, int64 supports) as (masks (b, k) bool, supports).
+
+    ``matrix`` (n, k) bool; ``compress=False`` runs the kernel's portable path (no popcnt/BMI2).
+    """
+    n, k = matrix.shape
+    rows = np.ascontiguousarray(matrix, dtype=bool).view(np.uint8)
+    for packed, supports, count in _kernel.ClosedSets(rows, n, k, minsup, chunk, compress):
+        words = np.frombuffer(packed, dtype=np.uint64).reshape(count, -1).astype("<u8", copy=False)
+        bits = np.unpackbits(words.view(np.uint8), axis=1, count=k, bitorder="little")
+        yield bits.view(bool), np.frombuffer(supports, dtype=np.int64).copy()
 
 
 _SMALL = 24  # nodes with at most this many frequent variables are expanded with Python ints
@@ -225,7 +253,7 @@ def iter_hubs(
     min_specificity: float = 0.0,
     min_size: int = 1,
     max_size: int | None = None,
-    engine: str = "bitset",
+    engine: str = DEFAULT_ENGINE,
     variables: Sequence[str] | None = None,
     relations: Sequence[str] | None = None,
 ) -> Iterator[Hub]:
@@ -275,7 +303,7 @@ def mine_hubs(
     min_specificity: float = 0.0,
     min_size: int = 1,
     max_size: int | None = None,
-    engine: str = "bitset",
+    engine: str = DEFAULT_ENGINE,
     variables: Sequence[str] | None = None,
     relations: Sequence[str] | None = None,
 ) -> HubSet:
