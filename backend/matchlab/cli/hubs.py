@@ -50,11 +50,12 @@ def register(app: typer.Typer) -> None:
         min_support: Annotated[int, typer.Option(help="least number of primitives sharing a hub")] = 1,
         min_size: Annotated[int, typer.Option(help="least number of variables in a hub")] = 1,
         max_size: Annotated[int | None, typer.Option(help="most variables in a hub")] = None,
-        engine: Annotated[str, typer.Option(help="bitset (streaming, numpy) or pyfim (C)")] = "bitset",
+        engine: Annotated[str | None, typer.Option(
+            help="c (matchlab's LCM kernel, the default when built), bitset (numpy) or pyfim")] = None,
         json_out: Annotated[bool, typer.Option("--json", help="print JSON")] = False,
     ):
         """Mine all maximal hubs (closed variable sets) of an incidence matrix."""
-        from matchlab.concepts.closed import mine_hubs
+        from matchlab.concepts.closed import DEFAULT_ENGINE, mine_hubs
 
         try:
             text = incidence.read_text(encoding="utf-8")
@@ -64,8 +65,8 @@ def register(app: typer.Typer) -> None:
             fail(f"{incidence}: not a UTF-8 text file")
         try:
             _, variables, matrix = parse_incidence_csv(text, source=str(incidence))
-            found = mine_hubs(matrix, min_support, min_size=min_size, max_size=max_size, engine=engine,
-                              variables=variables, relations=["1"] * len(variables))
+            found = mine_hubs(matrix, min_support, min_size=min_size, max_size=max_size,
+                              engine=engine or DEFAULT_ENGINE, variables=variables, relations=["1"] * len(variables))
         except MatchlabError as exc:
             fail(str(exc))
         hubs_out = [{"variables": list(h.variables), "support": h.support} for h in found.hubs]
