@@ -2,7 +2,6 @@ import json
 
 import numpy as np
 
-from matchlab.concepts.classify import DESIRABLE, UNDESIRABLE
 from matchlab.concepts.closed import mine_hubs
 from matchlab.concepts.hubs import Hub, HubSet, evaluate_hubs, make_hub
 from matchlab.concepts.incidence import incidence, labelled_incidence

@@ -8,8 +8,6 @@ import signal
 import subprocess
 import sys
 
-import pytest
-
 from conftest import job_env, start_worker, stop_worker, wait_for
 
 TERMINAL = ("succeeded", "failed", "cancelled")
@@ -51,8 +49,7 @@ def test_killed_worker_job_is_retried_with_same_result(client, env):
     w = start_worker(env)
     try:
         job = submit(client, "count", n=40, step_s=0.1).json()
-        running = wait_for(client, job["id"], lambda d: d["status"] == "running" and d["progress"] > 0.1)
-        host_pid = running["message"]  # noqa: F841 (kept for the failure message)
+        wait_for(client, job["id"], lambda d: d["status"] == "running" and d["progress"] > 0.1)
         with_pid = client.get(f"/api/jobs/{job['id']}").json()
         from matchlab.store.db import session_scope
         from matchlab.store.models import JobRow

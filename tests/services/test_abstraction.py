@@ -6,10 +6,10 @@ import json
 import subprocess
 import sys
 
-import numpy as np
 import pytest
 
-from matchlab.services.abstraction import MULTILEVEL_TRIPLES, AbstractionSettings, abstract, multilevel
+from matchlab.services.abstraction import AbstractionSettings, abstract
+from matchlab.services.multilevel import MULTILEVEL_TRIPLES, multilevel
 
 
 @pytest.fixture(scope="module")
@@ -82,7 +82,7 @@ def test_abstract_cli_json(shared_rcg):
 
 
 def test_cross_league_common_hubs_are_shared_by_both_corpora(corpus):
-    from matchlab.services.abstraction import cross_league, team_size
+    from matchlab.services.multilevel import cross_league, team_size
 
     a, b = corpus[:6], corpus[6:]
     rep = cross_league(a, b, "IN AWAY")

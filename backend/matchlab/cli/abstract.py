@@ -87,7 +87,7 @@ def register(app: typer.Typer) -> None:
         as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
     ):
         """Tables 4.15-4.17: variables and hubs of the four level N+1 plays against their level N plays."""
-        from matchlab.services.abstraction import multilevel as run
+        from matchlab.services.multilevel import multilevel as run
 
         try:
             report = run(_read(files, as_json)).to_dict()
@@ -119,7 +119,7 @@ def register_crossleague(app: typer.Typer) -> None:
         as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
     ):
         """Variables and hubs common to a concept in two leagues, team-size variables scaled (§4.10)."""
-        from matchlab.services.abstraction import cross_league
+        from matchlab.services.multilevel import cross_league
 
         try:
             report = cross_league(_read(_paths(a), as_json), _read(_paths(b), as_json), concept)

@@ -139,7 +139,6 @@ class _Search:
         return g / np.maximum(g, self.c_min)
 
     def run(self, max_size: int):
-        k = self.bits.shape[0]
         g, b = self.counts(self.bits)
         keep = (g + b >= self.c_min) & (g >= self.min_support)
         items = np.flatnonzero(keep)

@@ -3,8 +3,6 @@ concept over stored matches, and the multilevel comparison of the eight plays (Â
 
 from __future__ import annotations
 
-import json
-
 from pydantic import BaseModel, Field, field_validator
 
 from matchlab.jobs.kinds import JobKind, JobOutput, register
@@ -93,7 +91,7 @@ def _abstract(ctx, p: AbstractParams) -> JobOutput:
 
 
 def _multilevel(ctx, p: MultilevelParams) -> JobOutput:
-    from matchlab.services.abstraction import multilevel
+    from matchlab.services.multilevel import multilevel
 
     matches = _load(ctx, p.match_ids, 0.15)
     report = multilevel(matches, progress=lambda f, m: ctx.progress(0.15 + 0.85 * f, m)).to_dict()
