@@ -50,8 +50,8 @@ from typing import Callable
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from matchlab.errors import AnalysisError
 from matchlab.games.board import NEIGHBOURS, Board, prefer_stay
+from matchlab.games.naming import canonical_name
 
 Strategy = Callable[[Board, int, np.random.Generator], int]
 
@@ -179,16 +179,9 @@ STRATEGIES: dict[str, Strategy] = {
 """The ten strategies in the order of Tables 3.3 and 3.4."""
 
 
-def _key(name: str) -> str:
-    return name.lower().replace("-", "").replace("_", "").replace(" ", "")
-
-
 def strategy_name(name: str) -> str:
     """The canonical name of a strategy ("team-grow" -> "Team Grow")."""
-    for canonical in STRATEGIES:
-        if _key(canonical) == _key(name):
-            return canonical
-    raise AnalysisError(f"unknown STPG strategy {name!r}; expected one of {list(STRATEGIES)}")
+    return canonical_name(name, STRATEGIES, "STPG")
 
 
 def get_strategy(name: str) -> Strategy:

@@ -88,6 +88,7 @@ from typing import Callable
 import numpy as np
 
 from matchlab.errors import AnalysisError
+from matchlab.games.naming import canonical_name
 from matchlab.games.voronoi_structures import (
     Bounds,
     Segments,
@@ -391,16 +392,9 @@ STRATEGIES: dict[str, Placement] = {
 TABLE_3_5 = tuple(list(STRATEGIES)[:10])
 
 
-def _key(name: str) -> str:
-    return name.lower().replace("-", "").replace("_", "").replace(" ", "")
-
-
 def strategy_name(name: str) -> str:
-    for canonical in STRATEGIES:
-        if _key(canonical) == _key(name):
-            return canonical
-    raise AnalysisError(f"unknown Voronoi-game strategy {name!r}; expected one of "
-                        f"{list(STRATEGIES)}")
+    """The canonical name of a strategy ("two-on-one" -> "Two-on-one")."""
+    return canonical_name(name, STRATEGIES, "Voronoi-game")
 
 
 def get_strategy(name: str) -> Placement:
