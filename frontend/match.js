@@ -58,6 +58,22 @@ function clipLinks() {
   }
 }
 
+// The exported MP4 is H.264, which every browser plays: preview the clip before downloading it.
+function playClip() {
+  const video = $("#clip-video");
+  showMessage($("#clip-msg"), "rendering the clip…", "info");
+  video.onloadeddata = () => showMessage($("#clip-msg"), "");
+  video.onerror = async () => {
+    let detail = "the clip could not be played";
+    try { const r = await fetch($("#clip-mp4").href); if (!r.ok) detail = (await r.json()).detail || detail; } catch {}
+    showMessage($("#clip-msg"), detail);
+    video.hidden = true;
+  };
+  video.src = $("#clip-mp4").href;
+  video.hidden = false;
+  video.play().catch(() => {});
+}
+
 async function watchLive() {
   const name = `replay-${id}`;
   showMessage($("#live-msg"), "");
@@ -166,6 +182,7 @@ async function main() {
   if (!(await loadMatch())) return;
   await loadViewer();
   clipLinks();
+  $("#clip-play").addEventListener("click", playClip);
   $("#clip-start").addEventListener("input", clipLinks);
   $("#clip-stop").addEventListener("input", clipLinks);
   $("#watch-live").addEventListener("click", watchLive);

@@ -112,6 +112,26 @@ def test_match_page_shows_the_spatial_report_and_events(server, browser, uploade
         page.close()
 
 
+def test_exported_clip_plays_in_the_browser(server, browser, uploaded):
+    """The MP4 export is H.264: Chromium's <video> decodes it (it would refuse OpenCV's mp4v)."""
+    page = browser.new_page()
+    try:
+        page.goto(server.url + f"/match.html?id={uploaded['id']}")
+        page.fill("#clip-start", "1000")
+        page.fill("#clip-stop", "1050")
+        page.click("#clip-play")
+        page.wait_for_function("document.querySelector('#clip-video').readyState >= 2", timeout=60_000)
+        width, height, duration = page.evaluate(
+            "(() => { const v = document.querySelector('#clip-video');"
+            " return [v.videoWidth, v.videoHeight, v.duration]; })()")
+        assert width == 960 and 500 < height < 800  # the pitch's aspect ratio at the default width
+        assert duration == pytest.approx(50 / 10, abs=0.2)  # 50 frames of a 10 Hz log at 1x
+        assert page.inner_text("#clip-msg") == ""
+        assert "start=1000&stop=1050" in page.get_attribute("#clip-mp4", "href")
+    finally:
+        page.close()
+
+
 def test_viewer_draws_pitch_and_cells_and_follows_the_timeline(server, browser, uploaded):
     viewer = server.get_json("/api/viewer")
     assert viewer["running"]

@@ -41,10 +41,33 @@ def test_overlay_names():
         render.Overlays.parse("voronoi")
 
 
+def _frames_in(video: bytes) -> int:
+    """Frames OpenCV decodes from an MP4 (written to a file: VideoCapture reads paths)."""
+    import tempfile
+
+    import cv2
+
+    with tempfile.NamedTemporaryFile(suffix=".mp4") as fh:
+        fh.write(video)
+        fh.flush()
+        cap = cv2.VideoCapture(fh.name)
+        n = 0
+        while cap.read()[0]:
+            n += 1
+        cap.release()
+    return n
+
+
 def test_clips_encode_as_mp4_and_gif():
     m = read_match(rcg_bytes(), name="tiny.rcg")
-    mp4 = render.export_clip(m, 0, m.n_frames, fmt="mp4", width=320)
+    mp4 = render.export_clip(m, 0, m.n_frames, fmt="mp4", width=321)  # an odd width is padded
     assert mp4[4:8] == b"ftyp"  # an ISO media file
+    assert b"avc1" in mp4[:4096] or b"avc1" in mp4[-8192:]  # H.264 sample entry: browsers play it
+    assert _frames_in(mp4) == m.n_frames
+    legacy = render.encode(render.render_clip(m, 0, 4, width=320), 10, "mp4", codec="mp4v")
+    assert b"mp4v" in legacy and _frames_in(legacy) == 4
+    with pytest.raises(AnalysisError, match="MP4 codec"):
+        render.encode([], 10, "mp4", codec="hevc")
     gif = render.export_clip(m, 0, 3, fmt="gif", width=320)
     assert gif[:6] == b"GIF89a"
     with pytest.raises(AnalysisError, match="start < stop"):
