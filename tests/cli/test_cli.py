@@ -43,7 +43,24 @@ def test_export_npz_and_csv(tmp_path):
     d = json.loads(run("info", str(tmp_path / "t.csv"), "--json").stdout)
     assert d["format"] == "tracking-csv" and d["score"] == [0, 1] and d["frames"] == 7
     bad = run("export", str(log), "--out", str(tmp_path / "t.txt"), check=False)
-    assert bad.returncode == 2 and "must end in .npz or .csv" in bad.stderr
+    assert bad.returncode == 2 and "must end in .npz, .csv, .mp4 or .gif" in bad.stderr
+
+
+def test_export_clips(tmp_path):
+    import cv2
+
+    log = tmp_path / "tiny.rcg"
+    log.write_bytes(rcg_bytes())
+    d = json.loads(run("export", str(log), "--out", str(tmp_path / "c.mp4"), "--start", "1", "--width", "320",
+                       "--json").stdout)
+    assert (d["format"], d["start"], d["stop"], d["frames"]) == ("mp4", 1, 7, 6)
+    cap = cv2.VideoCapture(str(tmp_path / "c.mp4"))
+    assert int(cap.get(cv2.CAP_PROP_FRAME_WIDTH)) == 320 and int(cap.get(cv2.CAP_PROP_FRAME_COUNT)) == 6
+    assert b"avc1" in (tmp_path / "c.mp4").read_bytes()
+    run("export", str(log), "--out", str(tmp_path / "c.gif"), "--stop", "3", "--overlays", "none")
+    assert (tmp_path / "c.gif").read_bytes()[:6] == b"GIF89a"
+    bad = run("export", str(log), "--out", str(tmp_path / "x.gif"), "--overlays", "voronoi", check=False)
+    assert bad.returncode == 2 and "unknown overlay voronoi" in bad.stderr and not (tmp_path / "x.gif").exists()
 
 
 def test_import_and_bad_file(tmp_path):

@@ -112,18 +112,29 @@ def register(app: typer.Typer) -> None:
     @app.command()
     def export(
         file: Annotated[Path, typer.Argument(help="a log file")],
-        out: Annotated[Path, typer.Option("--out", help="F.npz (arrays) or F.csv (tracking format)")],
+        out: Annotated[Path, typer.Option("--out", help="F.npz (arrays), F.csv (tracking format), or a clip: "
+                                                        "F.mp4 (H.264) / F.gif with overlays")],
+        start: Annotated[int, typer.Option(help="clips: first frame")] = 0,
+        stop: Annotated[int | None, typer.Option(help="clips: stop frame (exclusive; default the end)")] = None,
+        overlays: Annotated[str, typer.Option(help="clips: cells, per_player, delaunay, trees, trails, owner, "
+                                                   "numbers (or none)")] = "cells,trees,owner,numbers",
+        width: Annotated[int, typer.Option(help="clips: pixels")] = 960,
+        speed: Annotated[float, typer.Option(help="clips: times real time")] = 1.0,
         as_json: Annotated[bool, typer.Option("--json")] = False,
     ):
-        """Write a log's frame arrays (.npz: t, ball, players, playmode, ...) or a tracking CSV."""
+        """Write a log's frame arrays (.npz: t, ball, players, playmode, ...), a tracking CSV, or a
+        replay clip with overlays (.mp4 / .gif)."""
         from matchlab.io import read_match
         from matchlab.io.tracking import write_tracking_csv
 
+        suffix = out.suffix.lower()
+        if suffix not in (".npz", ".csv", ".mp4", ".gif"):
+            fail(f"--out must end in .npz, .csv, .mp4 or .gif, not '{out.suffix}'")
         try:
             match = read_match(file)
         except MatchlabError as exc:
             fail(str(exc))
-        suffix = out.suffix.lower()
+        report = {"out": str(out), "frames": match.n_frames, "format": suffix[1:]}
         if suffix == ".npz":
             arrays = {k: v for k, v in match.arrays().items()}
             arrays["playmode"] = np.array([match.playmode_names[c] for c in match.playmode], dtype=str)
@@ -133,9 +144,31 @@ def register(app: typer.Typer) -> None:
         elif suffix == ".csv":
             write_tracking_csv(match, out)
         else:
-            fail(f"--out must end in .npz or .csv, not '{out.suffix}'")
-        report = {"out": str(out), "frames": match.n_frames, "format": suffix[1:]}
-        echo_json(report) if as_json else typer.echo(f"wrote {out} ({match.n_frames} frames)")
+            report.update(_write_clip(match, out, suffix[1:], start, stop, overlays, width, speed, not as_json))
+        if as_json:
+            echo_json(report)
+        else:
+            typer.echo(f"wrote {out} ({report['frames']} frames)")
+
+
+def _write_clip(match, out: Path, fmt: str, start: int, stop: int | None, overlays: str, width: int,
+                speed: float, bar: bool) -> dict:
+    """Render and encode a clip; no frame cap here (the API caps clips rendered in a request)."""
+    from matchlab.events.possession import possession
+    from matchlab.viewer import render
+
+    stop = match.n_frames if stop is None else min(stop, match.n_frames)
+    pos = possession(match)  # the ball's owner as the events engine sees it, as the API draws it
+    try:
+        blob = render.export_clip(
+            match, start, stop, overlays=render.Overlays.parse(overlays), fmt=fmt, width=width, speed=speed,
+            owner=(pos.team, pos.player), max_frames=None,
+            progress=lambda images: progress(images, f"rendering {fmt}", enabled=bar, total=stop - start),
+        )
+    except MatchlabError as exc:
+        fail(str(exc))
+    out.write_bytes(blob)
+    return {"frames": stop - start, "start": start, "stop": stop, "bytes": len(blob)}
 
 
 def _expand(paths: list[Path]) -> list[Path]:

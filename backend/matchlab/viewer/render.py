@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import os
 import tempfile
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, fields
 
 import cv2
@@ -182,13 +182,15 @@ def hud_text(team_names: tuple[str, str], frame) -> str:
 
 
 def render_clip(match: Match, start: int, stop: int, *, overlays: Overlays = Overlays(), width: int = 960,
-                owner: tuple[np.ndarray, np.ndarray] | None = None) -> Iterator[np.ndarray]:
+                owner: tuple[np.ndarray, np.ndarray] | None = None,
+                max_frames: int | None = MAX_CLIP_FRAMES) -> Iterator[np.ndarray]:
     """Images of frames ``start:stop`` of ``match``. ``owner``: per-frame (team, slot) arrays
-    from the events engine; without them the nearest player within kickable distance owns the ball."""
+    from the events engine; without them the nearest player within kickable distance owns the ball.
+    ``max_frames`` caps a clip rendered inside an HTTP request; the CLI passes None."""
     if not 0 <= start < stop <= match.n_frames:
         raise AnalysisError(f"need 0 <= start < stop <= {match.n_frames}, got start={start}, stop={stop}")
-    if stop - start > MAX_CLIP_FRAMES:
-        raise AnalysisError(f"at most {MAX_CLIP_FRAMES} frames per clip, asked for {stop - start}")
+    if max_frames is not None and stop - start > max_frames:
+        raise AnalysisError(f"at most {max_frames} frames per clip, asked for {stop - start}")
     meta = match.meta
     r = Renderer(meta.pitch, width=width, overlays=overlays, player_radius=meta.constants.player_radius,
                  player_ids=(meta.teams[0].player_ids, meta.teams[1].player_ids))
@@ -288,11 +290,14 @@ def encode(images: Iterable[np.ndarray], fps: float, fmt: str = "mp4", *, codec:
 
 
 def export_clip(match: Match, start: int, stop: int, *, overlays: Overlays = Overlays(), fmt: str = "mp4",
-                width: int = 960, speed: float = 1.0, owner=None) -> bytes:
-    """A clip of frames ``start:stop`` as MP4 or GIF bytes, played at ``speed`` × real time."""
+                width: int = 960, speed: float = 1.0, owner=None, max_frames: int | None = MAX_CLIP_FRAMES,
+                progress: Callable[[Iterator[np.ndarray]], Iterable[np.ndarray]] | None = None) -> bytes:
+    """A clip of frames ``start:stop`` as MP4 or GIF bytes, played at ``speed`` × real time.
+    ``progress`` wraps the stream of rendered images (e.g. a progress bar)."""
     if not 0 < speed <= 16:
         raise AnalysisError(f"speed must be in (0, 16], got {speed}")
     if not 160 <= width <= 1920:
         raise AnalysisError(f"width must be between 160 and 1920 pixels, got {width}")
     fps = match.meta.frame_rate_hz * speed
-    return encode(render_clip(match, start, stop, overlays=overlays, width=width, owner=owner), fps, fmt)
+    images = render_clip(match, start, stop, overlays=overlays, width=width, owner=owner, max_frames=max_frames)
+    return encode(images if progress is None else progress(images), fps, fmt)
