@@ -60,7 +60,7 @@ def _frames_in(video: bytes) -> int:
 
 def test_clips_encode_as_mp4_and_gif():
     m = read_match(rcg_bytes(), name="tiny.rcg")
-    mp4 = render.export_clip(m, 0, m.n_frames, fmt="mp4", width=321)  # an odd width is padded
+    mp4 = render.export_clip(m, 0, m.n_frames, fmt="mp4", width=321)  # odd sides are padded to even
     assert mp4[4:8] == b"ftyp"  # an ISO media file
     assert b"avc1" in mp4[:4096] or b"avc1" in mp4[-8192:]  # H.264 sample entry: browsers play it
     assert _frames_in(mp4) == m.n_frames

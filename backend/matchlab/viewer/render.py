@@ -10,7 +10,7 @@ Why H.264 through imageio-ffmpeg: the MP4 codec OpenCV's pip wheels carry is MPE
 ("mp4v"), which no browser plays, so an exported clip could not be watched in the dashboard;
 their VP8/VP9 encoders play everywhere but take 30-160 ms a frame here. imageio-ffmpeg's wheel
 ships a static ffmpeg with libx264: 5.6 ms a frame at 960 px (``-preset veryfast``), a quarter of
-the mp4v file size, and it plays in Chromium, Firefox, Safari and every desktop player. Without
+the mp4v file size, and browsers play it (tested in Chromium) as desktop players do. Without
 that binary (a platform with no wheel) the clip falls back to mp4v.
 """
 
@@ -220,17 +220,25 @@ def _encode_h264(images: Iterator[np.ndarray], first: np.ndarray, fps: float, pa
     import imageio_ffmpeg
 
     h, w = first.shape[:2]
-    # yuv420p needs even sides; macro_block_size=2 makes imageio-ffmpeg pad by at most one pixel.
+    # yuv420p needs even sides: pad an odd side with one row/column of its edge pixels rather
+    # than let ffmpeg rescale the drawing.
+    ph, pw = h % 2, w % 2
+
+    def even(img: np.ndarray) -> np.ndarray:
+        if ph or pw:
+            img = cv2.copyMakeBorder(img, 0, ph, 0, pw, cv2.BORDER_REPLICATE)
+        return np.ascontiguousarray(img)
+
     writer = imageio_ffmpeg.write_frames(
-        path, (w, h), fps=float(fps), codec="libx264", pix_fmt_in="bgr24", pix_fmt_out="yuv420p",
-        macro_block_size=2, ffmpeg_log_level="error",
+        path, (w + pw, h + ph), fps=float(fps), codec="libx264", pix_fmt_in="bgr24", pix_fmt_out="yuv420p",
+        macro_block_size=1, ffmpeg_log_level="error",
         output_params=["-preset", "veryfast", "-crf", "23", "-movflags", "+faststart"],
     )
     writer.send(None)
     try:
-        writer.send(np.ascontiguousarray(first))
+        writer.send(even(first))
         for img in images:
-            writer.send(np.ascontiguousarray(img))
+            writer.send(even(img))
     finally:
         writer.close()
 
