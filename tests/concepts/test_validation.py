@@ -6,7 +6,7 @@ import pytest
 
 from matchlab.concepts.incidence import LabelledIncidence
 from matchlab.concepts.validation import (
-    ValidationReport, combination_counts, sign_test, split_balanced, validate,
+    ValidationReport, combination_counts, sign_test, split_balanced, validate, validation_spread,
 )
 
 
@@ -55,3 +55,22 @@ def test_validation_finds_planted_hub():
                                                                          report.more_desirable + report.more_undesirable)
     assert report.hubs and all(h.broadness >= 0.2 for h in report.hubs)
     assert ValidationReport.from_dict(json.loads(json.dumps(report.to_dict()))) == report
+
+
+def test_spread_over_training_samples_is_one_validation_per_seed():
+    rng = np.random.default_rng(1)
+    n = 400
+    labels = np.repeat(np.array([1, -1], np.int8), n // 2)
+    X = rng.normal(size=(n, 6))
+    X[labels == 1, 0] += 0.8
+    seeds = [4, 5, 6]
+    singles = [validate(X, labels, n_train=25, seed=s).accuracy(1) for s in seeds]
+    first = validate(X, labels, n_train=25, seed=4)
+    spread = validation_spread(X, labels, seeds=seeds, first=first, n_train=25)
+    assert spread.accuracies[1] == tuple(singles)
+    assert len(set(singles)) > 1  # the samples differ: the spread is not one number three times
+    d = spread.to_dict()
+    assert d["samples"] == 3 and d["seeds"] == seeds
+    assert d["best_single"]["mean"] == pytest.approx(np.mean(singles))
+    assert d["best_single"]["min"] == min(singles) and d["best_single"]["max"] == max(singles)
+    assert d["sign_test_p_max"] == max(spread.sign_test_p)

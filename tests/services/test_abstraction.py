@@ -69,12 +69,16 @@ def test_multilevel_table_for_the_four_plays(corpus):
 
 def test_abstract_cli_json(shared_rcg):
     files = [str(p) for p in shared_rcg[:2]]
-    p = subprocess.run([sys.executable, "-m", "matchlab", "abstract", *files, "--concept", "PASS", "--json"],
-                       capture_output=True, text=True, timeout=300)
+    p = subprocess.run([sys.executable, "-m", "matchlab", "abstract", *files, "--concept", "PASS", "--samples", "3",
+                        "--json"], capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     d = json.loads(p.stdout)
     assert {"significant", "common", "ranked_hubs", "validation"} <= set(d)
-    assert set(d["validation"]) >= {"best_single", "best_pair", "best_triple", "sign_test_p"}
+    v = d["validation"]
+    assert set(v) >= {"best_single", "best_pair", "best_triple", "sign_test_p"}
+    # three training samples, the first of them the reported one (seed 0)
+    assert v["samples"]["seeds"] == [0, 1, 2] and v["samples"]["best_single"]["values"][0] == v["best_single"]
+    assert v["samples"]["best_pair"]["min"] <= v["samples"]["best_pair"]["mean"] <= v["samples"]["best_pair"]["max"]
     assert all(s["relation"] in (">", "<", "in") for s in d["significant"])
     bad = subprocess.run([sys.executable, "-m", "matchlab", "abstract", *files, "--concept", "DRIBBLE"],
                          capture_output=True, text=True, timeout=300)

@@ -36,6 +36,8 @@ def register(app: typer.Typer) -> None:
         min_broadness: Annotated[float, typer.Option(help="broadness floor of ranked hubs and validation")] = 0.2,
         n_train: Annotated[int, typer.Option(help="training primitives per class for validation")] = 25,
         seed: Annotated[int, typer.Option(help="seed of the training sample")] = 0,
+        samples: Annotated[int, typer.Option(min=1, max=100, help="validate on this many training samples "
+                                             "(seeds SEED, SEED+1, ...): mean, min and max accuracies")] = 1,
         include_outcome_variables: Annotated[bool, typer.Option(
             help="keep variables that restate the outcome (e.g. who is at the ball when a pass arrives)")] = False,
         as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
@@ -45,7 +47,8 @@ def register(app: typer.Typer) -> None:
 
         settings = AbstractionSettings(concept=concept, desirable=desirable, undesirable=undesirable,
                                        compare_with=compare_with, min_broadness=min_broadness, n_train=n_train,
-                                       seed=seed, include_outcome_variables=include_outcome_variables)
+                                       seed=seed, validation_samples=samples,
+                                       include_outcome_variables=include_outcome_variables)
         try:
             result = run(_read(files, as_json), settings)
         except MatchlabError as exc:
@@ -78,6 +81,11 @@ def register(app: typer.Typer) -> None:
             typer.echo(f"held out, balanced ({v['n_test'][0]} + {v['n_test'][1]}, trained on {v['n_train'][0]} + "
                        f"{v['n_train'][1]}): best single {_pct(v['best_single'])}, "
                        f"pair {_pct(v['best_pair'])}, triple {_pct(v['best_triple'])}; sign test p = {v['sign_test_p']:.3g}")
+            if v["samples"]:
+                sp = v["samples"]
+                typer.echo(f"over {sp['samples']} training samples (mean, min-max): " + ", ".join(
+                    f"{k.removeprefix('best_')} {_pct(sp[k]['mean'])} ({_pct(sp[k]['min'])}-{_pct(sp[k]['max'])})"
+                    for k in ("best_single", "best_pair", "best_triple")))
         for note in rep["notes"]:
             typer.echo(f"note: {note}", err=True)
 

@@ -181,3 +181,56 @@ def validate(
         combinations={s: combination_counts(held_out, s) for s in sizes if s <= 3},
         hubs=tuple(measured[:max_hubs]), n_training_hubs=len(training),
     )
+
+
+@dataclass(frozen=True)
+class ValidationSpread:
+    """The held-out accuracies over several training samples (seeds).
+
+    §4.3.4 draws one sample of 25 + 25 passes; on the shared logs the best single variable's
+    held-out accuracy then ranges from 78 % to 92 % with the seed alone, so one sample is a noisy
+    reading of the method. ``accuracies[size]`` has one value per seed (None where no hub of that
+    size reached the broadness floor).
+    """
+
+    seeds: tuple[int, ...]
+    accuracies: dict[int, tuple[float | None, ...]]
+    sign_test_p: tuple[float, ...]
+
+    def to_dict(self) -> dict:
+        names = {1: "best_single", 2: "best_pair", 3: "best_triple"}
+        out: dict = {"samples": len(self.seeds), "seeds": list(self.seeds)}
+        for size, values in self.accuracies.items():
+            got = np.array([v for v in values if v is not None], dtype=float)
+            out[names.get(size, f"best_{size}")] = {
+                "mean": float(got.mean()) if got.size else None,
+                "min": float(got.min()) if got.size else None,
+                "max": float(got.max()) if got.size else None,
+                "values": list(values),
+            }
+        out["sign_test_p_max"] = max(self.sign_test_p)
+        return out
+
+
+def validation_spread(
+    X: np.ndarray,
+    labels: np.ndarray,
+    names: Sequence[str] | None = None,
+    *,
+    seeds: Sequence[int],
+    first: ValidationReport | None = None,
+    sizes: Sequence[int] = (1, 2, 3),
+    **kwargs,
+) -> ValidationSpread:
+    """:func:`validate` once per seed (``first``, if given, is the report of ``seeds[0]``)."""
+    reports = []
+    for i, seed in enumerate(seeds):
+        if i == 0 and first is not None:
+            reports.append(first)
+        else:
+            reports.append(validate(X, labels, names, seed=seed, sizes=sizes, max_hubs=0, **kwargs))
+    return ValidationSpread(
+        seeds=tuple(int(s) for s in seeds),
+        accuracies={s: tuple(r.accuracy(s) for r in reports) for s in sizes},
+        sign_test_p=tuple(r.sign_test_p for r in reports),
+    )

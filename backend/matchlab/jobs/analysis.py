@@ -22,6 +22,8 @@ class AbstractParams(BaseModel):
     closed_min_support: float | None = Field(None, gt=0, description="list maximal hubs with at least this support")
     n_train: int = Field(25, ge=2)
     seed: int = 0
+    validation_samples: int = Field(1, ge=1, le=100, description="training samples (seeds seed, seed+1, ...) "
+                                                                 "the held-out accuracies are measured on")
     include_outcome_variables: bool = False
 
     @field_validator("concept", "compare_with")

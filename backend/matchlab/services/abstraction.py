@@ -29,7 +29,7 @@ from matchlab.concepts.measure import Measurement, measure
 from matchlab.concepts.primitives import get_concept
 from matchlab.concepts.ranked import RankedHubs, top_hubs
 from matchlab.concepts.representative import select_representatives
-from matchlab.concepts.validation import ValidationReport, validate
+from matchlab.concepts.validation import ValidationReport, ValidationSpread, validate, validation_spread
 from matchlab.concepts.variables import VariableClasses, classify_variables
 from matchlab.errors import AnalysisError
 from matchlab.model.match import Match
@@ -66,6 +66,8 @@ class AbstractionSettings:
     validate: bool = True
     n_train: int = 25
     seed: int = 0
+    # >1: also validate on the training samples of seeds seed+1 ... (mean, min, max per size)
+    validation_samples: int = 1
     representatives: int = 5
 
     def to_dict(self) -> dict:
@@ -99,6 +101,7 @@ class AbstractionResult:
     chance: dict
     timings: dict = field(default_factory=dict)
     notes: tuple[str, ...] = ()
+    validation_spread: ValidationSpread | None = None
 
     @property
     def counts(self) -> dict:
@@ -117,7 +120,8 @@ class AbstractionResult:
                    "sign_test_p": v.sign_test_p, "more_desirable": v.more_desirable,
                    "more_undesirable": v.more_undesirable, "equal": v.equal, "n_train": [v.n_train_desirable,
                    v.n_train_undesirable], "n_test": [v.n_test_desirable, v.n_test_undesirable],
-                   "min_broadness": v.min_broadness}
+                   "min_broadness": v.min_broadness,
+                   "samples": None if self.validation_spread is None else self.validation_spread.to_dict()}
         closed = None
         if self.closed is not None:
             closed = {"count": len(self.closed), "truncated": self.closed_truncated,
@@ -241,12 +245,17 @@ def abstract(matches: Sequence[Match], settings: AbstractionSettings | None = No
         ranked = top_hubs(inc, s.sizes, s.top, s.min_broadness)
         timings["ranked_search"] = time.perf_counter() - t
 
-    validation = None
+    validation, spread = None, None
     if s.validate and min(n_des, n_und) >= 2 * s.n_train:
         progress(0.7, f"validating on held-out primitives ({s.n_train} + {s.n_train} training)")
         t = time.perf_counter()
         validation = validate(X, labels, names, n_train=s.n_train, seed=s.seed, min_broadness=s.min_broadness,
                               common_tolerance=s.common_tolerance)
+        if s.validation_samples > 1:
+            progress(0.75, f"validating on {s.validation_samples} training samples")
+            spread = validation_spread(X, labels, names, seeds=range(s.seed, s.seed + s.validation_samples),
+                                       first=validation, n_train=s.n_train, min_broadness=s.min_broadness,
+                                       common_tolerance=s.common_tolerance)
         timings["validation"] = time.perf_counter() - t
     elif s.validate:
         notes.append(f"no held-out validation: needs at least {2 * s.n_train} desirable and undesirable "
@@ -264,7 +273,7 @@ def abstract(matches: Sequence[Match], settings: AbstractionSettings | None = No
     progress(1.0, "done")
     return AbstractionResult(s, measurement, labels, X, names, tuple(sorted(drop & set(measurement.variables))),
                              classes, closed, truncated, ranked, validation, reps, hyps, chance,
-                             {k: round(v, 3) for k, v in timings.items()}, tuple(notes))
+                             {k: round(v, 3) for k, v in timings.items()}, tuple(notes), spread)
 
 
 def store_run(session, result: AbstractionResult, match_ids: Sequence[int], *, job_id: int | None = None,
