@@ -86,6 +86,20 @@ def test_frames_range_errors(client):
     assert client.get("/api/matches/999/frames").status_code == 404
 
 
+def test_ids_and_offsets_beyond_64_bits_are_client_errors(client):
+    # found by schemathesis against the OpenAPI schema: the SQLite driver cannot bind such ints
+    # (OverflowError, a 500); no row has such an id, and no page starts there.
+    huge = 2**70
+    for path in (f"/api/matches/{huge}", f"/api/matches/{huge}/events", f"/api/jobs/{huge}",
+                 f"/api/analyses/{huge}", f"/api/games/{huge}"):
+        r = client.get(path)
+        assert r.status_code == 404, (path, r.status_code)
+        assert str(huge) in r.json()["detail"]
+    for path in ("/api/matches", "/api/jobs", "/api/analyses", "/api/games"):
+        r = client.get(path, params={"offset": huge})
+        assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["query", "offset"], path
+
+
 def test_real_log_upload_reports_the_score(client, shared_rcg, rcg_facts):
     path = shared_rcg[0]
     r = upload(client, path.read_bytes(), path.name)

@@ -6,10 +6,11 @@ import hmac
 from collections.abc import Iterator
 from typing import Annotated
 
-from fastapi import Depends, Header, HTTPException, Request, status
+from fastapi import Depends, Header, HTTPException, Query, Request, status
 from sqlalchemy.orm import Session
 
 from matchlab.settings import Settings
+from matchlab.store.crud import MAX_ROW_ID
 from matchlab.store.db import session_scope
 
 
@@ -49,3 +50,6 @@ def require_token(
 
 
 TokenDep = Annotated[None, Depends(require_token)]
+
+# Paging offsets beyond a 64-bit row count are refused with a 422 (the driver cannot bind them).
+Offset = Annotated[int, Query(ge=0, le=MAX_ROW_ID, description="rows to skip")]

@@ -15,6 +15,7 @@ from matchlab.errors import MatchlabError, NotFoundError
 from matchlab.jobs.kinds import get_kind, load_kinds
 from matchlab.jobs.runner import TERMINAL
 from matchlab.settings import Settings
+from matchlab.store import crud
 from matchlab.store.db import session_scope
 from matchlab.store.models import JobRow
 
@@ -70,7 +71,7 @@ def dispatch(settings: Settings, job: JobRow) -> None:
 
 
 def get_job(session: Session, job_id: int) -> JobRow:
-    job = session.get(JobRow, job_id)
+    job = crud.get_row(session, JobRow, job_id)
     if job is None:
         raise NotFoundError(f"job {job_id} not found")
     return job

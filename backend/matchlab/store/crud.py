@@ -5,6 +5,7 @@ from __future__ import annotations
 import hashlib
 import json
 from dataclasses import dataclass
+from typing import TypeVar
 
 from sqlalchemy import func, or_, select
 from sqlalchemy.exc import IntegrityError
@@ -13,6 +14,8 @@ from sqlalchemy.orm import Session
 from matchlab.errors import NotFoundError
 from matchlab.model.match import Match
 from matchlab.store.models import ArtifactRow, MatchFramesRow, MatchRow
+
+T = TypeVar("T")
 
 
 @dataclass(frozen=True)
@@ -67,8 +70,20 @@ def add_match(session: Session, match: Match, *, name: str | None = None) -> tup
     return row, True
 
 
+# Row ids are 64-bit signed integers in SQLite and PostgreSQL; a larger id from a URL or a job's
+# parameters names no row (and would make the driver raise OverflowError, a 500).
+MAX_ROW_ID = 2**63 - 1
+
+
+def get_row(session: Session, model: type[T], row_id: int) -> T | None:
+    """``session.get`` for an id from outside: None for an id no row can have."""
+    if not isinstance(row_id, int) or not -MAX_ROW_ID <= row_id <= MAX_ROW_ID:
+        return None
+    return session.get(model, row_id)
+
+
 def get_match_row(session: Session, match_id: int) -> MatchRow:
-    row = session.get(MatchRow, match_id)
+    row = get_row(session, MatchRow, match_id)
     if row is None:
         raise NotFoundError(f"match {match_id} not found")
     return row
@@ -76,7 +91,7 @@ def get_match_row(session: Session, match_id: int) -> MatchRow:
 
 def load_match(session: Session, match_id: int) -> Match:
     """The full :class:`Match` (arrays decompressed from the blob)."""
-    frames = session.get(MatchFramesRow, match_id)
+    frames = get_row(session, MatchFramesRow, match_id)
     if frames is None:
         raise NotFoundError(f"match {match_id} not found")
     return Match.from_npz_bytes(frames.npz)

@@ -12,8 +12,9 @@ from fastapi import APIRouter, Query, Response, status
 from pydantic import BaseModel, Field
 from sqlalchemy import asc, desc, func, select
 
-from matchlab.api.deps import SessionDep, SettingsDep, TokenDep
+from matchlab.api.deps import Offset, SessionDep, SettingsDep, TokenDep
 from matchlab.errors import NotFoundError
+from matchlab.store import crud
 from matchlab.store.models import AnalysisRunRow, HubRow, RepresentativeRow
 
 router = APIRouter(prefix="/api/analyses", tags=["analyses"])
@@ -72,7 +73,7 @@ class RepresentativeOut(BaseModel):
 
 
 def _run(session, run_id: int) -> AnalysisRunRow:
-    run = session.get(AnalysisRunRow, run_id)
+    run = crud.get_row(session, AnalysisRunRow, run_id)
     if run is None:
         raise NotFoundError(f"analysis run {run_id} not found")
     return run
@@ -90,7 +91,7 @@ def _summary(r: AnalysisRunRow) -> dict:
 
 @router.get("", response_model=list[RunSummary])
 def list_runs(session: SessionDep, concept: str | None = None,
-              offset: Annotated[int, Query(ge=0)] = 0, limit: Annotated[int, Query(ge=1, le=500)] = 50):
+              offset: Offset = 0, limit: Annotated[int, Query(ge=1, le=500)] = 50):
     q = select(AnalysisRunRow)
     if concept:
         q = q.where(AnalysisRunRow.concept == concept)
@@ -134,7 +135,7 @@ def list_hubs(
     variable: Annotated[str | None, Query(description="hubs that contain this variable")] = None,
     sort: Literal["rectangle", "specificity", "broadness", "support", "size"] = "rectangle",
     order: Literal["desc", "asc"] = "desc",
-    offset: Annotated[int, Query(ge=0)] = 0,
+    offset: Offset = 0,
     limit: Annotated[int, Query(ge=1, le=1000)] = 100,
 ):
     _run(session, run_id)

@@ -15,8 +15,9 @@ from fastapi import APIRouter, Query
 from pydantic import BaseModel
 from sqlalchemy import select
 
-from matchlab.api.deps import SessionDep
+from matchlab.api.deps import Offset, SessionDep
 from matchlab.errors import NotFoundError
+from matchlab.store import crud
 from matchlab.store.models import GameRunRow
 
 router = APIRouter(prefix="/api/games", tags=["games"])
@@ -63,7 +64,7 @@ def catalogue():
 
 @router.get("", response_model=list[GameRunSummary])
 def list_runs(session: SessionDep, game: str | None = None,
-              offset: Annotated[int, Query(ge=0)] = 0, limit: Annotated[int, Query(ge=1, le=500)] = 50):
+              offset: Offset = 0, limit: Annotated[int, Query(ge=1, le=500)] = 50):
     q = select(GameRunRow)
     if game:
         q = q.where(GameRunRow.game == game)
@@ -72,7 +73,7 @@ def list_runs(session: SessionDep, game: str | None = None,
 
 @router.get("/{run_id}", response_model=GameRunOut)
 def get_run(run_id: int, session: SessionDep):
-    r = session.get(GameRunRow, run_id)
+    r = crud.get_row(session, GameRunRow, run_id)
     if r is None:
         raise NotFoundError(f"game run {run_id} not found")
     return {**_summary(r), "results": json.loads(r.results_json)}

@@ -11,7 +11,7 @@ from fastapi import APIRouter, HTTPException, Query, Request, status
 from fastapi.responses import JSONResponse, StreamingResponse
 from pydantic import BaseModel, Field
 
-from matchlab.api.deps import SessionDep, SettingsDep
+from matchlab.api.deps import Offset, SessionDep, SettingsDep
 from matchlab.jobs import service
 from matchlab.jobs.kinds import UnknownJobKind, all_kinds, load_kinds
 from matchlab.jobs.runner import TERMINAL
@@ -89,7 +89,7 @@ def list_jobs(
     session: SessionDep,
     status_: Annotated[str | None, Query(alias="status")] = None,
     kind: str | None = None,
-    offset: Annotated[int, Query(ge=0)] = 0,
+    offset: Offset = 0,
     limit: Annotated[int, Query(ge=1, le=500)] = 50,
 ):
     return [JobOut.from_row(j) for j in service.list_jobs(session, status=status_, kind=kind, offset=offset, limit=limit)]

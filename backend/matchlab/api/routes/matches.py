@@ -9,7 +9,7 @@ import numpy as np
 from fastapi import APIRouter, File, HTTPException, Query, Request, UploadFile, status
 from fastapi.responses import JSONResponse
 
-from matchlab.api.deps import SessionDep, SettingsDep, TokenDep
+from matchlab.api.deps import Offset, SessionDep, SettingsDep, TokenDep
 from matchlab.api.schemas import FramesOut, MatchDetail, MatchPage, MatchSummary, UploadResult
 from matchlab.io import read_match
 from matchlab.store import crud
@@ -43,7 +43,7 @@ async def upload_match(session: SessionDep, settings: SettingsDep, file: Annotat
 @router.get("", response_model=MatchPage)
 def list_matches(
     session: SessionDep,
-    offset: Annotated[int, Query(ge=0)] = 0,
+    offset: Offset = 0,
     limit: Annotated[int, Query(ge=1, le=500)] = 50,
     league: str | None = None,
     team: Annotated[str | None, Query(description="substring of either team's name")] = None,

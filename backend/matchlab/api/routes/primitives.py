@@ -9,7 +9,7 @@ from fastapi import APIRouter, HTTPException, Query, Request
 from fastapi.responses import PlainTextResponse
 from pydantic import BaseModel, Field
 
-from matchlab.api.deps import SessionDep
+from matchlab.api.deps import Offset, SessionDep
 from matchlab.api.routes.matches import cached_match
 from matchlab.services.measurements import measurement_for
 
@@ -46,7 +46,7 @@ def _measure(request: Request, session, match_ids: str, concept: str, each: bool
 
 @router.get("", response_model=PrimitivesOut)
 def get_primitives(request: Request, session: SessionDep, match_ids: MatchIds, concept: str = "PASS",
-                   each: bool | None = None, offset: Annotated[int, Query(ge=0)] = 0,
+                   each: bool | None = None, offset: Offset = 0,
                    limit: Annotated[int, Query(ge=1, le=5000)] = 500):
     m, cached = _measure(request, session, match_ids, concept, each)
     rows = m.rows()
