@@ -63,6 +63,15 @@ def test_export_clips(tmp_path):
     assert bad.returncode == 2 and "unknown overlay voronoi" in bad.stderr and not (tmp_path / "x.gif").exists()
 
 
+def test_migrate_json_reports_the_revision(tmp_path):
+    env = {"MATCHLAB_DATA_DIR": str(tmp_path / "var"), "DATABASE_URL": ""}
+    first = json.loads(run("migrate", "--json", env=env).stdout)
+    assert first["from_revision"] is None and first["upgraded"] is True and first["revision"]
+    assert first["database"].endswith("var/matchlab.sqlite")
+    again = json.loads(run("migrate", "--json", env=env).stdout)
+    assert again == {**first, "from_revision": first["revision"], "upgraded": False}
+
+
 def test_import_and_bad_file(tmp_path):
     env = {"MATCHLAB_DATA_DIR": str(tmp_path / "var"), "DATABASE_URL": ""}
     good = tmp_path / "tiny.rcg"

@@ -71,15 +71,24 @@ def register(app: typer.Typer) -> None:
                     port=settings.port, log_level="info")
 
     @app.command()
-    def migrate():
+    def migrate(as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False):
         """Create or upgrade the database schema (Alembic)."""
         from matchlab.settings import get_settings
-        from matchlab.store.db import upgrade
+        from sqlalchemy.engine import make_url
+
+        from matchlab.store.db import current_revision, upgrade
 
         settings = get_settings()
         settings.ensure_dirs()
-        upgrade(settings.resolved_database_url)
-        typer.echo(f"database at {settings.resolved_database_url} is up to date", err=True)
+        url = settings.resolved_database_url
+        before = current_revision(url)
+        upgrade(url)
+        after = current_revision(url)
+        shown = make_url(url).render_as_string(hide_password=True)
+        if as_json:
+            echo_json({"database": shown, "from_revision": before, "revision": after, "upgraded": before != after})
+        else:
+            typer.echo(f"database at {shown} is up to date (revision {after})", err=True)
 
     @app.command("import")
     def import_(
