@@ -77,19 +77,20 @@ def cooperative_ratio(moves: int = 300) -> None:
     t0 = time.perf_counter()
     fast = [cooperative(board, int(p), rng) for p in players]
     t1 = time.perf_counter()
-    slow = []
-    for p in players:  # the naive look-ahead: a full ownership map per candidate move
-        cands = board.candidates(int(p))
+    best_scores = []
+    for i, p in enumerate(players):  # the naive look-ahead: a full ownership map per candidate move
+        cands = [int(c) for c in board.candidates(int(p))]
         scores = []
         for c in cands:
             pos = board.positions.reshape(-1, 2).copy()
             pos[p] = board.xy(c)
             scores.append(distributed_areas(ownership(pos.reshape(2, 5, 2), cfg.width,
                                                       cfg.height))[board.team[p]])
-        slow.append(int(np.argmax(scores)))
+        best_scores.append((scores[fast[i]], max(scores)))  # strategies return a candidate's index
     t2 = time.perf_counter()
+    agree = all(got == best for got, best in best_scores)
     print(f"Cooperative look-ahead, {moves} moves: board {t1 - t0:.3f} s, full maps "
-          f"{t2 - t1:.3f} s, ratio {(t2 - t1) / (t1 - t0):.1f}")
+          f"{t2 - t1:.3f} s, ratio {(t2 - t1) / (t1 - t0):.1f}; board's moves score the maximum: {agree}")
 
 
 def tables_3_3_3_4(mapper) -> None:

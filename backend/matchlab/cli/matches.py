@@ -73,9 +73,9 @@ def register(app: typer.Typer) -> None:
     @app.command()
     def migrate(as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False):
         """Create or upgrade the database schema (Alembic)."""
-        from matchlab.settings import get_settings
         from sqlalchemy.engine import make_url
 
+        from matchlab.settings import get_settings
         from matchlab.store.db import current_revision, upgrade
 
         settings = get_settings()
