@@ -2,6 +2,14 @@
 
     python benchmarks/hubs.py                       # synthetic PASS-like corpus, 2000 x 100
     python benchmarks/hubs.py --matrix passes.npz   # arrays X (n, m) float and labels (n,) int (1 / -1 / 0)
+    python benchmarks/hubs.py --matrix passes.npz --supports 15,10 --count-only
+
+``passes.npz`` is what ``matchlab abstract ../shared/data/rcg/*.rcg.gz --concept PASS
+--matrix-out passes.npz`` writes. ``--count-only`` skips the ranked search and the numpy miner
+and times the C kernel against pyfim's count-only mode (``report="#"``, a pattern spectrum, no
+hub list): at low support the hubs number in the billions and no list fits in memory; pyfim is
+run in a child process under an address-space cap (``--pyfim-memory-gb``) so that running out
+ends it with MemoryError instead of the machine's OOM killer.
 
 Prints wall times and, for enumeration, the ratios of the numpy bitset miner and of the C kernel
 (engine "c", when built) to pyfim's fastest closed-set miner measured in the same run (the machine
@@ -66,6 +74,49 @@ def pyfim_miners(matrix, min_support, skip=()):
     return out
 
 
+def _pyfim_count(transactions, min_support, queue) -> None:
+    import fim
+
+    try:
+        t = time.perf_counter()
+        spectrum = fim.fpgrowth(transactions, target="c", supp=-min_support, report="#")
+        queue.put(("ok", int(sum(spectrum.values())), time.perf_counter() - t))
+    except MemoryError as exc:
+        queue.put(("MemoryError", str(exc), time.perf_counter() - t))
+
+
+def count_only(matrix: np.ndarray, supports: str, memory_gb: float) -> None:
+    import multiprocessing as mp
+    import resource
+
+    transactions = [np.flatnonzero(r).tolist() for r in matrix]
+    extra = int(matrix.all(axis=0).any())  # pyfim leaves out the closure of the empty set
+    print(f"\nclosed-hub counting on the desirable incidence matrix ({matrix.shape[0]} x {matrix.shape[1]}):")
+    for pct in sorted((float(s) for s in supports.split(",")), reverse=True):
+        minsup = resolve_support(pct / 100, len(matrix))
+        found_c, dt_c = timed(lambda: count_closed(matrix, minsup, "c"))
+        queue = mp.get_context("fork").Queue()
+
+        def capped(*a):
+            limit = int(memory_gb * 2**30)
+            resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+            _pyfim_count(*a)
+
+        child = mp.get_context("fork").Process(target=capped, args=(transactions, minsup, queue))
+        child.start()
+        status, value, dt_p = queue.get()
+        child.join()
+        print(f"  support {pct:g} % ({minsup} primitives): C kernel {found_c} closed hubs in {dt_c:.2f} s "
+              f"({found_c / max(dt_c, 1e-9) / 1e6:.1f} M hubs/s, streaming)")
+        if status == "ok":
+            print(f"    pyfim fpgrowth count-only {dt_p:.2f} s, {value + extra} closed hubs, agree: "
+                  f"{value + extra == found_c}")
+            print(f"    ratio_c_vs_pyfim_count_only: {dt_c / dt_p:.3f}")
+        else:
+            print(f"    pyfim fpgrowth count-only: {status} after {dt_p:.0f} s under a {memory_gb:g} GB "
+                  "address-space cap; no ratio")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--matrix", help=".npz with X (n, m) float, labels (n,) int and optionally names (m,) str")
@@ -76,6 +127,8 @@ def main() -> None:
     ap.add_argument("--top", type=int, default=20)
     ap.add_argument("--max-size", type=int, default=8)
     ap.add_argument("--min-broadness", type=float, default=0.2)
+    ap.add_argument("--count-only", action="store_true", help="C kernel vs pyfim's count-only mode only")
+    ap.add_argument("--pyfim-memory-gb", type=float, default=16.0)
     args = ap.parse_args()
 
     if args.matrix:
@@ -92,6 +145,10 @@ def main() -> None:
     print(f"corpus: {source}: {len(X)} primitives ({inc.desirable.shape[0]} desirable, "
           f"{inc.undesirable.shape[0]} undesirable), {X.shape[1]} variables, "
           f"{len(classes.significant)} significant; classification {dt:.3f} s")
+
+    if args.count_only:
+        count_only(inc.desirable, args.supports, args.pyfim_memory_gb)
+        return
 
     print(f"\nranked exact search: top {args.top} per size 1-{args.max_size} by specificity, "
           f"broadness >= {args.min_broadness:.0%}")

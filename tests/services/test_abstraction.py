@@ -6,6 +6,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from matchlab.services.abstraction import AbstractionSettings, abstract
@@ -67,10 +68,10 @@ def test_multilevel_table_for_the_four_plays(corpus):
         assert r["exact"] <= r["accuracy_histogram"]["95-100"]
 
 
-def test_abstract_cli_json(shared_rcg):
+def test_abstract_cli_json(shared_rcg, tmp_path):
     files = [str(p) for p in shared_rcg[:2]]
     p = subprocess.run([sys.executable, "-m", "matchlab", "abstract", *files, "--concept", "PASS", "--samples", "3",
-                        "--json"], capture_output=True, text=True, timeout=300)
+                        "--matrix-out", str(tmp_path / "m.npz"), "--json"], capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     d = json.loads(p.stdout)
     assert {"significant", "common", "ranked_hubs", "validation"} <= set(d)
@@ -79,6 +80,9 @@ def test_abstract_cli_json(shared_rcg):
     # three training samples, the first of them the reported one (seed 0)
     assert v["samples"]["seeds"] == [0, 1, 2] and v["samples"]["best_single"]["values"][0] == v["best_single"]
     assert v["samples"]["best_pair"]["min"] <= v["samples"]["best_pair"]["mean"] <= v["samples"]["best_pair"]["max"]
+    z = np.load(tmp_path / "m.npz")
+    assert z["X"].shape == (d["primitives"], d["variables"]) and len(z["names"]) == d["variables"]
+    assert [(z["labels"] == 1).sum(), (z["labels"] == -1).sum()] == [d["desirable"], d["undesirable"]]
     assert all(s["relation"] in (">", "<", "in") for s in d["significant"])
     bad = subprocess.run([sys.executable, "-m", "matchlab", "abstract", *files, "--concept", "DRIBBLE"],
                          capture_output=True, text=True, timeout=300)

@@ -40,6 +40,8 @@ def register(app: typer.Typer) -> None:
                                              "(seeds SEED, SEED+1, ...): mean, min and max accuracies")] = 1,
         include_outcome_variables: Annotated[bool, typer.Option(
             help="keep variables that restate the outcome (e.g. who is at the ball when a pass arrives)")] = False,
+        matrix_out: Annotated[Path | None, typer.Option(help="write the classified matrix (.npz: X, labels, "
+                                                         "names) for other tools or benchmarks/hubs.py")] = None,
         as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
     ):
         """Primitives, significant and common variables, hubs and held-out validation of a concept."""
@@ -54,6 +56,8 @@ def register(app: typer.Typer) -> None:
         except MatchlabError as exc:
             fail(str(exc))
         rep = result.report(top=top)
+        if matrix_out is not None:
+            matrix_out.write_bytes(result.matrix_npz())
         if as_json:
             echo_json(rep)
             return
