@@ -88,6 +88,7 @@ def _pyfim_count(transactions, min_support, queue) -> None:
 def count_only(matrix: np.ndarray, supports: str, memory_gb: float) -> None:
     import multiprocessing as mp
     import resource
+    from queue import Empty
 
     transactions = [np.flatnonzero(r).tolist() for r in matrix]
     extra = int(matrix.all(axis=0).any())  # pyfim leaves out the closure of the empty set
@@ -104,7 +105,15 @@ def count_only(matrix: np.ndarray, supports: str, memory_gb: float) -> None:
 
         child = mp.get_context("fork").Process(target=capped, args=(transactions, minsup, queue))
         child.start()
-        status, value, dt_p = queue.get()
+        t_start = time.perf_counter()
+        while True:  # a child killed outright (not MemoryError) puts nothing: do not wait forever
+            try:
+                status, value, dt_p = queue.get(timeout=1.0)
+                break
+            except Empty:
+                if not child.is_alive():
+                    status, value, dt_p = f"exit code {child.exitcode}", None, time.perf_counter() - t_start
+                    break
         child.join()
         print(f"  support {pct:g} % ({minsup} primitives): C kernel {found_c} closed hubs in {dt_c:.2f} s "
               f"({found_c / max(dt_c, 1e-9) / 1e6:.1f} M hubs/s, streaming)")
