@@ -70,8 +70,9 @@ def add_match(session: Session, match: Match, *, name: str | None = None) -> tup
     return row, True
 
 
-# Row ids are 64-bit signed integers in SQLite and PostgreSQL; a larger id from a URL or a job's
-# parameters names no row (and would make the driver raise OverflowError, a 500).
+# No row id exceeds a 64-bit signed integer (SQLite's INTEGER; PostgreSQL's are smaller still), and
+# the SQLite driver cannot even bind a larger one (OverflowError, a 500): an id from a URL or a
+# job's parameters beyond it names no row.
 MAX_ROW_ID = 2**63 - 1
 
 
