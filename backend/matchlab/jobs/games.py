@@ -49,16 +49,21 @@ class StpgRules(BaseModel):
         return v
 
 
+def _known(names: list[str] | None, choices) -> list[str] | None:
+    """``names`` spelled as in ``choices`` (case aside); a ValueError (a 422) names the first unknown."""
+    if names is None:
+        return None
+    known = {n.lower(): n for n in choices}
+    bad = [n for n in names if n.lower() not in known]
+    if bad:
+        raise ValueError(f"unknown strategy {bad[0]!r}; expected one of {sorted(choices)}")
+    return [known[n.lower()] for n in names]
+
+
 def _stpg_names(names: list[str] | None) -> list[str] | None:
     from matchlab.games import STPG_STRATEGIES
 
-    if names is None:
-        return None
-    known = {n.lower(): n for n in STPG_STRATEGIES}
-    bad = [n for n in names if n.lower() not in known]
-    if bad:
-        raise ValueError(f"unknown strategy {bad[0]!r}; expected one of {sorted(STPG_STRATEGIES)}")
-    return [known[n.lower()] for n in names]
+    return _known(names, STPG_STRATEGIES)
 
 
 class StpgGameParams(StpgRules):
@@ -94,13 +99,7 @@ class VoronoiSeriesParams(BaseModel):
     def _strategies(cls, v):
         from matchlab.games import VORONOI_STRATEGIES
 
-        if v is None:
-            return v
-        known = {n.lower(): n for n in VORONOI_STRATEGIES}
-        bad = [n for n in v if n.lower() not in known]
-        if bad:
-            raise ValueError(f"unknown strategy {bad[0]!r}; expected one of {sorted(VORONOI_STRATEGIES)}")
-        return [known[n.lower()] for n in v]
+        return _known(v, VORONOI_STRATEGIES)
 
 
 class RoundsParams(BaseModel):
