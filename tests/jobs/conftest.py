@@ -74,6 +74,9 @@ def worker(env, client):
     stop_worker(p)
 
 
+TERMINAL = ("succeeded", "failed", "cancelled")
+
+
 def wait_for(client, job_id: int, pred, timeout: float = 30.0) -> dict:
     end = time.monotonic() + timeout
     seen = []
@@ -84,3 +87,12 @@ def wait_for(client, job_id: int, pred, timeout: float = 30.0) -> dict:
             return d
         time.sleep(0.1)
     raise AssertionError(f"job {job_id} never reached the condition; last: {seen[-1] if seen else None}")
+
+
+def run_job(client, kind: str, timeout: float = 180.0, **params) -> dict:
+    """Submit a job over the API and wait for it to succeed (its traceback is the failure)."""
+    r = client.post("/api/jobs", json={"kind": kind, "params": params})
+    assert r.status_code == 201, r.text
+    done = wait_for(client, r.json()["id"], lambda d: d["status"] in TERMINAL, timeout=timeout)
+    assert done["status"] == "succeeded", done.get("traceback")
+    return done

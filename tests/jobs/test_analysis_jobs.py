@@ -5,9 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from conftest import wait_for
-
-TERMINAL = ("succeeded", "failed", "cancelled")
+from conftest import run_job
 
 
 @pytest.fixture()
@@ -17,14 +15,6 @@ def corpus(client, shared_rcg):
         r = client.post("/api/matches", files={"file": (path.name, path.read_bytes(), "application/gzip")})
         ids.append(r.json()["match"]["id"])
     return ids
-
-
-def run_job(client, kind, **params):
-    r = client.post("/api/jobs", json={"kind": kind, "params": params})
-    assert r.status_code == 201, r.text
-    d = wait_for(client, r.json()["id"], lambda d: d["status"] in TERMINAL, timeout=180)
-    assert d["status"] == "succeeded", d.get("traceback")
-    return d
 
 
 def test_pass_abstraction_job(client, worker, corpus, shared_matches, shared_rcg):

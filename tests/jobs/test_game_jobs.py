@@ -2,21 +2,12 @@
 
 from __future__ import annotations
 
-from conftest import wait_for
-
-TERMINAL = ("succeeded", "failed", "cancelled")
-
-
-def run(client, kind, **params):
-    job = client.post("/api/jobs", json={"kind": kind, "params": params})
-    assert job.status_code == 201, job.text
-    done = wait_for(client, job.json()["id"], lambda d: d["status"] in TERMINAL, timeout=120)
-    assert done["status"] == "succeeded", done.get("traceback")
-    return done
+from conftest import run_job
 
 
 def test_small_tournament_job(client, worker):
-    done = run(client, "stpg-tournament", games=2, strategies=["Cooperative", "Stationary", "Random"], ticks=40)
+    done = run_job(client, "stpg-tournament", timeout=120, games=2,
+                   strategies=["Cooperative", "Stationary", "Random"], ticks=40)
     r = client.get(f"/api/games/{done['result']['game_run_id']}").json()
     res = r["results"]
     assert res["strategies"] == ["Cooperative", "Stationary", "Random"]
@@ -29,7 +20,7 @@ def test_small_tournament_job(client, worker):
 
 
 def test_stpg_game_is_stored_as_a_replayable_match(client, worker):
-    done = run(client, "stpg-game", home="Greedy", away="Random", seed=3, ticks=30)
+    done = run_job(client, "stpg-game", timeout=120, home="Greedy", away="Random", seed=3, ticks=30)
     mid = done["result"]["match_id"]
     m = client.get(f"/api/matches/{mid}").json()
     assert m["league"] == "stpg" and m["teams"] == ["Greedy", "Random"] and m["frames"] == done["result"]["end_tick"] + 1
@@ -42,7 +33,7 @@ def test_stpg_game_is_stored_as_a_replayable_match(client, worker):
 
 
 def test_voronoi_series_job_and_validation(client, worker):
-    done = run(client, "voronoi-series", strategies=["One-on-one", "Vertices"], games=5)
+    done = run_job(client, "voronoi-series", timeout=120, strategies=["One-on-one", "Vertices"], games=5)
     res = client.get(f"/api/games/{done['result']['game_run_id']}").json()["results"]
     rows = {s["strategy"]: s for s in res["strategies"]}
     assert rows["One-on-one"]["wins"] == 5 and rows["One-on-one"]["mean_pct"] > 70  # strong marking wins

@@ -8,9 +8,8 @@ import signal
 import subprocess
 import sys
 
-from conftest import job_env, start_worker, stop_worker, wait_for
+from conftest import TERMINAL, job_env, start_worker, stop_worker, wait_for
 
-TERMINAL = ("succeeded", "failed", "cancelled")
 SUM_SQ = lambda n: sum(i * i for i in range(n))  # noqa: E731
 
 
