@@ -28,7 +28,7 @@ setup(
     ext_modules=[
         Extension("matchlab.io._scan", ["backend/matchlab/io/_scan.c"], extra_compile_args=["-O2"]),
         Extension("matchlab.spatial._voronoi", ["backend/matchlab/spatial/_voronoi.c"], extra_compile_args=["-O2"]),
-        Extension("matchlab.concepts._lcm", ["backend/matchlab/concepts/_lcm.c"], extra_compile_args=["-O2"]),
+        Extension("matchlab.concepts.mining._lcm", ["backend/matchlab/concepts/mining/_lcm.c"], extra_compile_args=["-O2"]),
     ],
     cmdclass={"build_ext": OptionalBuildExt},
 )

@@ -27,11 +27,11 @@ import time
 
 import numpy as np
 
-from matchlab.concepts.classify import DESIRABLE
-from matchlab.concepts.closed import DEFAULT_ENGINE, iter_closed, resolve_support
-from matchlab.concepts.incidence import labelled_incidence
-from matchlab.concepts.ranked import top_hubs
-from matchlab.concepts.variables import classify_variables
+from matchlab.concepts.classify.labels import DESIRABLE
+from matchlab.concepts.classify.variables import classify_variables
+from matchlab.concepts.mining.closed import DEFAULT_ENGINE, iter_closed, resolve_support
+from matchlab.concepts.mining.incidence import labelled_incidence
+from matchlab.concepts.mining.ranked import top_hubs
 
 
 def synthetic(n: int = 2000, m: int = 100, seed: int = 0, groups: int = 12, rho=(0.2, 0.9), effect: float = 0.4):
@@ -197,7 +197,7 @@ def main() -> None:
                   f"agrees with bitset: {found_c == found}")
             print(f"    ratio_c_vs_pyfim: {dt_c / theirs[fastest][1]:.3f}")
         else:
-            print("    ratio_c_vs_pyfim: n/a (C kernel matchlab.concepts._lcm not built)")
+            print("    ratio_c_vs_pyfim: n/a (C kernel matchlab.concepts.mining._lcm not built)")
 
 
 if __name__ == "__main__":

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from matchlab.concepts.chance import chance_curve, chance_p_value, chance_probability
-from matchlab.concepts.hubs import HubSet, make_hub
+from matchlab.concepts.mining.hubs import HubSet, make_hub
+from matchlab.concepts.validation.chance import chance_curve, chance_p_value, chance_probability
 
 
 def test_product_of_occurrences_and_linked_groups():

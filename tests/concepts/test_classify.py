@@ -1,10 +1,10 @@
 import numpy as np
 import pytest
 
-from matchlab.concepts.classify import (
+from matchlab.concepts.classify.criteria import evaluate_criterion
+from matchlab.concepts.classify.labels import (
     DESIRABLE, INDIFFERENT, UNDESIRABLE, classify_by_comparison, classify_by_criteria, classify_by_outcome,
 )
-from matchlab.concepts.criteria import evaluate_criterion
 from matchlab.errors import AnalysisError
 
 # Table 4.3: the 20 RoboCup teams' goal differences.

@@ -2,10 +2,10 @@ import json
 
 import numpy as np
 
-from matchlab.concepts.closed import mine_hubs
-from matchlab.concepts.hubs import Hub, HubSet, evaluate_hubs, make_hub
-from matchlab.concepts.incidence import incidence, labelled_incidence
-from matchlab.concepts.variables import SignificantVariable, classify_variables
+from matchlab.concepts.classify.variables import SignificantVariable, classify_variables
+from matchlab.concepts.mining.closed import mine_hubs
+from matchlab.concepts.mining.hubs import Hub, HubSet, evaluate_hubs, make_hub
+from matchlab.concepts.mining.incidence import incidence, labelled_incidence
 
 
 def test_hub_a_specificity_and_broadness():

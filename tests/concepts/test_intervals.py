@@ -1,8 +1,8 @@
 import numpy as np
 
-from matchlab.concepts.incidence import incidence
-from matchlab.concepts.intervals import bounded_variables
-from matchlab.concepts.variables import classify_variables
+from matchlab.concepts.classify.intervals import bounded_variables
+from matchlab.concepts.classify.variables import classify_variables
+from matchlab.concepts.mining.incidence import incidence
 
 
 def test_middle_range_variable_gets_an_interval():

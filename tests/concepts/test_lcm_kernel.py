@@ -1,20 +1,20 @@
-"""The C closed-set kernel (concepts/_lcm.c, engine "c") against Listing 4.8 and the other miners."""
+"""The C closed-set kernel (concepts/mining/_lcm.c, engine "c") against Listing 4.8 and the other miners."""
 
 import numpy as np
 import pytest
 
-from matchlab.concepts import closed
-from matchlab.concepts.closed import iter_closed, mine_hubs
-from matchlab.concepts.starhub import star_hubs_reference
+from matchlab.concepts.mining import closed
+from matchlab.concepts.mining.closed import iter_closed, mine_hubs
+from matchlab.concepts.mining.starhub import star_hubs_reference
 from matchlab.errors import AnalysisError
 
 try:
-    from matchlab.concepts import _lcm
+    from matchlab.concepts.mining import _lcm
 except ImportError:  # pragma: no cover - depends on the build
     _lcm = None
 
 pytestmark = pytest.mark.skipif(
-    _lcm is None, reason="C kernel matchlab.concepts._lcm not built (no C compiler at install); engine 'bitset' is used"
+    _lcm is None, reason="C kernel matchlab.concepts.mining._lcm not built (no C compiler at install); engine 'bitset' is used"
 )
 
 

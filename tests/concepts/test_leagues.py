@@ -3,8 +3,8 @@ import json
 import numpy as np
 import pytest
 
-from matchlab.concepts.leagues import CommonHubs, common_hubs, scale_counts, scale_variable, shared_variables
-from matchlab.concepts.variables import SignificantVariable, classify_variables
+from matchlab.concepts.classify.variables import SignificantVariable, classify_variables
+from matchlab.concepts.levels.leagues import CommonHubs, common_hubs, scale_counts, scale_variable, shared_variables
 
 
 def test_team_size_scaling():

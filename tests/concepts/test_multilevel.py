@@ -1,7 +1,7 @@
 import pytest
 
-from matchlab.concepts.hubs import HubSet, make_hub
-from matchlab.concepts.multilevel import AggregateMatch, aggregate_match, map_variables, match_fraction
+from matchlab.concepts.levels.multilevel import AggregateMatch, aggregate_match, map_variables, match_fraction
+from matchlab.concepts.mining.hubs import HubSet, make_hub
 
 NAMES = tuple(f"x{i}" for i in range(1, 11))
 

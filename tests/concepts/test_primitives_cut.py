@@ -11,7 +11,7 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "events"))
 from event_scenes import line, scene  # noqa: E402
 
-from matchlab.concepts.primitives import (  # noqa: E402
+from matchlab.concepts.measure.primitives import (  # noqa: E402
     Concept, ConceptInput, concepts, cut, get_concept, intervals_from_mask, register,
 )
 from matchlab.errors import AnalysisError  # noqa: E402

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from matchlab.concepts.incidence import LabelledIncidence
-from matchlab.concepts.ranked import RankedHubs, top_hubs
+from matchlab.concepts.mining.incidence import LabelledIncidence
+from matchlab.concepts.mining.ranked import RankedHubs, top_hubs
 
 
 def brute_force(inc, sizes, top, min_broadness, closed=False, min_specificity=0.0):

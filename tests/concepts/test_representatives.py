@@ -2,12 +2,12 @@ import json
 
 import numpy as np
 
-from matchlab.concepts.hubs import HubSet, make_hub
-from matchlab.concepts.hypothesis import Hypothesis, hypothesis_from_hub
-from matchlab.concepts.representative import (
+from matchlab.concepts.classify.variables import classify_variables
+from matchlab.concepts.mining.hubs import HubSet, make_hub
+from matchlab.concepts.mining.hypothesis import Hypothesis, hypothesis_from_hub
+from matchlab.concepts.mining.representative import (
     Representative, RobotTarget, robot_count, robot_targets, select_representatives,
 )
-from matchlab.concepts.variables import classify_variables
 
 # Table 5.2 -> Table 5.3 (IN HOME and IN AWAY): (variable, kind, value, robots)
 TABLE_5_2_TO_5_3 = [

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from matchlab.concepts.closed import iter_closed, mine_hubs, resolve_support
-from matchlab.concepts.starhub import star_hubs_reference
+from matchlab.concepts.mining.closed import iter_closed, mine_hubs, resolve_support
+from matchlab.concepts.mining.starhub import star_hubs_reference
 
 # Table 4.9 / reference README: support -> (size of the largest hub, its variables)
 TABLE_4_9 = {

@@ -4,8 +4,8 @@ import json
 import numpy as np
 import pytest
 
-from matchlab.concepts.incidence import LabelledIncidence
-from matchlab.concepts.validation import (
+from matchlab.concepts.mining.incidence import LabelledIncidence
+from matchlab.concepts.validation.heldout import (
     ValidationReport, combination_counts, sign_test, split_balanced, validate, validation_spread,
 )
 

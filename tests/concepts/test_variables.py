@@ -3,7 +3,7 @@ import json
 import numpy as np
 import pytest
 
-from matchlab.concepts.variables import VariableClasses, classify_averages, classify_variables
+from matchlab.concepts.classify.variables import VariableClasses, classify_averages, classify_variables
 from matchlab.errors import AnalysisError
 
 # Table 4.5 (Ma, Ga, Ba of the 66 strategy variables, as printed: two decimals); x60-x66 are 0.

@@ -13,7 +13,7 @@ import pytest
 from matchlab.concepts.catalogue.batch import Batch
 from matchlab.concepts.catalogue.frames import FrameTable
 from matchlab.concepts.measure import Measurement, frames_of, input_hash, measure, measure_concepts
-from matchlab.concepts.primitives import cut
+from matchlab.concepts.measure.primitives import cut
 from matchlab.events import detect_events
 
 pytestmark = pytest.mark.shared_data

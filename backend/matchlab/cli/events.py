@@ -55,7 +55,7 @@ def register(app: typer.Typer) -> None:
     ):
         """Cut the primitives of a concept and measure every variable of its catalogue."""
         from matchlab.concepts.measure import measure
-        from matchlab.concepts.primitives import get_concept
+        from matchlab.concepts.measure.primitives import get_concept
         from matchlab.io import read_match
 
         try:

@@ -55,7 +55,7 @@ def register(app: typer.Typer) -> None:
         json_out: Annotated[bool, typer.Option("--json", help="print JSON")] = False,
     ):
         """Mine all maximal hubs (closed variable sets) of an incidence matrix."""
-        from matchlab.concepts.closed import DEFAULT_ENGINE, mine_hubs
+        from matchlab.concepts.mining.closed import DEFAULT_ENGINE, mine_hubs
 
         try:
             text = incidence.read_text(encoding="utf-8")

@@ -6,7 +6,7 @@ Two readings are kept apart:
 - **possession** is geometric and instantaneous: the players within kickable distance of the
   ball in that frame. ``team`` is the team of the closest such player; a frame where players
   of both teams can kick the ball is ``contested``. This is what the plays IN POSSESSION /
-  OUT OF POSSESSION switch on (:mod:`matchlab.concepts.primitives`).
+  OUT OF POSSESSION switch on (:mod:`matchlab.concepts.measure.primitives`).
 - **ownership** is the team that last had the ball to itself: sole possession or a touch, carried
   forward while the ball travels between players, handed to the restarting team when a
   restart is awarded, and reset at every break in play. The thesis's "percentage of primitive

@@ -29,7 +29,7 @@ class AbstractParams(BaseModel):
     @field_validator("concept", "compare_with")
     @classmethod
     def _known(cls, v):
-        from matchlab.concepts.primitives import concepts
+        from matchlab.concepts.measure.primitives import concepts
 
         if v is None:
             return v

@@ -3,7 +3,7 @@ their variables classified, hubs found, validated, and turned into hypotheses an
 representatives.
 
 This composes the domain modules (:mod:`matchlab.concepts.measure` for primitives × variables,
-:mod:`matchlab.concepts.variables` ... :mod:`matchlab.concepts.multilevel` for the mining); it
+:mod:`matchlab.concepts.classify.variables` ... :mod:`matchlab.concepts.levels.multilevel` for the mining); it
 is what ``matchlab abstract``, the ``abstract`` job kind and the analyses API share. The
 comparisons across levels and leagues are in :mod:`matchlab.services.multilevel`.
 """
@@ -19,18 +19,18 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from matchlab.concepts.catalogue import catalogue as get_catalogue
-from matchlab.concepts.chance import chance_curve
-from matchlab.concepts.classify import DESIRABLE, INDIFFERENT, UNDESIRABLE, classify_by_comparison, classify_by_criteria
-from matchlab.concepts.closed import iter_hubs
-from matchlab.concepts.hubs import HubSet
-from matchlab.concepts.hypothesis import hypothesis_from_hub
-from matchlab.concepts.incidence import labelled_incidence
+from matchlab.concepts.classify.labels import DESIRABLE, INDIFFERENT, UNDESIRABLE, classify_by_comparison, classify_by_criteria
+from matchlab.concepts.classify.variables import VariableClasses, classify_variables
 from matchlab.concepts.measure import Measurement, measure
-from matchlab.concepts.primitives import get_concept
-from matchlab.concepts.ranked import RankedHubs, top_hubs
-from matchlab.concepts.representative import select_representatives
-from matchlab.concepts.validation import ValidationReport, ValidationSpread, validate, validation_spread
-from matchlab.concepts.variables import VariableClasses, classify_variables
+from matchlab.concepts.measure.primitives import get_concept
+from matchlab.concepts.mining.closed import iter_hubs
+from matchlab.concepts.mining.hubs import HubSet
+from matchlab.concepts.mining.hypothesis import hypothesis_from_hub
+from matchlab.concepts.mining.incidence import labelled_incidence
+from matchlab.concepts.mining.ranked import RankedHubs, top_hubs
+from matchlab.concepts.mining.representative import select_representatives
+from matchlab.concepts.validation.chance import chance_curve
+from matchlab.concepts.validation.heldout import ValidationReport, ValidationSpread, validate, validation_spread
 from matchlab.errors import AnalysisError
 from matchlab.model.match import Match
 
@@ -192,7 +192,7 @@ def _closed(inc, s: AbstractionSettings, n_desirable: int, notes: list[str]) -> 
     if truncated:
         notes.append(f"closed hubs stopped at {s.max_closed_hubs} (support >= {support}); the ranked search "
                      "below is exact regardless")
-    from matchlab.concepts.closed import resolve_support
+    from matchlab.concepts.mining.closed import resolve_support
 
     return HubSet(tuple(hubs), tuple(inc.variables), tuple(inc.relations), n_desirable=n_desirable,
                   n_undesirable=int(inc.undesirable.shape[0]), min_support=resolve_support(support, n_desirable),

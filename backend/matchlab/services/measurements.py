@@ -13,7 +13,7 @@ from sqlalchemy.orm import Session
 
 from matchlab.concepts.catalogue import catalogue as get_catalogue
 from matchlab.concepts.measure import Measurement, input_hash, measure
-from matchlab.concepts.primitives import get_concept
+from matchlab.concepts.measure.primitives import get_concept
 from matchlab.model.match import Match
 from matchlab.store import crud
 

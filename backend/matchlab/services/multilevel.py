@@ -8,11 +8,11 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 from matchlab.concepts.catalogue import catalogue as get_catalogue
-from matchlab.concepts.classify import DESIRABLE
+from matchlab.concepts.classify.labels import DESIRABLE
+from matchlab.concepts.classify.variables import classify_variables
+from matchlab.concepts.levels.multilevel import aggregate_match, map_variables
 from matchlab.concepts.measure import measure, measure_concepts
-from matchlab.concepts.multilevel import aggregate_match, map_variables
-from matchlab.concepts.primitives import get_concept
-from matchlab.concepts.variables import classify_variables
+from matchlab.concepts.measure.primitives import get_concept
 from matchlab.model.match import Match
 from matchlab.services.abstraction import AbstractionResult, AbstractionSettings, Progress, _labels, abstract
 
@@ -78,7 +78,7 @@ def cross_league(matches_a: Sequence[Match], matches_b: Sequence[Match], concept
     smaller team size first (catalogue :class:`TeamSize`, ``counts``); each corpus is classified
     on its own (its own Ma) and hubs shared by at least one desirable primitive of each are kept."""
     from matchlab.concepts.catalogue.scaling import rescale_matrix
-    from matchlab.concepts.leagues import common_hubs
+    from matchlab.concepts.levels.leagues import common_hubs
 
     s = settings or AbstractionSettings(concept=concept)
     c = get_concept(concept)

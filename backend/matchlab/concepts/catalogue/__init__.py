@@ -10,7 +10,7 @@ space, neighbours, team trees), :mod:`.marking`, :mod:`.play` (events); aggregat
 :mod:`.batch`; controller regions in :mod:`.regions`; team-size scaling in :mod:`.scaling`.
 
 (The package is named ``catalogue`` rather than ``variables`` because
-``matchlab.concepts.variables`` is already the variable-classification module of Listings
+``matchlab.concepts.classify.variables`` is already the variable-classification module of Listings
 4.5-4.6.)
 """
 

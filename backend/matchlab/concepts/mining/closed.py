@@ -30,13 +30,13 @@ from collections.abc import Iterator, Sequence
 
 import numpy as np
 
-from matchlab.concepts.bitsets import count_containing, pack_bits
-from matchlab.concepts.hubs import Hub, HubSet, make_hub
-from matchlab.concepts.incidence import LabelledIncidence
+from matchlab.concepts.mining.bitsets import count_containing, pack_bits
+from matchlab.concepts.mining.hubs import Hub, HubSet, make_hub
+from matchlab.concepts.mining.incidence import LabelledIncidence
 from matchlab.errors import AnalysisError
 
 try:  # pragma: no cover - which branch runs depends on the build
-    from matchlab.concepts import _lcm as _kernel
+    from matchlab.concepts.mining import _lcm as _kernel
 except ImportError:  # pragma: no cover
     _kernel = None
 
@@ -74,7 +74,7 @@ def iter_closed(
     if engine not in ENGINES:
         raise AnalysisError(f"unknown engine {engine!r}; expected one of {ENGINES}")
     if engine == "c" and _kernel is None:
-        raise AnalysisError("the C closed-set kernel (matchlab.concepts._lcm) is not built; use engine='bitset'")
+        raise AnalysisError("the C closed-set kernel (matchlab.concepts.mining._lcm) is not built; use engine='bitset'")
     minsup = resolve_support(min_support, len(m))
     if len(m) < minsup or m.shape[1] == 0:
         return

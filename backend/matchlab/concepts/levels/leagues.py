@@ -22,10 +22,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from matchlab.concepts.closed import iter_closed
-from matchlab.concepts.hubs import HubSet, make_hub
-from matchlab.concepts.incidence import incidence
-from matchlab.concepts.variables import SignificantVariable, VariableClasses
+from matchlab.concepts.classify.variables import SignificantVariable, VariableClasses
+from matchlab.concepts.mining.closed import iter_closed
+from matchlab.concepts.mining.hubs import HubSet, make_hub
+from matchlab.concepts.mining.incidence import incidence
 from matchlab.errors import AnalysisError
 
 

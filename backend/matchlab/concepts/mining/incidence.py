@@ -13,8 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from matchlab.concepts.classify import DESIRABLE, UNDESIRABLE, check_labels
-from matchlab.concepts.variables import SignificantVariable, VariableClasses
+from matchlab.concepts.classify.labels import DESIRABLE, UNDESIRABLE, check_labels
+from matchlab.concepts.classify.variables import SignificantVariable, VariableClasses
 from matchlab.errors import AnalysisError
 
 

@@ -19,8 +19,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from matchlab.concepts.classify import DESIRABLE, UNDESIRABLE, check_labels
-from matchlab.concepts.variables import SignificantVariable, VariableClasses
+from matchlab.concepts.classify.labels import DESIRABLE, UNDESIRABLE, check_labels
+from matchlab.concepts.classify.variables import SignificantVariable, VariableClasses
 from matchlab.errors import AnalysisError
 
 DEFAULT_LEVELS = tuple(np.round(np.linspace(0.0, 1.0, 11), 10))

@@ -23,8 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from matchlab.concepts.bitsets import pack_bits
-from matchlab.concepts.hubs import Hub, HubSet
+from matchlab.concepts.mining.bitsets import pack_bits
+from matchlab.concepts.mining.hubs import Hub, HubSet
 
 # Table 4.16's columns, in percent; the last bin includes 100.
 BINS = ((50, 60), (60, 70), (70, 80), (80, 85), (85, 90), (90, 95), (95, 100))

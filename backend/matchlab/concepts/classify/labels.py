@@ -17,7 +17,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from matchlab.concepts.criteria import evaluate_criterion
+from matchlab.concepts.classify.criteria import evaluate_criterion
 from matchlab.errors import AnalysisError
 
 DESIRABLE = 1
@@ -42,7 +42,7 @@ def classify_by_outcome(outcome: np.ndarray) -> np.ndarray:
 def classify_by_criteria(
     columns: Mapping[str, np.ndarray], desirable: str, undesirable: str | None = None
 ) -> np.ndarray:
-    """Listing 4.4 with user criteria, each a small expression (see :mod:`matchlab.concepts.criteria`).
+    """Listing 4.4 with user criteria, each a small expression (see :mod:`matchlab.concepts.classify.criteria`).
 
     ``columns`` maps a name to (n,) values. A primitive matching ``desirable`` is desirable;
     otherwise one matching ``undesirable`` is undesirable; otherwise indifferent. When

@@ -12,7 +12,7 @@ stays twice in the matrix, intersects with itself at the next level, and the rec
 ends.
 
 This is quadratic in the number of hubs per level and meant for tens of primitives; use
-:func:`matchlab.concepts.closed.mine_hubs` for real corpora.
+:func:`matchlab.concepts.mining.closed.mine_hubs` for real corpora.
 """
 
 from __future__ import annotations

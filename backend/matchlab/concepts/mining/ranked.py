@@ -33,9 +33,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from matchlab.concepts.bitsets import column_bitsets
-from matchlab.concepts.hubs import Hub, make_hub
-from matchlab.concepts.incidence import LabelledIncidence
+from matchlab.concepts.mining.bitsets import column_bitsets
+from matchlab.concepts.mining.hubs import Hub, make_hub
+from matchlab.concepts.mining.incidence import LabelledIncidence
 from matchlab.errors import AnalysisError
 
 

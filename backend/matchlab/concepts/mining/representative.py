@@ -20,9 +20,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from matchlab.concepts.hubs import Hub, HubSet, rank_key
-from matchlab.concepts.hypothesis import hub_variables
-from matchlab.concepts.variables import CommonVariable, SignificantVariable, VariableClasses
+from matchlab.concepts.classify.variables import CommonVariable, SignificantVariable, VariableClasses
+from matchlab.concepts.mining.hubs import Hub, HubSet, rank_key
+from matchlab.concepts.mining.hypothesis import hub_variables
 from matchlab.errors import AnalysisError
 
 KINDS = ("count", "percent")

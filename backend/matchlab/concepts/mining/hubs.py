@@ -18,8 +18,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from matchlab.concepts.bitsets import count_containing
-from matchlab.concepts.incidence import LabelledIncidence
+from matchlab.concepts.mining.bitsets import count_containing
+from matchlab.concepts.mining.incidence import LabelledIncidence
 from matchlab.errors import AnalysisError
 
 RANKINGS = ("rectangle", "specificity", "broadness", "support", "size")

@@ -25,7 +25,7 @@ import numpy as np
 from matchlab.concepts.catalogue import CATALOGUE_VERSION, Catalogue, catalogue as get_catalogue
 from matchlab.concepts.catalogue.batch import Batch
 from matchlab.concepts.catalogue.frames import FrameTable
-from matchlab.concepts.primitives import Concept, ConceptInput, Primitive, cut, get_concept
+from matchlab.concepts.measure.primitives import Concept, ConceptInput, Primitive, cut, get_concept
 from matchlab.errors import AnalysisError
 from matchlab.events.detect import MatchEvents, detect_events
 from matchlab.model.match import Match

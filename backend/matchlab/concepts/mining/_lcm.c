@@ -1,6 +1,6 @@
 /*
  * Closed item sets of a 0/1 incidence matrix by LCM: the C twin of the bitset miner in
- * matchlab/concepts/closed.py (thesis §4.3.3, Listing 4.8: the maximal hubs are the closed sets).
+ * matchlab/concepts/mining/closed.py (thesis §4.3.3, Listing 4.8: the maximal hubs are the closed sets).
  *
  * ClosedSets(matrix, n, k, min_support, chunk=65536, compress=True) takes a C-contiguous buffer of
  * n * k bytes, the (n, k) matrix row-major (non-zero = 1), and is an iterator of chunks
@@ -443,7 +443,7 @@ static PyGetSetDef miner_getset[] = {
 
 static PyTypeObject MinerType = {
     PyVarObject_HEAD_INIT(NULL, 0)
-    .tp_name = "matchlab.concepts._lcm.ClosedSets",
+    .tp_name = "matchlab.concepts.mining._lcm.ClosedSets",
     .tp_basicsize = sizeof(Miner),
     .tp_dealloc = (destructor)miner_dealloc,
     .tp_flags = Py_TPFLAGS_DEFAULT,

@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from matchlab.concepts.classify import DESIRABLE, UNDESIRABLE
-from matchlab.concepts.hubs import Hub
-from matchlab.concepts.variables import CommonVariable, SignificantVariable, VariableClasses
+from matchlab.concepts.classify.labels import DESIRABLE, UNDESIRABLE
+from matchlab.concepts.classify.variables import CommonVariable, SignificantVariable, VariableClasses
+from matchlab.concepts.mining.hubs import Hub
 from matchlab.errors import AnalysisError
 
 

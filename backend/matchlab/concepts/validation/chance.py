@@ -20,7 +20,7 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 from scipy.stats import binom
 
-from matchlab.concepts.hubs import Hub, HubSet
+from matchlab.concepts.mining.hubs import Hub, HubSet
 from matchlab.errors import AnalysisError
 
 

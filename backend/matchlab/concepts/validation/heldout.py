@@ -12,7 +12,7 @@ hubs) and measures on 1018 + 1018 passes:
 Here a hub's *accuracy* is its specificity on a held-out set balanced between desirable and
 undesirable primitives, counted only for hubs whose held-out broadness is at least
 ``min_broadness`` (20 %; hub 'A' has 482/2036 = 24 %). The best hub of each size is searched
-exactly over every combination of significant variables (:func:`matchlab.concepts.ranked.top_hubs`),
+exactly over every combination of significant variables (:func:`matchlab.concepts.mining.ranked.top_hubs`),
 and the training hubs (star-hub analysis of the training desirable primitives) are measured on
 the held-out set as in Table 4.13.
 """
@@ -25,13 +25,13 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.stats import binom
 
-from matchlab.concepts.bitsets import column_bitsets
-from matchlab.concepts.classify import DESIRABLE, UNDESIRABLE, check_labels
-from matchlab.concepts.closed import mine_hubs
-from matchlab.concepts.hubs import Hub, evaluate_hubs, rank_key
-from matchlab.concepts.incidence import LabelledIncidence, labelled_incidence
-from matchlab.concepts.ranked import top_hubs
-from matchlab.concepts.variables import classify_variables
+from matchlab.concepts.classify.labels import DESIRABLE, UNDESIRABLE, check_labels
+from matchlab.concepts.classify.variables import classify_variables
+from matchlab.concepts.mining.bitsets import column_bitsets
+from matchlab.concepts.mining.closed import mine_hubs
+from matchlab.concepts.mining.hubs import Hub, evaluate_hubs, rank_key
+from matchlab.concepts.mining.incidence import LabelledIncidence, labelled_incidence
+from matchlab.concepts.mining.ranked import top_hubs
 from matchlab.errors import AnalysisError
 
 

@@ -14,7 +14,7 @@ The two tests are independent, as in the thesis: x43 of Table 4.5 (Ma 10.98, Ga 
 Ba 10.99) is both common (Table 4.6) and significant with ``"<"`` (Table 4.7).
 
 Missing values (NaN) are left out of every average and of the range. A third relation,
-``"in"`` with an interval, comes from :mod:`matchlab.concepts.intervals`.
+``"in"`` with an interval, comes from :mod:`matchlab.concepts.classify.intervals`.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from matchlab.concepts.classify import DESIRABLE, UNDESIRABLE, check_labels
+from matchlab.concepts.classify.labels import DESIRABLE, UNDESIRABLE, check_labels
 from matchlab.errors import AnalysisError
 
 RELATIONS = (">", "<", "in")
@@ -216,7 +216,7 @@ def classify_variables(
     """Listings 4.5-4.6: averages, ranges and the significant / common variables.
 
     ``X`` is (n, m) float (primitives x variables, NaN for a missing value), ``labels`` (n,) int8
-    from :mod:`matchlab.concepts.classify`. Needs at least one desirable and one undesirable
+    from :mod:`matchlab.concepts.classify.labels`. Needs at least one desirable and one undesirable
     primitive.
     """
     X = np.asarray(X, dtype=float)
