@@ -84,8 +84,9 @@ def main() -> None:
 
     from matchlab.api.app import create_app
     from matchlab.io import read_match
-    from matchlab.live import ChannelMeta, Hub, frame_at
+    from matchlab.live import ChannelMeta, Hub
     from matchlab.live.stream import frame_message
+    from matchlab.model.frame import frame_at
     from matchlab.settings import Settings
     from matchlab.store import crud
     from matchlab.store.db import session_scope, upgrade

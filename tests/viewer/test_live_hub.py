@@ -13,8 +13,9 @@ import pytest
 from factories import rcg_bytes
 from matchlab.errors import ConflictError, NotFoundError
 from matchlab.io import read_match
-from matchlab.live import ChannelClosed, ChannelMeta, Frame, FrameFormatError, Hub, ReplaySource, frame_at
+from matchlab.live import ChannelClosed, ChannelMeta, Hub, ReplaySource
 from matchlab.live.stream import frame_message
+from matchlab.model.frame import Frame, FrameFormatError, frame_at
 from matchlab.model.pitch import MIROSOT_PITCH
 
 

@@ -8,7 +8,7 @@ import pytest
 from factories import rcg_bytes
 from matchlab.errors import AnalysisError
 from matchlab.io import read_match
-from matchlab.live.frame import Frame
+from matchlab.model.frame import Frame
 from matchlab.model.pitch import Pitch
 from matchlab.viewer import render
 from matchlab.viewer import scene as sc

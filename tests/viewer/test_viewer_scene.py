@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import shapely
 
-from matchlab.live.frame import Frame
+from matchlab.model.frame import Frame
 from matchlab.model.pitch import ROBOCUP_2D_PITCH, Pitch
 from matchlab.viewer import scene as sc
 

@@ -3,16 +3,16 @@
 
     hub = Hub()
     channel = hub.open("lab", ChannelMeta(pitch=MIROSOT_PITCH))
-    channel.publish(Frame(t=0.0, ball=ball, players=players))
+    channel.publish(Frame(t=0.0, ball=ball, players=players))   # matchlab.model.Frame
     with channel.subscribe(maxlen=2) as sub:
         frame = sub.get(timeout=1.0)
 """
 
-from matchlab.live.frame import ChannelMeta, Frame, FrameFormatError, frame_at
 from matchlab.live.hub import Channel, ChannelClosed, ChannelStats, Hub, Subscription
+from matchlab.live.meta import ChannelMeta
 from matchlab.live.replay import ReplaySource, start_replay
 
 __all__ = [
-    "Hub", "Channel", "ChannelStats", "ChannelClosed", "Subscription", "Frame", "ChannelMeta",
-    "FrameFormatError", "frame_at", "ReplaySource", "start_replay",
+    "Hub", "Channel", "ChannelStats", "ChannelClosed", "Subscription", "ChannelMeta", "ReplaySource",
+    "start_replay",
 ]

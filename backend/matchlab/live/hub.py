@@ -1,7 +1,7 @@
 """Live channels: named streams of frames from one source to any number of subscribers.
 
 A source (a replayed log, the simulator, the lab's vision and controller) publishes
-:class:`~matchlab.live.frame.Frame` objects to a :class:`Channel` of the process-wide :class:`Hub`.
+:class:`~matchlab.model.frame.Frame` objects to a :class:`Channel` of the process-wide :class:`Hub`.
 Each subscriber reads from its own bounded queue; when a subscriber falls behind, its *oldest*
 frames are dropped so a slow browser never slows the source or the other subscribers (for robot
 control only the newest state matters). Publishing never blocks and works from any thread or
@@ -21,7 +21,8 @@ from dataclasses import dataclass
 from typing import Any, Protocol, TypeVar
 
 from matchlab.errors import ConflictError, MatchlabError, NotFoundError
-from matchlab.live.frame import ChannelMeta, Frame
+from matchlab.live.meta import ChannelMeta
+from matchlab.model.frame import Frame
 
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
 _RATE_WINDOW_S = 2.0  # the publish rate is measured over this many seconds

@@ -2,7 +2,7 @@
 
 The log's clock runs at ``speed`` times real time; frames are published at ``rate_hz`` (60 Hz by
 default, a fast overhead camera) by interpolating between log frames
-(:func:`~matchlab.live.frame.frame_at`), so a 10 Hz RoboCup log looks like a 60 Hz feed. The
+(:func:`~matchlab.model.frame.frame_at`), so a 10 Hz RoboCup log looks like a 60 Hz feed. The
 source runs in its own daemon thread, schedules against absolute deadlines (no drift from sleep
 overshoot) and stops when told, at the end of the match (unless ``loop``), or when its channel
 closes.
@@ -15,8 +15,9 @@ import time
 from dataclasses import replace
 
 from matchlab.errors import AnalysisError
-from matchlab.live.frame import ChannelMeta, frame_at
 from matchlab.live.hub import Channel, ChannelClosed, Hub
+from matchlab.live.meta import ChannelMeta
+from matchlab.model.frame import frame_at
 from matchlab.model.match import Match
 
 MAX_RATE_HZ = 240.0

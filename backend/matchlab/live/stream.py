@@ -11,8 +11,8 @@ import json
 
 import numpy as np
 
-from matchlab.live.frame import Frame
 from matchlab.live.hub import Channel
+from matchlab.model.frame import Frame
 from matchlab.spatial.voronoi import cell_polygons
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from matchlab.live.frame import Frame
+from matchlab.model.frame import Frame
 from matchlab.model.pitch import Pitch
 from matchlab.viewer import scene as sc
 

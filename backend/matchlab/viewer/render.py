@@ -25,7 +25,7 @@ import cv2
 import numpy as np
 
 from matchlab.errors import AnalysisError
-from matchlab.live.frame import frame_at
+from matchlab.model.frame import frame_at
 from matchlab.model.match import Match
 from matchlab.model.pitch import Pitch
 from matchlab.viewer import scene as sc

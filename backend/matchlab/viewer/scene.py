@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from matchlab.live.frame import Frame
+from matchlab.model.frame import Frame
 from matchlab.model.pitch import Pitch
 from matchlab.spatial.structure import team_space
 from matchlab.spatial.voronoi import cell_polygons

@@ -18,8 +18,8 @@ from urllib.parse import parse_qs, unquote, urlsplit
 import numpy as np
 
 from matchlab.errors import MatchlabError
-from matchlab.live.frame import Frame, frame_at
 from matchlab.live.hub import Channel, ChannelClosed, Hub, Subscription
+from matchlab.model.frame import Frame, frame_at
 from matchlab.model.pitch import Pitch
 from matchlab.viewer import layers as ly
 from matchlab.viewer import playback as pb

@@ -26,8 +26,9 @@ from pydantic import BaseModel, Field
 from matchlab.api.deps import SessionDep, require_token
 from matchlab.api.routes.matches import cached_match
 from matchlab.errors import ConflictError, MatchlabError, NotFoundError
-from matchlab.live import Channel, ChannelClosed, ChannelMeta, Frame, FrameFormatError, Hub, start_replay
+from matchlab.live import Channel, ChannelClosed, ChannelMeta, Hub, start_replay
 from matchlab.live.stream import frame_message, meta_message, ready_message
+from matchlab.model.frame import Frame, FrameFormatError
 from matchlab.store import crud
 
 log = logging.getLogger(__name__)

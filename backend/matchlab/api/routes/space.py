@@ -124,7 +124,7 @@ def get_cells(match_id: int, request: Request, session: SessionDep,
     """One frame's player space and structure (thesis §3.3.1, Fig. 3.13), for other clients."""
     import numpy as np
 
-    from matchlab.live.frame import Frame
+    from matchlab.model.frame import Frame
     from matchlab.viewer.scene import delaunay_edges, team_cells, team_tree_edges
 
     crud.get_match_row(session, match_id)

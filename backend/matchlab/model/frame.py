@@ -1,9 +1,10 @@
-"""One moment of play as a source publishes it, and the channel's description (thesis §2.3, §5.2).
+"""One moment of play: the ball, every player and, when a controller drives, their targets
+(thesis §2.3, §5.2).
 
-A :class:`Frame` is what the strategy layer of a robot football system reads every vision cycle:
-the ball, every player and, when a controller is driving, the players' targets. Replays of a stored
-:class:`~matchlab.model.Match` produce the same frames (:func:`frame_at`), so the viewer and every
-live client draw a log and a running game with one code path.
+A :class:`Frame` is what the strategy layer of a robot football system reads every vision cycle.
+Replays of a stored :class:`~matchlab.model.Match` produce the same frames (:func:`frame_at`), so
+the viewer, the video renderer, live channels and a controller handle a log and a running game
+with one type. ``to_dict`` / ``from_dict`` are its JSON form (what live channels carry).
 
 Shapes use N player slots per team as in the match model: ``players`` (2, N, 2) metres, team 0 =
 left, NaN where a player is absent. JSON uses ``null`` for absent players and an absent ball.
@@ -19,13 +20,12 @@ import numpy as np
 
 from matchlab.errors import MatchlabError
 from matchlab.model.match import Match
-from matchlab.model.pitch import Pitch, pitch_for
 
 MAX_SLOTS = 32  # per team; a published frame with more is refused (bounds the geometry per frame)
 
 
 class FrameFormatError(MatchlabError):
-    """A published frame or channel description is not what the live protocol expects."""
+    """A frame (or a live channel's description) in JSON is not what the live protocol expects."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -93,58 +93,6 @@ class Frame:
             raise FrameFormatError("playmode must be a string")
         return cls(t=t, ball=_point(d.get("ball"), "ball"), players=players, cycle=cycle,
                    playmode=playmode[:64], score=score, targets=targets)
-
-
-@dataclass(frozen=True)
-class ChannelMeta:
-    """What a channel carries: the pitch, the teams and each slot's uniform number."""
-
-    pitch: Pitch
-    team_names: tuple[str, str] = ("left", "right")
-    player_ids: tuple[tuple[int, ...], tuple[int, ...]] = ((), ())
-    league: str = ""
-    frame_rate_hz: float = 0.0  # nominal rate of the source, 0 when unknown
-    source: str = "publish"  # "replay:<match id>" or "publish"
-    kickable_distance: float = 0.0  # m, centre to centre; 0 = derive from the pitch size
-
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "pitch": self.pitch.to_dict(),
-            "teams": list(self.team_names),
-            "player_ids": [list(p) for p in self.player_ids],
-            "league": self.league,
-            "frame_rate_hz": self.frame_rate_hz,
-            "source": self.source,
-            "kickable_distance": self.kickable_distance,
-        }
-
-    @classmethod
-    def from_dict(cls, d: Any, *, source: str = "publish") -> "ChannelMeta":
-        """Parse a publisher's ``{"type": "meta", ...}`` message (every field optional)."""
-        if not isinstance(d, dict):
-            raise FrameFormatError("meta must be a JSON object")
-        league = str(d.get("league", "") or "")
-        try:
-            pitch = Pitch.from_dict(d["pitch"]) if d.get("pitch") else pitch_for(league or "robocup2d")
-            teams = d.get("teams") or ("left", "right")
-            ids = d.get("player_ids") or ((), ())
-            meta = cls(pitch=pitch, team_names=(str(teams[0]), str(teams[1])),
-                       player_ids=(tuple(int(i) for i in ids[0]), tuple(int(i) for i in ids[1])),
-                       league=league, frame_rate_hz=float(d.get("frame_rate_hz", 0.0) or 0.0),
-                       source=source, kickable_distance=float(d.get("kickable_distance", 0.0) or 0.0))
-        except (TypeError, ValueError, IndexError, KeyError) as exc:
-            raise FrameFormatError(f"meta malformed: {exc}") from None
-        if not (pitch.length > 0 and pitch.width > 0):
-            raise FrameFormatError("meta: pitch needs a positive length and width")
-        return meta
-
-    @classmethod
-    def of_match(cls, match: Match, *, source: str) -> "ChannelMeta":
-        m = match.meta
-        return cls(pitch=m.pitch, team_names=m.team_names,
-                   player_ids=(tuple(m.teams[0].player_ids), tuple(m.teams[1].player_ids)),
-                   league=m.league, frame_rate_hz=m.frame_rate_hz, source=source,
-                   kickable_distance=m.constants.kickable_distance)
 
 
 # -- frames of a stored match ---------------------------------------------------------------
@@ -217,4 +165,4 @@ def empty_frame(n_slots: int) -> Frame:
     return Frame(t=0.0, ball=np.full(2, np.nan), players=np.full((2, n_slots, 2), np.nan))
 
 
-__all__ = ["Frame", "ChannelMeta", "FrameFormatError", "frame_at", "empty_frame", "MAX_SLOTS"]
+__all__ = ["Frame", "FrameFormatError", "frame_at", "empty_frame", "MAX_SLOTS"]
