@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from factories import rcg_bytes
+from matchlab.events import timeline
 from matchlab.io import read_match
-from matchlab.viewer import timeline
+from matchlab.viewer.feeds import Selection, parse_selection
 from matchlab.viewer.playback import Playback, parse_speed
 from matchlab.viewer.server import viewer_url
-from matchlab.viewer.session import Selection, parse_selection
 
 
 @pytest.fixture(scope="module")

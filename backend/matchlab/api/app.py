@@ -10,10 +10,10 @@ from fastapi.responses import FileResponse, JSONResponse, RedirectResponse
 from fastapi.staticfiles import StaticFiles
 
 from matchlab import __version__
-from matchlab.api.cache import LRU
 from matchlab.api.limits import BodySizeLimit
 from matchlab.errors import AnalysisError, ConflictError, LogFormatError, MatchlabError, NotFoundError
 from matchlab.settings import Settings, get_settings
+from matchlab.store.cache import LRU
 from matchlab.store.db import REPO_ROOT, upgrade
 
 FRONTEND_DIR = REPO_ROOT / "frontend"

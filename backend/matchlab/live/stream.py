@@ -13,7 +13,7 @@ import numpy as np
 
 from matchlab.live.hub import Channel
 from matchlab.model.frame import Frame
-from matchlab.spatial.voronoi import cell_polygons
+from matchlab.spatial import snapshot
 
 
 def meta_message(channel: Channel) -> str:
@@ -22,12 +22,8 @@ def meta_message(channel: Channel) -> str:
 
 def frame_cells(frame: Frame, bounds: tuple[float, float, float, float]) -> list[list[list[list[float]] | None]]:
     """Per team, per slot: the cell's counter-clockwise vertices [[x, y], ...] in m, or None."""
-    n = frame.n_slots
-    polys = cell_polygons(frame.players.reshape(2 * n, 2), bounds) if n else []
-    out: list[list[list[list[float]] | None]] = [[], []]
-    for k, poly in enumerate(polys):
-        out[k // n].append(None if poly is None else np.round(poly, 3).tolist())
-    return out
+    return [[None if p is None else np.round(p, 3).tolist() for p in team]
+            for team in snapshot.frame_cells(frame.players, bounds)]
 
 
 def _key(cells: bool) -> str:

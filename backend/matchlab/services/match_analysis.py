@@ -64,7 +64,7 @@ def compute_events(match: Match) -> dict:
 
 
 def compute_timeline(match: Match) -> dict:
-    from matchlab.viewer.timeline import moments
+    from matchlab.events.timeline import moments
 
     return {"moments": [m.to_dict() for m in moments(match)]}
 

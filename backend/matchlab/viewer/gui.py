@@ -14,6 +14,7 @@ import time
 from matchlab.errors import MatchlabError
 from matchlab.model.pitch import Pitch
 from matchlab.viewer import playback as pb
+from matchlab.viewer.feeds import ReplayFeed
 
 SPEED_OPTIONS = tuple(pb.speed_label(s) for s in pb.SPEEDS)
 TRANSPORT = ("◀◀ goal/KO", "◀ step", "step ▶", "goal/KO ▶▶")
@@ -123,10 +124,9 @@ class ViewerGui:
         if current is not None:
             self.gui_source.value = current
 
-    def on_feed(self, feed) -> None:
-        """A new source: size the timeline and clip to it; playback controls only for replays."""
-        from matchlab.viewer.session import ReplayFeed
-
+    def on_feed(self, feed, label: str | None) -> None:
+        """A new source (listed as ``label``): size the timeline and clip to it; playback controls
+        only for replays."""
         replay = isinstance(feed, ReplayFeed)
         self.gui_playback.visible = replay
         self.gui_export.visible = replay
@@ -138,7 +138,6 @@ class ViewerGui:
             start = feed.playback.frame
             self.gui_clip.value = (min(start, last - 1), min(last, start + int(20 * feed.playback.frame_rate_hz)))
             self.gui_speed.value = pb.speed_label(feed.playback.speed)
-        label = next((k for k, v in self.session._choices.items() if v == self.session.selection), None)
         if label is not None and self.gui_source.value != label:
             self.gui_source.value = label
 

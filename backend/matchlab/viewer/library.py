@@ -1,4 +1,4 @@
-"""Where the viewer gets its matches: the store, through the API's shared LRU of decompressed
+"""Where the viewer gets its matches: the store, through the app's shared LRU of decompressed
 matches, plus what replaying needs beyond the arrays (timeline stops, ball owner per frame)."""
 
 from __future__ import annotations
@@ -7,12 +7,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from matchlab.api.cache import LRU
+from matchlab.events import timeline
 from matchlab.events.possession import possession
 from matchlab.model.match import Match
 from matchlab.store import crud
+from matchlab.store.cache import LRU
 from matchlab.store.db import session_scope
-from matchlab.viewer import timeline
 
 
 @dataclass(frozen=True)

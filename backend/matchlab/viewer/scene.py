@@ -3,10 +3,11 @@
 
 - the pitch markings as line segments;
 - each player's space, the Voronoi cell of its position bounded by the pitch (thesis §3.3, §3.4.1),
-  from :func:`matchlab.spatial.voronoi.cell_polygons`, batched into one triangle mesh per team;
-- the Delaunay edges between neighbouring players (:mod:`matchlab.spatial.structure`), and the
-  *team trees*: the Delaunay edges that join team-mates (thesis §3.3.1, Fig. 3.13(b)), which show
-  how a team's spaces link up and where pockets of players are cut off from their team-mates;
+  batched into one triangle mesh per team;
+- the Delaunay edges between neighbouring players and the *team trees*: the Delaunay edges that
+  join team-mates (thesis §3.3.1, Fig. 3.13(b)), which show how a team's spaces link up and where
+  pockets of players are cut off from their team-mates (cells, edges and trees of one frame come
+  from :mod:`matchlab.spatial.snapshot`);
 - trails of the last seconds and the ball's owner (the nearest player within kickable distance,
   thesis §4.2).
 
@@ -22,8 +23,7 @@ import numpy as np
 
 from matchlab.model.frame import Frame
 from matchlab.model.pitch import Pitch
-from matchlab.spatial.structure import team_space
-from matchlab.spatial.voronoi import cell_polygons
+from matchlab.spatial.snapshot import Cells, frame_cells, neighbour_edges, team_tree_edges
 
 # Team colours of the dashboard (style.css --left / --right), RGB.
 TEAM_RGB = ((242, 194, 48), (224, 71, 76))
@@ -88,14 +88,9 @@ def _cross(centre, h: float) -> np.ndarray:
 
 # -- player space -------------------------------------------------------------------------------
 
-def team_cells(frame: Frame, bounds) -> tuple[list[np.ndarray | None], list[np.ndarray | None]]:
-    """Per team, per slot: the player's cell as a (V, 2) counter-clockwise polygon (None when the
-    player is absent or owns no area). One diagram of both teams, as in thesis §3.4.1."""
-    n = frame.n_slots
-    if n == 0:
-        return [], []
-    polys = cell_polygons(frame.players.reshape(2 * n, 2), bounds)
-    return polys[:n], polys[n:]
+def team_cells(frame: Frame, bounds) -> Cells:
+    """Per team, per slot: the player's cell (:func:`matchlab.spatial.snapshot.frame_cells`)."""
+    return frame_cells(frame.players, bounds)
 
 
 def fan_mesh(polygons: list[np.ndarray | None]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -127,21 +122,6 @@ def outline_segments(polygons: list[np.ndarray | None]) -> np.ndarray:
 
 
 # -- structure ----------------------------------------------------------------------------------
-
-def delaunay_edges(frame: Frame, pitch: Pitch) -> np.ndarray:
-    """(E, 2) int site pairs (i < j) of neighbouring players: the Delaunay edges whose dual
-    Voronoi edge lies on the pitch (:func:`matchlab.spatial.structure.team_space`)."""
-    if frame.n_slots == 0:
-        return np.zeros((0, 2), dtype=np.int64)
-    return team_space(frame.players[None], pitch).pairs(0).astype(np.int64)
-
-
-def team_tree_edges(edges: np.ndarray, n_slots: int) -> tuple[np.ndarray, np.ndarray]:
-    """The team trees: for each team, the (E_s, 2) Delaunay edges joining two of its players
-    (thesis §3.3.1, Fig. 3.13(b)); edges between opponents belong to neither."""
-    side = edges // n_slots if len(edges) else np.zeros((0, 2), dtype=np.int64)
-    return tuple(edges[(side[:, 0] == s) & (side[:, 1] == s)] for s in (0, 1))  # type: ignore[return-value]
-
 
 def edge_segments(frame: Frame, edges: np.ndarray) -> np.ndarray:
     """(E, 2, 2) end points in m of site-pair edges."""
@@ -184,7 +164,7 @@ class FrameScene:
     """The overlays of one frame (absent parts are empty arrays / lists, or None)."""
 
     frame: Frame
-    cells: tuple[list[np.ndarray | None], list[np.ndarray | None]]
+    cells: Cells
     delaunay: np.ndarray  # (E, 2) site pairs
     trees: tuple[np.ndarray, np.ndarray]  # per team (E_s, 2) site pairs
     owner: tuple[int, int] | None
@@ -198,7 +178,7 @@ def build_scene(frame: Frame, pitch: Pitch, *, cells: bool = True, edges: bool =
     geometric rule of :func:`ball_owner` (live frames have no events).
     """
     polys = team_cells(frame, pitch.bounds) if cells else ([], [])
-    dl = delaunay_edges(frame, pitch) if edges else np.zeros((0, 2), dtype=np.int64)
+    dl = neighbour_edges(frame.players, pitch) if edges else np.zeros((0, 2), dtype=np.int64)
     trees = team_tree_edges(dl, frame.n_slots)
     if owner == "nearest":
         reach = kickable_distance if kickable_distance > 0 else pitch.length / 100

@@ -13,10 +13,11 @@ import threading
 import warnings
 from urllib.parse import quote
 
-from matchlab.api.cache import LRU
 from matchlab.live.hub import Hub
+from matchlab.store.cache import LRU
+from matchlab.viewer.feeds import Selection, parse_selection
 from matchlab.viewer.library import MatchLibrary
-from matchlab.viewer.session import Selection, ViewerSession, parse_selection
+from matchlab.viewer.session import ViewerSession
 
 log = logging.getLogger(__name__)
 # A tab closing while its session draws: viser warns once per message queued to the gone

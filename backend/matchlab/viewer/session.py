@@ -12,93 +12,22 @@ import logging
 import threading
 import time
 from collections import deque
-from dataclasses import dataclass, field, replace
-from urllib.parse import parse_qs, unquote, urlsplit
-
-import numpy as np
+from dataclasses import replace
 
 from matchlab.errors import MatchlabError
-from matchlab.live.hub import Channel, ChannelClosed, Hub, Subscription
-from matchlab.model.frame import Frame, frame_at
+from matchlab.live.hub import ChannelClosed, Hub
+from matchlab.model.frame import Frame
 from matchlab.model.pitch import Pitch
+from matchlab.viewer import gui, render
 from matchlab.viewer import layers as ly
-from matchlab.viewer import playback as pb
-from matchlab.viewer import render
 from matchlab.viewer import scene as sc
-from matchlab.viewer.library import MatchLibrary, ReplayData
+from matchlab.viewer.feeds import LiveFeed, ReplayFeed, Selection
+from matchlab.viewer.library import MatchLibrary
 
 log = logging.getLogger(__name__)
 
 REPLAY_DRAW_HZ = 30.0  # redraws per second while a replay plays (positions are interpolated)
 MAX_LIVE_DRAW_HZ = 120.0
-
-
-@dataclass(frozen=True)
-class Selection:
-    kind: str  # "match" or "live"
-    key: str  # match id or channel name
-    frame: int | None = field(default=None, compare=False)  # where a replay starts
-
-
-def parse_selection(path: str | None) -> Selection | None:
-    """``/match/12``, ``/match/12/340`` (at frame 340), ``/live/lab``, ``/?match=12&frame=340``
-    or ``/?live=lab`` -> Selection (else None)."""
-    if not path:
-        return None
-    parts = urlsplit(path)
-    segs = [unquote(s) for s in parts.path.split("/") if s]
-    q = parse_qs(parts.query)
-    frame = segs[2] if len(segs) >= 3 else (q.get("frame") or [None])[0]
-    at = int(frame) if frame is not None and frame.isdigit() else None
-    if len(segs) >= 2 and segs[0] in ("match", "live"):
-        return Selection(segs[0], segs[1], at)
-    for kind in ("match", "live"):
-        if q.get(kind):
-            return Selection(kind, q[kind][0], at)
-    return None
-
-
-class ReplayFeed:
-    def __init__(self, data: ReplayData):
-        self.data = data
-        m = data.match
-        self.playback = pb.Playback(m.n_frames, m.meta.frame_rate_hz, stops=data.stops)
-
-    def frame(self) -> Frame:
-        return frame_at(self.data.match, self.playback.position)
-
-    def history(self, seconds: float) -> tuple[np.ndarray, np.ndarray]:
-        m = self.data.match
-        i = self.playback.frame
-        lo = max(0, i - int(round(seconds * m.meta.frame_rate_hz)))
-        return m.players[lo:i + 1], m.ball[lo:i + 1]
-
-
-class LiveFeed:
-    HISTORY = 600  # frames kept for trails
-
-    def __init__(self, channel: Channel):
-        self.channel = channel
-        self.sub: Subscription = channel.subscribe(maxlen=1)  # only the newest frame matters
-        self.last: Frame | None = channel.latest
-        self._hist: deque[Frame] = deque(maxlen=self.HISTORY)
-
-    def next(self, timeout: float) -> Frame | None:
-        frame = self.sub.get(timeout)
-        if frame is not None:
-            self.last = frame
-            self._hist.append(frame)
-        return frame
-
-    def history(self, seconds: float) -> tuple[np.ndarray, np.ndarray]:
-        if not self._hist:
-            return np.zeros((0, 2, 0, 2)), np.zeros((0, 2))
-        t_last = self._hist[-1].t
-        recent = [f for f in self._hist if t_last - f.t <= seconds and f.players.shape == self._hist[-1].players.shape]
-        return np.stack([f.players for f in recent]), np.stack([f.ball for f in recent])
-
-    def close(self) -> None:
-        self.sub.close()
 
 
 class ViewerSession:
@@ -120,8 +49,6 @@ class ViewerSession:
         self.frames_drawn = 0
         self._drawn_at: deque[float] = deque(maxlen=240)
         self._last_hud = ""
-        from matchlab.viewer import gui
-
         self.gui = gui.build(self)
         self.refresh_sources(select=initial)
         self._thread = threading.Thread(target=self._run, name=f"viewer-client-{client.client_id}", daemon=True)
@@ -141,7 +68,7 @@ class ViewerSession:
         self._choices = choices
         current = select or self.selection
         labels = list(choices) or ["(no matches stored yet)"]
-        self.gui.set_sources(labels, next((k for k, v in choices.items() if v == current), None))
+        self.gui.set_sources(labels, self.label_of(current))
         if not choices:
             self.gui.set_hud("**No matches stored yet.** Upload a log on the dashboard (or run "
                              "`matchlab import FILES`), then press *Refresh list*.")
@@ -160,6 +87,10 @@ class ViewerSession:
         if isinstance(feed, LiveFeed):
             return Selection("live", feed.channel.name)
         return None
+
+    def label_of(self, sel: Selection | None) -> str | None:
+        """The source dropdown's label for ``sel`` (None when it is not listed)."""
+        return next((k for k, v in self._choices.items() if v == sel), None)
 
     def select_label(self, label: str) -> None:
         sel = self._choices.get(label)
@@ -184,7 +115,7 @@ class ViewerSession:
             self._dirty = True
         if isinstance(old, LiveFeed):
             old.close()
-        self.gui.on_feed(feed)
+        self.gui.on_feed(feed, self.label_of(self.selection))
         self._wake.set()
 
     # -- state changes from the GUI (any thread) --------------------------------------------------

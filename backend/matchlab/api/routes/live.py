@@ -90,8 +90,8 @@ class ChannelOut(BaseModel):
         meta = channel.meta
         url = None
         if viewer is not None:
+            from matchlab.viewer.feeds import Selection
             from matchlab.viewer.server import viewer_url
-            from matchlab.viewer.session import Selection
 
             url = viewer_url(viewer.host, viewer.port, Selection("live", channel.name))
         return cls(name=channel.name, source=meta.source, league=meta.league, teams=list(meta.team_names),
@@ -132,8 +132,8 @@ def get_viewer(request: Request):
     viewer = getattr(request.app.state, "viewer", None)
     if viewer is None:
         return ViewerOut(running=False, host=None, port=None, url=None, match_url_template=None)
+    from matchlab.viewer.feeds import Selection
     from matchlab.viewer.server import viewer_url
-    from matchlab.viewer.session import Selection
 
     clients = []
     for cid, sess in sorted(viewer.client_sessions().items()):

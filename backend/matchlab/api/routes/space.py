@@ -13,12 +13,14 @@ from __future__ import annotations
 import json
 from typing import Annotated
 
+import numpy as np
 from fastapi import APIRouter, HTTPException, Query, Request
 from pydantic import BaseModel, Field
 
 from matchlab.api.deps import SessionDep
 from matchlab.api.routes.matches import cached_match
 from matchlab.services.match_analysis import EVENTS, SPATIAL_REPORT, TIMELINE, computed_once
+from matchlab.spatial.snapshot import frame_space
 from matchlab.store import crud
 
 router = APIRouter(prefix="/api/matches", tags=["space"])
@@ -75,7 +77,7 @@ def get_space(match_id: int, request: Request, session: SessionDep):
 
 @router.get("/{match_id}/timeline", response_model=TimelineOut, responses={404: {"description": "no such match"}})
 def get_timeline(match_id: int, request: Request, session: SessionDep):
-    from matchlab.viewer.timeline import KINDS
+    from matchlab.events.timeline import KINDS
 
     payload, cached = computed_once(session, TIMELINE, match_id, lambda: cached_match(request, session, match_id))
     items = [MomentOut(**m) for m in payload["moments"]]
@@ -122,31 +124,16 @@ class CellsOut(BaseModel):
 def get_cells(match_id: int, request: Request, session: SessionDep,
               frame: Annotated[int, Query(ge=0, description="frame index (0-based)")] = 0):
     """One frame's player space and structure (thesis §3.3.1, Fig. 3.13), for other clients."""
-    import numpy as np
-
-    from matchlab.model.frame import Frame
-    from matchlab.viewer.scene import delaunay_edges, team_cells, team_tree_edges
-
     crud.get_match_row(session, match_id)
     m = cached_match(request, session, match_id)
     if frame >= m.n_frames:
         raise HTTPException(422, f"frame {frame} is past the match's last frame ({m.n_frames - 1})")
-    f = Frame(t=float(m.t[frame]), ball=m.ball[frame], players=m.players[frame], cycle=int(m.frame[frame]))
-    polys = team_cells(f, m.pitch.bounds)
-    n = f.n_slots
-    edges = delaunay_edges(f, m.pitch)
-    trees = team_tree_edges(edges, n)
-
-    def area(p) -> float | None:
-        if p is None:
-            return None
-        x, y = p[:, 0], p[:, 1]
-        return round(float(0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))), 4)
-
+    fs = frame_space(m.players[frame], m.pitch)
+    n = m.n_slots
     return CellsOut(
         match_id=match_id, frame=frame, cycle=int(m.frame[frame]),
-        cells=[[None if p is None else np.round(p, 4).tolist() for p in team] for team in polys],
-        areas=[[area(p) for p in team] for team in polys],
-        neighbours=[[[int(a // n), int(a % n)], [int(b // n), int(b % n)]] for a, b in edges.tolist()],
-        team_trees=[[[int(a % n), int(b % n)] for a, b in t.tolist()] for t in trees],
+        cells=[[None if p is None else np.round(p, 4).tolist() for p in team] for team in fs.cells],
+        areas=[[None if a is None else round(a, 4) for a in team] for team in fs.areas],
+        neighbours=[[[int(a // n), int(a % n)], [int(b // n), int(b % n)]] for a, b in fs.neighbours.tolist()],
+        team_trees=[[[int(a % n), int(b % n)] for a, b in t.tolist()] for t in fs.trees],
     )

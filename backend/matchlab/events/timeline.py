@@ -1,6 +1,7 @@
 """The moments of a match one jumps between or lists: kick-offs and goals from the play modes
 (:mod:`matchlab.events.playmodes`), passes and shots from the events engine
-(:func:`matchlab.events.detect_events`, thesis §4.2-§4.3.1).
+(:func:`matchlab.events.detect_events`, thesis §4.2-§4.3.1). The match page's timeline and the
+viewer's goal / kick-off jumps both read them.
 """
 
 from __future__ import annotations
@@ -9,6 +10,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from matchlab.events.detect import detect_events
+from matchlab.events.playmodes import goal_frames
 from matchlab.model.match import Match
 
 KINDS = ("kick_off", "goal", "shot", "pass")
@@ -36,8 +39,6 @@ def kick_offs(match: Match) -> np.ndarray:
 
 def goals(match: Match) -> tuple[np.ndarray, np.ndarray]:
     """(frames, scoring team) of every goal (the events engine's rule: goal modes, else score)."""
-    from matchlab.events.playmodes import goal_frames
-
     frames, teams = goal_frames(match)
     return np.asarray(frames, dtype=np.int64), np.asarray(teams, dtype=np.int64)
 
@@ -86,8 +87,6 @@ def _side_of(playmode: str) -> int:
 
 def _event_moments(match: Match) -> list[Moment]:
     """Passes (label "ok"/"lost") and shots (label "scored"/"") from :func:`matchlab.events.detect_events`."""
-    from matchlab.events import detect_events
-
     ev = detect_events(match)
     out = [_moment(match, int(f), "pass", int(team), "ok" if ok else "lost")
            for f, team, ok in zip(ev.passes.start, ev.passes.passer_team, ev.passes.success)]

@@ -1,4 +1,4 @@
-"""A small thread-safe LRU of decompressed matches, shared by the API and the viewer."""
+"""A small thread-safe LRU of decompressed matches, shared by the API and the viewer (one per app)."""
 
 from __future__ import annotations
 
