@@ -88,7 +88,7 @@ def main() -> None:
     from matchlab.live.stream import frame_message
     from matchlab.model.frame import frame_at
     from matchlab.settings import Settings
-    from matchlab.store import crud
+    from matchlab.store import matches as match_store
     from matchlab.store.db import session_scope, upgrade
 
     path = Path(sys.argv[1]) if len(sys.argv) > 1 else DEFAULT
@@ -111,7 +111,7 @@ def main() -> None:
                         viewer_port=0)
     upgrade(settings.resolved_database_url)
     with session_scope(settings.resolved_database_url) as s:
-        row, _ = crud.add_match(s, match, name=match.meta.source_name or "bench")
+        row, _ = match_store.add_match(s, match, name=match.meta.source_name or "bench")
         match_id = row.id
     port = free_port()
     server = uvicorn.Server(uvicorn.Config(create_app(settings, migrate=False), host="127.0.0.1", port=port,

@@ -11,7 +11,7 @@ import time
 from pydantic import BaseModel, Field
 
 from matchlab.jobs.kinds import JobKind, JobOutput, register
-from matchlab.store import crud
+from matchlab.store import artifacts as artifact_store
 
 
 class CountParams(BaseModel):
@@ -36,7 +36,7 @@ def _count(ctx, p: CountParams) -> JobOutput:
             ctx.progress((i + 1) / p.n, f"{i + 1}/{p.n}")
 
     def write(session) -> dict:
-        row = crud.put_artifact(session, "test-count", f"n={p.n}", payload={"total": total})
+        row = artifact_store.put_artifact(session, "test-count", f"n={p.n}", payload={"total": total})
         return {"artifact_id": row.id}
 
     return JobOutput(summary={"total": total}, write=write)

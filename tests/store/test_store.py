@@ -8,7 +8,8 @@ from sqlalchemy import func, inspect, select
 
 from factories import rcg_bytes
 from matchlab.io import read_match
-from matchlab.store import crud
+from matchlab.store import artifacts as artifact_store
+from matchlab.store import matches as match_store
 from matchlab.store.db import get_engine, session_scope, upgrade
 from matchlab.store.models import ArtifactRow, MatchFramesRow, MatchRow
 
@@ -18,24 +19,24 @@ def _round_trip(url: str, match) -> None:
     tables = set(inspect(get_engine(url)).get_table_names())
     assert {"matches", "match_frames", "artifacts", "alembic_version"} <= tables
     with session_scope(url) as s:
-        row, created = crud.add_match(s, match)
+        row, created = match_store.add_match(s, match)
         assert created
         match_id = row.id
     with session_scope(url) as s:
-        again, created = crud.add_match(s, match)
+        again, created = match_store.add_match(s, match)
         assert not created and again.id == match_id
-        back = crud.load_match(s, match_id)
+        back = match_store.load_match(s, match_id)
         for name, arr in match.arrays().items():
             np.testing.assert_array_equal(getattr(back, name), arr, err_msg=name)
         assert back.meta == match.meta
         assert back.playmode_names == match.playmode_names
-        crud.put_artifact(s, "spatial-report", "k1", payload={"a": 1}, match_id=match_id)
-        assert crud.put_artifact(s, "spatial-report", "k1", payload={"a": 2}).payload == '{"a": 1}'
+        artifact_store.put_artifact(s, "spatial-report", "k1", payload={"a": 1}, match_id=match_id)
+        assert artifact_store.put_artifact(s, "spatial-report", "k1", payload={"a": 2}).payload == '{"a": 1}'
     with session_scope(url) as s:
-        page = crud.list_matches(s, team=match.meta.teams[0].name[:3])
+        page = match_store.list_matches(s, team=match.meta.teams[0].name[:3])
         assert page.total == 1 and page.items[0].id == match_id
-        assert crud.list_matches(s, league="nonexistent").total == 0
-        crud.delete_match(s, match_id)
+        assert match_store.list_matches(s, league="nonexistent").total == 0
+        match_store.delete_match(s, match_id)
     with session_scope(url) as s:
         # frames and artifacts go with the match (ON DELETE CASCADE)
         for model in (MatchRow, MatchFramesRow, ArtifactRow):
@@ -60,7 +61,7 @@ def test_failed_transaction_leaves_nothing(sqlite_url):
     match = read_match(rcg_bytes(), name="tiny.rcg")
     with pytest.raises(RuntimeError):
         with session_scope(sqlite_url) as s:
-            crud.add_match(s, match)
+            match_store.add_match(s, match)
             raise RuntimeError("crash after the insert, before commit")
     with session_scope(sqlite_url) as s:
         assert s.scalar(select(func.count()).select_from(MatchRow)) == 0

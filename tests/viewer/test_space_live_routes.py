@@ -11,7 +11,8 @@ from starlette.websockets import WebSocketDisconnect
 from factories import rcg_bytes
 from matchlab.api.app import create_app
 from matchlab.settings import Settings
-from matchlab.store import crud
+from matchlab.store import artifacts as artifact_store
+from matchlab.store import matches as match_store
 from matchlab.store.db import session_scope
 
 AUTH = {"Authorization": "Bearer test-token"}
@@ -51,10 +52,10 @@ def test_space_report_is_computed_once_and_stored(client, settings):
     again = client.get(f"/api/matches/{mid}/space").json()
     assert again["cached"] is True and again["report"] == rep
     with session_scope(settings.resolved_database_url) as s:
-        row = crud.get_match_row(s, mid)
+        row = match_store.get_match_row(s, mid)
         from matchlab.services.match_analysis import artifact_key_for
 
-        art = crud.get_artifact(s, "spatial-report", artifact_key_for("spatial-report", row.sha256))
+        art = artifact_store.get_artifact(s, "spatial-report", artifact_key_for("spatial-report", row.sha256))
         assert art is not None and art.match_id == mid
     assert client.get("/api/matches/999/space").status_code == 404
 

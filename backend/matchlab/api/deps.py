@@ -10,8 +10,8 @@ from fastapi import Depends, Header, HTTPException, Query, Request, status
 from sqlalchemy.orm import Session
 
 from matchlab.settings import Settings
-from matchlab.store.crud import MAX_ROW_ID
 from matchlab.store.db import session_scope
+from matchlab.store.rows import MAX_ROW_ID
 
 
 def get_settings_dep(request: Request) -> Settings:

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import json
 from datetime import datetime
+from typing import Any
 
 from pydantic import BaseModel, Field
 
-from matchlab.store.models import MatchRow
+from matchlab.store.models import JobRow, MatchRow
 
 
 class PitchOut(BaseModel):
@@ -87,3 +88,40 @@ class FramesOut(BaseModel):
 
 class ErrorOut(BaseModel):
     detail: str
+
+
+class JobIn(BaseModel):
+    kind: str = Field(description="see GET /api/jobs/kinds")
+    params: dict[str, Any] = Field(default_factory=dict)
+    reuse: bool = Field(default=True, description="return an identical earlier job instead of re-running")
+
+
+class JobOut(BaseModel):
+    id: int
+    kind: str
+    params: dict
+    status: str
+    progress: float
+    message: str
+    attempts: int
+    created_at: datetime
+    started_at: datetime | None
+    finished_at: datetime | None
+    error: str | None
+    traceback: str | None
+    result: dict | None
+    reused: bool = False
+
+    @classmethod
+    def from_row(cls, j: JobRow, *, reused: bool = False) -> "JobOut":
+        return cls(id=j.id, kind=j.kind, params=json.loads(j.params_json), status=j.status, progress=j.progress,
+                   message=j.message, attempts=j.attempts, created_at=j.created_at, started_at=j.started_at,
+                   finished_at=j.finished_at, error=j.error, traceback=j.traceback,
+                   result=json.loads(j.result_json) if j.result_json else None, reused=reused)
+
+
+class KindOut(BaseModel):
+    name: str
+    description: str
+    time_limit_s: float
+    params_schema: dict

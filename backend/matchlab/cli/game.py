@@ -76,15 +76,13 @@ def register(app: typer.Typer) -> None:
         as_json: Json = False,
     ):
         """One Space-Time Possession Game, or a tournament (Tables 3.3-3.4)."""
-        from matchlab.games import StpgConfig, WinCondition, run_game
-        from matchlab.games import tournament as play_tournament
-        from matchlab.games import tournament_tasks
+        from matchlab.services import games as game_service
 
         try:
-            cfg = StpgConfig(width=width, height=height, players=players, ticks=ticks,
-                             condition=WinCondition(condition, cells=cells, hold=hold))
+            cfg = game_service.stpg_config(width=width, height=height, players=players, ticks=ticks,
+                                           condition=condition, cells=cells, hold=hold)
             if not tournament:
-                g = run_game(cfg, home, away, seed)
+                g = game_service.play_stpg(cfg, home, away, seed)
                 d = {"home": g.home, "away": g.away, "seed": seed, "winner": g.winner,
                      "end_tick": g.end_tick, "area_pct": [round(v, 2) for v in g.final_area_pct],
                      "area_cells": g.areas[-1].tolist(), "grid": [width, height]}
@@ -100,10 +98,10 @@ def register(app: typer.Typer) -> None:
                 return
             pairing = "ordered" if ordered else "unordered"
             names = _names(strategies)
-            n_tasks = len(tournament_tasks(names, games, seed, cfg, pairing))
+            n_tasks = game_service.tournament_size(names, games, seed, cfg, pairing)
             with _mapper(workers) as mapper:
-                r = play_tournament(names, games, seed, cfg, pairing, map=mapper,
-                                    progress=_bar("STPG games", n_tasks, not as_json))
+                r = game_service.stpg_tournament(names, games, seed, cfg, pairing, map=mapper,
+                                                 progress=_bar("STPG games", n_tasks, not as_json))
         except MatchlabError as exc:
             fail(str(exc))
         if as_json:
@@ -129,17 +127,16 @@ def register(app: typer.Typer) -> None:
         as_json: Json = False,
     ):
         """One-round Voronoi games against random opponents (Table 3.5, Fig. 3.16)."""
-        from matchlab.games import TABLE_3_5, Arena, one_round_series
+        from matchlab.games import TABLE_3_5, Arena
+        from matchlab.services import games as game_service
 
         names = list(TABLE_3_5) if strategy.lower() == "all" else [strategy]
-        out = []
         try:
             arena = Arena(circles=circles, segments=segments)
             with _mapper(workers) as mapper:
-                for name in names:
-                    s = one_round_series(name, games, seed, players, arena, map=mapper,
-                                         progress=_bar(name, games, not as_json))
-                    out.append(s.to_dict())
+                out = [s.to_dict() for s in game_service.voronoi_series(
+                    names, games, seed, players=players, arena=arena, map_for=lambda _i, _name: mapper,
+                    progress_for=lambda name: _bar(name, games, not as_json))]
         except MatchlabError as exc:
             fail(str(exc))
         if as_json:
@@ -168,7 +165,8 @@ def register(app: typer.Typer) -> None:
         as_json: Json = False,
     ):
         """N-round Voronoi games: simultaneous moves of at most --max-step per round (§3.5)."""
-        from matchlab.games import STRONG_WEAK_MIX, RoundsConfig, compare_rounds
+        from matchlab.games import STRONG_WEAK_MIX, RoundsConfig
+        from matchlab.services import games as game_service
 
         try:
             cfg = RoundsConfig(rounds=rounds, max_step=max_step)
@@ -176,8 +174,8 @@ def register(app: typer.Typer) -> None:
             pairs = (names, None) if compare else ([home], [away])
             total = games * (len(names) ** 2 if compare else 1)
             with _mapper(workers) as mapper:
-                r = compare_rounds(pairs[0], pairs[1], games, seed, cfg, map=mapper,
-                                   progress=_bar("N-round games", total, not as_json))
+                r = game_service.voronoi_rounds(pairs[0], pairs[1], games, seed, cfg, map=mapper,
+                                                progress=_bar("N-round games", total, not as_json))
         except MatchlabError as exc:
             fail(str(exc))
         if as_json:

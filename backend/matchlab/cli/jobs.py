@@ -26,7 +26,7 @@ def _settings():
 
 
 def _job_dict(job) -> dict:
-    from matchlab.api.routes.jobs import JobOut
+    from matchlab.api.schemas import JobOut
 
     return JobOut.from_row(job).model_dump(mode="json")
 
@@ -47,13 +47,13 @@ def _parse_params(pairs: list[str] | None, raw: str | None) -> dict:
 def _wait(settings, job_id: int, as_json: bool, poll: float = 0.25) -> dict:
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from matchlab.jobs import service
     from matchlab.jobs.runner import TERMINAL
+    from matchlab.store import jobs as job_store
     from matchlab.store.db import session_scope
 
     def snap() -> dict:
         with session_scope(settings.resolved_database_url) as s:
-            return _job_dict(service.get_job(s, job_id))
+            return _job_dict(job_store.get_job(s, job_id))
 
     d = snap()
     started = time.monotonic()
@@ -84,12 +84,12 @@ def _print_job(d: dict) -> None:
 def list_(status: Annotated[str | None, typer.Option()] = None, kind: Annotated[str | None, typer.Option()] = None,
           limit: int = 50, as_json: Annotated[bool, typer.Option("--json")] = False):
     """Recent jobs, newest first."""
-    from matchlab.jobs import service
+    from matchlab.store import jobs as job_store
     from matchlab.store.db import session_scope
 
     settings = _settings()
     with session_scope(settings.resolved_database_url) as s:
-        rows = [_job_dict(j) for j in service.list_jobs(s, status=status, kind=kind, limit=limit)]
+        rows = [_job_dict(j) for j in job_store.list_jobs(s, status=status, kind=kind, limit=limit)]
     if as_json:
         echo_json(rows)
         return
@@ -100,13 +100,13 @@ def list_(status: Annotated[str | None, typer.Option()] = None, kind: Annotated[
 @jobs_app.command()
 def show(job_id: int, as_json: Annotated[bool, typer.Option("--json")] = False):
     """One job with its result or error and traceback."""
-    from matchlab.jobs import service
+    from matchlab.store import jobs as job_store
     from matchlab.store.db import session_scope
 
     settings = _settings()
     try:
         with session_scope(settings.resolved_database_url) as s:
-            d = _job_dict(service.get_job(s, job_id))
+            d = _job_dict(job_store.get_job(s, job_id))
     except MatchlabError as exc:
         fail(str(exc))
     echo_json(d) if as_json else _print_job(d)
@@ -156,6 +156,7 @@ def run(
     """Submit a job of KIND; with --wait, follow it to the end."""
     from matchlab.jobs import service
     from matchlab.jobs.runner import execute
+    from matchlab.store import jobs as job_store
     from matchlab.store.db import session_scope
 
     settings = _settings()
@@ -163,11 +164,9 @@ def run(
     try:
         with session_scope(settings.resolved_database_url) as s:
             if all_matches:
-                from sqlalchemy import select
+                from matchlab.store import matches as match_store
 
-                from matchlab.store.models import MatchRow
-
-                values["match_ids"] = list(s.scalars(select(MatchRow.id).order_by(MatchRow.id)))
+                values["match_ids"] = match_store.match_ids(s)
             job, reused = service.submit(s, settings, kind, values, reuse=not no_reuse)
             job_id = job.id
     except service.JobParamsError as exc:
@@ -188,7 +187,7 @@ def run(
         d = _wait(settings, job_id, as_json)
     else:
         with session_scope(settings.resolved_database_url) as s:
-            d = _job_dict(service.get_job(s, job_id))
+            d = _job_dict(job_store.get_job(s, job_id))
     d["reused"] = reused
     echo_json(d) if as_json else _print_job(d)
     if d["status"] == "failed":

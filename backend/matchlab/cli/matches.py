@@ -193,7 +193,7 @@ def _expand(paths: list[Path]) -> list[Path]:
 def _import_paths(paths: list[Path], *, as_json: bool, quiet: bool) -> None:
     from matchlab.io import read_match
     from matchlab.settings import get_settings
-    from matchlab.store import crud
+    from matchlab.store import matches as match_store
     from matchlab.store.db import session_scope, upgrade
 
     settings = get_settings()
@@ -206,7 +206,7 @@ def _import_paths(paths: list[Path], *, as_json: bool, quiet: bool) -> None:
         try:
             match = read_match(f)
             with session_scope(url) as session:
-                row, created = crud.add_match(session, match, name=f.name)
+                row, created = match_store.add_match(session, match, name=f.name)
                 results.append({"file": str(f), "id": row.id, "created": created,
                                 "teams": [row.team_left, row.team_right], "score": [row.score_left, row.score_right],
                                 "frames": row.n_frames})

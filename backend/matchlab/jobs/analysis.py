@@ -5,8 +5,10 @@ from __future__ import annotations
 
 from pydantic import BaseModel, Field, field_validator
 
+from matchlab.concepts.measure.primitives import get_concept
+from matchlab.errors import AnalysisError
 from matchlab.jobs.kinds import JobKind, JobOutput, register
-from matchlab.store import crud
+from matchlab.store import matches as match_store
 
 
 class AbstractParams(BaseModel):
@@ -29,14 +31,12 @@ class AbstractParams(BaseModel):
     @field_validator("concept", "compare_with")
     @classmethod
     def _known(cls, v):
-        from matchlab.concepts.measure.primitives import concepts
-
         if v is None:
             return v
-        names = {c.name.lower(): c.name for c in concepts()}
-        if v.lower() not in names:
-            raise ValueError(f"unknown concept {v!r}; expected one of {sorted(names.values())}")
-        return names[v.lower()]
+        try:
+            return get_concept(v).name  # the registry's spelling (a 422 names the known concepts)
+        except AnalysisError as exc:
+            raise ValueError(str(exc)) from None
 
     def settings(self):
         from matchlab.services.abstraction import AbstractionSettings
@@ -53,14 +53,14 @@ class MultilevelParams(BaseModel):
 
 
 def _corpus_inputs(session, p) -> list[str]:
-    return [crud.get_match_row(session, i).sha256 for i in p.match_ids]
+    return match_store.sha256s(session, p.match_ids)
 
 
 def _load(ctx, match_ids: list[int], stop: float):
     matches = []
     with ctx.session() as s:
         for k, i in enumerate(match_ids):
-            matches.append(crud.load_match(s, i))
+            matches.append(match_store.load_match(s, i))
             ctx.progress(stop * (k + 1) / len(match_ids), f"loaded match {k + 1}/{len(match_ids)}")
     return matches
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 from pydantic import BaseModel, Field
 
 from matchlab.jobs.kinds import JobKind, JobOutput, register
-from matchlab.store import crud
+from matchlab.store import matches as match_store
 
 
 class AnalyseMatchParams(BaseModel):
@@ -14,14 +14,14 @@ class AnalyseMatchParams(BaseModel):
 
 
 def _match_inputs(session, p: AnalyseMatchParams) -> list[str]:
-    return [crud.get_match_row(session, p.match_id).sha256]
+    return [match_store.get_match_row(session, p.match_id).sha256]
 
 
 def _analyse_match(ctx, p: AnalyseMatchParams) -> JobOutput:
     from matchlab.services.match_analysis import analyse_match
 
     with ctx.session() as s:
-        match = crud.load_match(s, p.match_id)
+        match = match_store.load_match(s, p.match_id)
         ctx.progress(0.1, "match loaded")
         result = analyse_match(s, p.match_id, match, progress=lambda f, m: ctx.progress(0.1 + 0.85 * f, m))
     return JobOutput(summary=result.summary(), write=result.store)

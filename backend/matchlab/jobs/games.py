@@ -5,15 +5,11 @@ match the viewer replays), STPG tournaments (Tables 3.3-3.4), one-round Voronoi 
 
 from __future__ import annotations
 
-import hashlib
-import json
-
 from pydantic import BaseModel, Field, field_validator, model_validator
 
 from matchlab.errors import AnalysisError
 from matchlab.jobs.kinds import JobKind, JobOutput, register
-from matchlab.store import crud
-from matchlab.store.models import GameRunRow
+from matchlab.services import games as game_service
 
 
 class StpgRules(BaseModel):
@@ -31,13 +27,12 @@ class StpgRules(BaseModel):
         return self
 
     def config(self):
-        from matchlab.games import StpgConfig, WinCondition
-
         try:
-            cond = WinCondition(kind=self.condition, cells=self.cells, hold=self.hold)
+            return game_service.stpg_config(width=self.width, height=self.height, players=self.players,
+                                            ticks=self.ticks, condition=self.condition, cells=self.cells,
+                                            hold=self.hold)
         except AnalysisError as exc:
             raise ValueError(str(exc)) from None
-        return StpgConfig(width=self.width, height=self.height, players=self.players, ticks=self.ticks, condition=cond)
 
     @field_validator("condition")
     @classmethod
@@ -112,32 +107,15 @@ class RoundsParams(BaseModel):
 
 def _store_run(game: str, params: BaseModel, results: dict, match=None):
     def write(session) -> dict:
-        match_id = None
-        if match is not None:
-            row, _ = crud.add_match(session, match, name=match.meta.source_name)
-            match_id = row.id
-        text = json.dumps(params.model_dump(mode="json"), sort_keys=True)
-        run = GameRunRow(game=game, params_json=text, input_hash=hashlib.sha256(f"{game}:{text}".encode()).hexdigest(),
-                         results_json=json.dumps(results), match_id=match_id)
-        session.add(run)
-        session.flush()
-        return {"game_run_id": run.id, "match_id": match_id}
+        return game_service.store_game_run(session, game, params.model_dump(mode="json"), results, match)
 
     return write
 
 
 def _run_stpg_game(ctx, p: StpgGameParams) -> JobOutput:
-    from dataclasses import replace
-
-    from matchlab.games import run_game, stpg_match
-
-    game = run_game(p.config(), p.home, p.away, p.seed)
+    game = game_service.play_stpg(p.config(), p.home, p.away, p.seed)
     ctx.progress(0.9, f"played {game.end_tick} ticks")
-    match = stpg_match(game)
-    # A game is a pure function of its parameters: that is its identity in the store.
-    digest = hashlib.sha256(json.dumps({"stpg": p.model_dump(mode="json")}, sort_keys=True).encode()).hexdigest()
-    match = replace(match, meta=replace(match.meta, source_sha256=digest,
-                                        source_name=f"STPG {p.home} v {p.away} (seed {p.seed})"))
+    match = game_service.stpg_replay(game, p.model_dump(mode="json"), home=p.home, away=p.away, seed=p.seed)
     home_pct, away_pct = game.final_area_pct
     results = {"home": p.home, "away": p.away, "seed": p.seed, "winner": game.winner, "end_tick": game.end_tick,
                "final_area_pct": [round(home_pct, 2), round(away_pct, 2)],
@@ -147,33 +125,30 @@ def _run_stpg_game(ctx, p: StpgGameParams) -> JobOutput:
 
 
 def _run_tournament(ctx, p: TournamentParams) -> JobOutput:
-    from matchlab.games import STPG_STRATEGIES, play_task, tabulate, tournament_tasks
+    from matchlab.games import STPG_STRATEGIES
 
-    strategies = p.strategies or list(STPG_STRATEGIES)
     pairing = "ordered" if p.ordered else "unordered"
-    tasks = tournament_tasks(strategies, p.games, p.seed, p.config(), pairing)
-    outcomes = ctx.map(play_task, tasks, label="games", stop=0.98)
-    from matchlab.games.reference import TABLE_3_3_TOTAL_WINS, TABLE_3_4_AVERAGE_AREA
-
-    result = tabulate(strategies, outcomes, p.games, pairing).to_dict()
-    result["thesis"] = {"total_wins": TABLE_3_3_TOTAL_WINS, "average_area_pct": TABLE_3_4_AVERAGE_AREA}
+    result = game_service.stpg_tournament(p.strategies or list(STPG_STRATEGIES), p.games, p.seed, p.config(),
+                                          pairing, map=lambda fn, items: ctx.map(fn, list(items), label="games",
+                                                                                 stop=0.98)).to_dict()
+    result["thesis"] = game_service.thesis_tables_3_3_3_4()
     return JobOutput(summary={"totals": result.get("totals"), "ranking": result.get("ranking")},
                      write=_store_run("stpg-tournament", p, result))
 
 
 def _run_voronoi_series(ctx, p: VoronoiSeriesParams) -> JobOutput:
-    from matchlab.games import VORONOI_STRATEGIES, one_round_series
-    from matchlab.games.reference import TABLE_3_5
+    from matchlab.games import VORONOI_STRATEGIES
 
     names = p.strategies or list(VORONOI_STRATEGIES)
-    rows = []
-    for i, name in enumerate(names):
+
+    def map_for(i: int, name: str):
         lo, hi = i / len(names), (i + 1) / len(names)
-        series = one_round_series(name, p.games, p.seed,
-                                  map=lambda fn, items: ctx.map(fn, list(items), label=name, start=lo, stop=hi))
+        return lambda fn, items: ctx.map(fn, list(items), label=name, start=lo, stop=hi)
+
+    rows = []
+    for series in game_service.voronoi_series(names, p.games, p.seed, map_for=map_for):
         row = series.to_dict()
-        thesis = TABLE_3_5.get(series.strategy)
-        row["thesis"] = dict(zip(("wins", "mean_pct", "median_pct"), thesis)) if thesis else None
+        row["thesis"] = game_service.table_3_5_row(series.strategy)
         rows.append(row)
     result = {"games": p.games, "seed": p.seed, "strategies": rows}
     summary = {r["strategy"]: {"wins": r["wins"], "mean_pct": r["mean_pct"], "median_pct": r["median_pct"]} for r in rows}
@@ -181,11 +156,11 @@ def _run_voronoi_series(ctx, p: VoronoiSeriesParams) -> JobOutput:
 
 
 def _run_rounds(ctx, p: RoundsParams) -> JobOutput:
-    from matchlab.games import STRONG_WEAK_MIX, RoundsConfig, compare_rounds
+    from matchlab.games import STRONG_WEAK_MIX, RoundsConfig
 
     cfg = RoundsConfig(rounds=p.rounds, max_step=p.max_step)
-    cmp = compare_rounds(p.strategies or STRONG_WEAK_MIX, games=p.games, seed=p.seed, config=cfg,
-                         map=lambda fn, items: ctx.map(fn, list(items), label="games", stop=0.98))
+    cmp = game_service.voronoi_rounds(p.strategies or STRONG_WEAK_MIX, None, p.games, p.seed, cfg,
+                                      map=lambda fn, items: ctx.map(fn, list(items), label="games", stop=0.98))
     result = cmp.to_dict()
     return JobOutput(summary={"ranking": result["ranking"]}, write=_store_run("voronoi-rounds", p, result))
 

@@ -19,6 +19,7 @@ from datetime import datetime, timezone
 
 from matchlab.jobs.context import JobContext, JobInterrupted
 from matchlab.jobs.kinds import get_kind, load_kinds
+from matchlab.store import jobs as job_store
 from matchlab.store.db import session_scope
 from matchlab.store.models import JobRow
 
@@ -37,7 +38,7 @@ def _aware(dt: datetime | None) -> datetime | None:
 
 def _claim(url: str, job_id: int, stale_after_s: float) -> JobRow | None:
     with session_scope(url) as s:
-        job = s.get(JobRow, job_id, with_for_update=True)
+        job = job_store.find_job(s, job_id, for_update=True)
         if job is None or job.status in TERMINAL:
             return None
         if job.status == "running":
@@ -72,7 +73,7 @@ class _Watchdog(threading.Thread):
             snap = self.ctx.snapshot()
             try:
                 with session_scope(self.url) as s:
-                    job = s.get(JobRow, self.ctx.job_id)
+                    job = job_store.find_job(s, self.ctx.job_id)
                     if job is None:
                         return
                     job.heartbeat_at = _now()
@@ -121,7 +122,7 @@ def execute(job_id: int, database_url: str, *, dask_address: str = "", job_modul
             dog.join()
         with session_scope(database_url) as s:
             refs = output.write(s) if output.write else {}
-            row = s.get(JobRow, job_id)
+            row = job_store.get_job(s, job_id)
             row.status, row.progress, row.finished_at = "succeeded", 1.0, _now()
             row.message = "done"
             row.result_json = json.dumps({**output.summary, **(refs or {})}, default=str)
@@ -137,7 +138,7 @@ def execute(job_id: int, database_url: str, *, dask_address: str = "", job_modul
         if main:
             signal.signal(signal.SIGUSR2, previous or signal.SIG_DFL)
     with session_scope(database_url) as s:
-        row = s.get(JobRow, job_id)
+        row = job_store.get_job(s, job_id)
         row.status, row.finished_at = status, _now()
         for k, v in fields.items():
             setattr(row, k, v)

@@ -8,14 +8,13 @@ import threading
 from datetime import datetime, timedelta, timezone
 
 from pydantic import ValidationError
-from sqlalchemy import select
 from sqlalchemy.orm import Session
 
-from matchlab.errors import MatchlabError, NotFoundError
+from matchlab.errors import MatchlabError
 from matchlab.jobs.kinds import get_kind, load_kinds
 from matchlab.jobs.runner import TERMINAL
 from matchlab.settings import Settings
-from matchlab.store import crud
+from matchlab.store import jobs as job_store
 from matchlab.store.db import session_scope
 from matchlab.store.models import JobRow
 
@@ -47,19 +46,13 @@ def submit(session: Session, settings: Settings, kind_name: str, raw_params: dic
     canonical = params.model_dump(mode="json")
     digest = input_hash(kind_name, canonical, kind.inputs(session, params))
     if reuse:
-        done = session.scalar(select(JobRow).where(JobRow.input_hash == digest, JobRow.status == "succeeded")
-                              .order_by(JobRow.id.desc()).limit(1))
-        if done is not None:
-            return done, True
-        pending = session.scalar(select(JobRow).where(JobRow.input_hash == digest,
-                                                       JobRow.status.in_(("queued", "running"))).limit(1))
-        if pending is not None:
-            return pending, True
-    job = JobRow(kind=kind_name, params_json=json.dumps(canonical, sort_keys=True), input_hash=digest,
-                 status="queued", time_limit_s=kind.time_limit_s, max_attempts=kind.max_attempts,
-                 message="queued", progress=0.0, attempts=0, cancel_requested=False)
-    session.add(job)
-    session.flush()
+        earlier = job_store.reusable_job(session, digest)
+        if earlier is not None:
+            return earlier, True
+    job = job_store.add_job(session, kind=kind_name, params_json=json.dumps(canonical, sort_keys=True),
+                            input_hash=digest, status="queued", time_limit_s=kind.time_limit_s,
+                            max_attempts=kind.max_attempts, message="queued", progress=0.0, attempts=0,
+                            cancel_requested=False)
     return job, False
 
 
@@ -70,26 +63,9 @@ def dispatch(settings: Settings, job: JobRow) -> None:
     enqueue(settings, job.id)
 
 
-def get_job(session: Session, job_id: int) -> JobRow:
-    job = crud.get_row(session, JobRow, job_id)
-    if job is None:
-        raise NotFoundError(f"job {job_id} not found")
-    return job
-
-
-def list_jobs(session: Session, *, status: str | None = None, kind: str | None = None,
-              offset: int = 0, limit: int = 50) -> list[JobRow]:
-    q = select(JobRow)
-    if status:
-        q = q.where(JobRow.status == status)
-    if kind:
-        q = q.where(JobRow.kind == kind)
-    return list(session.scalars(q.order_by(JobRow.id.desc()).offset(offset).limit(limit)))
-
-
 def cancel(session: Session, job_id: int) -> JobRow:
     """Queued jobs are cancelled at once; running ones stop at their next heartbeat (< 1 s)."""
-    job = get_job(session, job_id)
+    job = job_store.get_job(session, job_id)
     if job.status in TERMINAL:
         return job
     job.cancel_requested = True
@@ -107,7 +83,7 @@ def reap_stale(settings: Settings) -> list[int]:
     cutoff = datetime.now(timezone.utc) - timedelta(seconds=settings.job_stale_after_s)
     requeued = []
     with session_scope(url) as s:
-        for job in s.scalars(select(JobRow).where(JobRow.status == "running")):
+        for job in job_store.running_jobs(s):
             beat = job.heartbeat_at
             if beat is not None and beat.tzinfo is None:
                 beat = beat.replace(tzinfo=timezone.utc)

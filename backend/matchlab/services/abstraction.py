@@ -279,7 +279,7 @@ def abstract(matches: Sequence[Match], settings: AbstractionSettings | None = No
 def store_run(session, result: AbstractionResult, match_ids: Sequence[int], *, job_id: int | None = None,
               input_hash: str = "") -> int:
     """Save a run with its matrix, variable classes, hubs, hypotheses and representatives."""
-    from matchlab.store.models import AnalysisRunRow, HubRow, RepresentativeRow
+    from matchlab.store import analyses
 
     report = result.report(top=20)
     summary = {**report, "classes": result.classes.to_dict(),
@@ -287,34 +287,26 @@ def store_run(session, result: AbstractionResult, match_ids: Sequence[int], *, j
                "ranked_params": {"top": result.ranked.top, "min_broadness": result.ranked.min_broadness,
                                  "evaluated": result.ranked.evaluated}}
     c = result.counts
-    run = AnalysisRunRow(concept=result.settings.concept, params_json=json.dumps(result.settings.to_dict()),
-                         input_hash=input_hash or result.measurement.input_hash, job_id=job_id,
-                         match_ids_json=json.dumps(list(match_ids)), n_primitives=c["primitives"],
-                         n_desirable=c["desirable"], n_undesirable=c["undesirable"],
-                         n_variables=len(result.variables), n_significant=len(result.classes.significant),
-                         n_common=len(result.classes.common), n_hubs=0,
-                         summary_json=json.dumps(summary, default=_json_default), matrix_npz=result.matrix_npz())
-    session.add(run)
-    session.flush()
+    run = dict(concept=result.settings.concept, params_json=json.dumps(result.settings.to_dict()),
+               input_hash=input_hash or result.measurement.input_hash, job_id=job_id,
+               match_ids_json=json.dumps(list(match_ids)), n_primitives=c["primitives"],
+               n_desirable=c["desirable"], n_undesirable=c["undesirable"],
+               n_variables=len(result.variables), n_significant=len(result.classes.significant),
+               n_common=len(result.classes.common),
+               summary_json=json.dumps(summary, default=_json_default), matrix_npz=result.matrix_npz())
     thresholds = {v.name: v.threshold for v in result.classes.significant}
-    rows = []
-    for source, hubs in (("closed", result.closed.hubs if result.closed is not None else ()),
-                         ("ranked", [h for hs in result.ranked.by_size.values() for h in hs])):
-        for h in hubs:
-            rows.append(HubRow(run_id=run.id, source=source, size=h.size, support=h.support, undesirable=h.undesirable,
-                               specificity=h.specificity, broadness=h.broadness, rectangle_number=h.rectangle_number,
-                               variables_json=json.dumps(list(h.variables)), relations_json=json.dumps(list(h.relations)),
-                               thresholds_json=json.dumps([thresholds.get(v) for v in h.variables])))
-    session.add_all(rows)
-    run.n_hubs = sum(1 for r in rows if r.source == "closed")
-    for i, rep in enumerate(result.representatives):
-        session.add(RepresentativeRow(run_id=run.id, kind="representative", name=f"{result.settings.concept} #{i + 1}",
-                                      payload_json=json.dumps(rep.to_dict(), default=_json_default)))
-    for i, hyp in enumerate(result.hypotheses):
-        session.add(RepresentativeRow(run_id=run.id, kind="hypothesis", name=f"{result.settings.concept} #{i + 1}",
-                                      payload_json=json.dumps(hyp.to_dict(), default=_json_default)))
-    session.flush()
-    return run.id
+    hubs = [dict(source=source, size=h.size, support=h.support, undesirable=h.undesirable,
+                 specificity=h.specificity, broadness=h.broadness, rectangle_number=h.rectangle_number,
+                 variables_json=json.dumps(list(h.variables)), relations_json=json.dumps(list(h.relations)),
+                 thresholds_json=json.dumps([thresholds.get(v) for v in h.variables]))
+            for source, found in (("closed", result.closed.hubs if result.closed is not None else ()),
+                                  ("ranked", [h for hs in result.ranked.by_size.values() for h in hs]))
+            for h in found]
+    reps = [dict(kind=kind, name=f"{result.settings.concept} #{i + 1}",
+                 payload_json=json.dumps(item.to_dict(), default=_json_default))
+            for kind, items in (("representative", result.representatives), ("hypothesis", result.hypotheses))
+            for i, item in enumerate(items)]
+    return analyses.add_run(session, run, hubs, reps).id
 
 
 def _json_default(o):

@@ -19,7 +19,8 @@ from sqlalchemy.orm import Session
 
 from matchlab import __version__
 from matchlab.model.match import Match
-from matchlab.store import crud
+from matchlab.store import artifacts as artifact_store
+from matchlab.store import matches as match_store
 
 SPATIAL_REPORT = "spatial-report"
 EVENTS = "events"
@@ -77,7 +78,7 @@ COMPUTE: dict[str, Callable[[Match], dict]] = {
 
 
 def artifact_key_for(kind: str, match_sha256: str) -> str:
-    return crud.artifact_key(match_sha256, CODE_VERSIONS[kind])
+    return artifact_store.artifact_key(match_sha256, CODE_VERSIONS[kind])
 
 
 def _lock_for(key: str) -> threading.Lock:
@@ -89,18 +90,18 @@ def computed_once(session: Session, kind: str, match_id: int, load: Callable[[],
     """The stored ``kind`` result of match ``match_id``, or computed (from ``load()``) and stored
     now. Returns (payload, cached). Concurrent requests in one process compute it once; the
     stored row is committed at once so waiting requests see it."""
-    row = crud.get_match_row(session, match_id)
+    row = match_store.get_match_row(session, match_id)
     key = artifact_key_for(kind, row.sha256)
-    found = crud.get_artifact(session, kind, key)
+    found = artifact_store.get_artifact(session, kind, key)
     if found is not None:
         return json.loads(found.payload), True
     with _lock_for(f"{kind}:{key}"):
         session.commit()  # a fresh transaction sees what a concurrent request stored
-        found = crud.get_artifact(session, kind, key)
+        found = artifact_store.get_artifact(session, kind, key)
         if found is not None:
             return json.loads(found.payload), True
         payload = json_safe(COMPUTE[kind](load()))
-        crud.put_artifact(session, kind, key, payload=payload, match_id=match_id)
+        artifact_store.put_artifact(session, kind, key, payload=payload, match_id=match_id)
         session.commit()
     return payload, False
 
@@ -128,7 +129,7 @@ class MatchAnalysis:
     def store(self, session: Session) -> dict:
         ids = {}
         for kind, payload in self.payloads.items():
-            row = crud.put_artifact(session, kind, self.keys[kind], payload=payload, match_id=self.match_id)
+            row = artifact_store.put_artifact(session, kind, self.keys[kind], payload=payload, match_id=self.match_id)
             ids[kind] = row.id
         return {"artifacts": ids}
 
@@ -136,13 +137,13 @@ class MatchAnalysis:
 def analyse_match(session: Session, match_id: int, match: Match, *,
                   progress: Callable[[float, str], None] = lambda f, m: None) -> MatchAnalysis:
     """Compute every per-match result not stored yet (nothing is written here)."""
-    row = crud.get_match_row(session, match_id)
+    row = match_store.get_match_row(session, match_id)
     payloads, keys = {}, {}
     kinds = list(COMPUTE)
     for i, kind in enumerate(kinds):
         key = artifact_key_for(kind, row.sha256)
         keys[kind] = key
-        found = crud.get_artifact(session, kind, key)
+        found = artifact_store.get_artifact(session, kind, key)
         progress(i / len(kinds), f"{kind}")
         payloads[kind] = json.loads(found.payload) if found is not None else json_safe(COMPUTE[kind](match))
     progress(1.0, "done")

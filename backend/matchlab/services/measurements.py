@@ -13,29 +13,31 @@ from sqlalchemy.orm import Session
 
 from matchlab.concepts.catalogue import catalogue as get_catalogue
 from matchlab.concepts.measure import Measurement, input_hash, measure
-from matchlab.concepts.measure.primitives import get_concept
+from matchlab.concepts.measure.primitives import Concept, get_concept
 from matchlab.model.match import Match
-from matchlab.store import crud
+from matchlab.store import artifacts as artifact_store
+from matchlab.store import matches as match_store
 
 KIND = "measurement"
 
 
-def measurement_key(session: Session, match_ids: Sequence[int], concept: str, each: bool | None) -> str:
+def measurement_key(session: Session, match_ids: Sequence[int], concept: str | Concept, each: bool | None) -> str:
     c = get_concept(concept)
-    shas = [crud.get_match_row(session, i).sha256 for i in match_ids]
-    return input_hash(shas, c.name, each=each, catalogue=get_catalogue(c.catalogue).name)
+    return input_hash(match_store.sha256s(session, match_ids), c.name, each=each,
+                      catalogue=get_catalogue(c.catalogue).name)
 
 
-def measurement_for(session: Session, match_ids: Sequence[int], concept: str, *, each: bool | None = None,
+def measurement_for(session: Session, match_ids: Sequence[int], concept: str | Concept, *, each: bool | None = None,
                     load: Callable[[int], Match] | None = None) -> tuple[Measurement, bool]:
     """(measurement, cached): the stored one, or measured now and stored (committed at once)."""
+    concept = get_concept(concept)
     key = measurement_key(session, match_ids, concept, each)
-    row = crud.get_artifact(session, KIND, key)
+    row = artifact_store.get_artifact(session, KIND, key)
     if row is not None:
         return Measurement.from_dict(json.loads(gzip.decompress(row.blob))), True
-    load = load or (lambda i: crud.load_match(session, i))
-    m = measure([load(i) for i in match_ids], get_concept(concept), each=each)
-    crud.put_artifact(session, KIND, key, blob=gzip.compress(json.dumps(m.to_dict()).encode()),
+    load = load or (lambda i: match_store.load_match(session, i))
+    m = measure([load(i) for i in match_ids], concept, each=each)
+    artifact_store.put_artifact(session, KIND, key, blob=gzip.compress(json.dumps(m.to_dict()).encode()),
                       match_id=match_ids[0] if len(match_ids) == 1 else None)
     session.commit()
     return m, False

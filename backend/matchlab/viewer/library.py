@@ -10,7 +10,7 @@ import numpy as np
 from matchlab.events import timeline
 from matchlab.events.possession import possession
 from matchlab.model.match import Match
-from matchlab.store import crud
+from matchlab.store import matches as match_store
 from matchlab.store.cache import LRU
 from matchlab.store.db import session_scope
 
@@ -53,18 +53,18 @@ class MatchLibrary:
 
     def choices(self, limit: int = 500) -> list[MatchChoice]:
         with session_scope(self.database_url) as s:
-            page = crud.list_matches(s, limit=limit)
+            page = match_store.list_matches(s, limit=limit)
             return [MatchChoice(r.id, f"#{r.id} {r.team_left} {r.score_left}–{r.score_right} {r.team_right}", r.sha256)
                     for r in page.items]
 
     def load(self, match_id: int) -> ReplayData:
         """NotFoundError when the match is not stored."""
         with session_scope(self.database_url) as s:
-            sha = crud.get_match_row(s, match_id).sha256
+            sha = match_store.get_match_row(s, match_id).sha256
 
         def load_match() -> Match:
             with session_scope(self.database_url) as s:
-                return crud.load_match(s, match_id)
+                return match_store.load_match(s, match_id)
 
         def build() -> ReplayData:
             return prepare(match_id, self.match_cache.get(match_id, load_match))

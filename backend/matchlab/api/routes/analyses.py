@@ -10,17 +10,13 @@ from typing import Annotated, Literal
 
 from fastapi import APIRouter, Query, Response, status
 from pydantic import BaseModel, Field
-from sqlalchemy import asc, desc, func, select
 
 from matchlab.api.deps import Offset, SessionDep, SettingsDep, TokenDep
-from matchlab.errors import NotFoundError
-from matchlab.store import crud
-from matchlab.store.models import AnalysisRunRow, HubRow, RepresentativeRow
+from matchlab.api.jobs import queue_job
+from matchlab.store import analyses
+from matchlab.store.models import AnalysisRunRow
 
 router = APIRouter(prefix="/api/analyses", tags=["analyses"])
-
-SORTS = {"rectangle": HubRow.rectangle_number, "specificity": HubRow.specificity, "broadness": HubRow.broadness,
-         "support": HubRow.support, "size": HubRow.size}
 
 
 class RunSummary(BaseModel):
@@ -72,13 +68,6 @@ class RepresentativeOut(BaseModel):
     payload: dict
 
 
-def _run(session, run_id: int) -> AnalysisRunRow:
-    run = crud.get_row(session, AnalysisRunRow, run_id)
-    if run is None:
-        raise NotFoundError(f"analysis run {run_id} not found")
-    return run
-
-
 def _summary(r: AnalysisRunRow) -> dict:
     report = json.loads(r.summary_json)
     v = report.get("validation")
@@ -92,23 +81,18 @@ def _summary(r: AnalysisRunRow) -> dict:
 @router.get("", response_model=list[RunSummary])
 def list_runs(session: SessionDep, concept: str | None = None,
               offset: Offset = 0, limit: Annotated[int, Query(ge=1, le=500)] = 50):
-    q = select(AnalysisRunRow)
-    if concept:
-        q = q.where(AnalysisRunRow.concept == concept)
-    return [_summary(r) for r in session.scalars(q.order_by(AnalysisRunRow.id.desc()).offset(offset).limit(limit))]
+    return [_summary(r) for r in analyses.list_runs(session, concept=concept, offset=offset, limit=limit)]
 
 
 @router.post("", status_code=status.HTTP_201_CREATED, responses={422: {"description": "invalid parameters"}})
 def start_run(body: dict, settings: SettingsDep):
     """Queue an ``abstract`` job with these parameters (see GET /api/jobs/kinds); returns the job."""
-    from matchlab.api.routes.jobs import JobIn, submit_job
-
-    return submit_job(JobIn(kind="abstract", params=body), settings)
+    return queue_job(settings, "abstract", body)
 
 
 @router.get("/{run_id}", response_model=RunDetail)
 def get_run(run_id: int, session: SessionDep):
-    r = _run(session, run_id)
+    r = analyses.get_run(session, run_id)
     report = json.loads(r.summary_json)
     report.pop("classes", None)
     report.pop("validation_full", None)
@@ -118,7 +102,7 @@ def get_run(run_id: int, session: SessionDep):
 @router.get("/{run_id}/variables")
 def get_variables(run_id: int, session: SessionDep) -> dict:
     """Ma, Ga, Ba and range of every variable, and which are significant / common (Listings 4.5-4.6)."""
-    return json.loads(_run(session, run_id).summary_json)["classes"]
+    return json.loads(analyses.get_run(session, run_id).summary_json)["classes"]
 
 
 @router.get("/{run_id}/hubs", response_model=HubPage)
@@ -138,44 +122,33 @@ def list_hubs(
     offset: Offset = 0,
     limit: Annotated[int, Query(ge=1, le=1000)] = 100,
 ):
-    _run(session, run_id)
-    q = select(HubRow).where(HubRow.run_id == run_id)
-    for cond, col, op in ((source, HubRow.source, "eq"), (size, HubRow.size, "eq"), (min_size, HubRow.size, "ge"),
-                          (max_size, HubRow.size, "le"), (min_support, HubRow.support, "ge"),
-                          (min_specificity, HubRow.specificity, "ge"), (min_broadness, HubRow.broadness, "ge")):
-        if cond is not None:
-            q = q.where(col == cond if op == "eq" else col >= cond if op == "ge" else col <= cond)
-    if variable:
-        q = q.where(HubRow.variables_json.like(f'%"{variable}"%'))
-    total = session.scalar(select(func.count()).select_from(q.subquery())) or 0
-    key = SORTS[sort]
-    q = q.order_by(desc(key) if order == "desc" else asc(key), desc(HubRow.support), HubRow.id)
-    rows = session.scalars(q.offset(offset).limit(limit)).all()
+    analyses.get_run(session, run_id)
+    rows, total = analyses.hub_page(session, run_id, source=source, size=size, min_size=min_size, max_size=max_size,
+                                    min_support=min_support, min_specificity=min_specificity,
+                                    min_broadness=min_broadness, variable=variable, sort=sort, order=order,
+                                    offset=offset, limit=limit)
     items = [HubOut(id=h.id, source=h.source, size=h.size, support=h.support, undesirable=h.undesirable,
                     specificity=h.specificity, broadness=h.broadness, rectangle_number=h.rectangle_number,
                     variables=json.loads(h.variables_json), relations=json.loads(h.relations_json),
                     thresholds=json.loads(h.thresholds_json)) for h in rows]
-    return HubPage(items=items, total=int(total), offset=offset, limit=limit)
+    return HubPage(items=items, total=total, offset=offset, limit=limit)
 
 
 @router.get("/{run_id}/representatives", response_model=list[RepresentativeOut])
 def list_representatives(run_id: int, session: SessionDep, kind: Literal["hypothesis", "representative"] | None = None):
-    _run(session, run_id)
-    q = select(RepresentativeRow).where(RepresentativeRow.run_id == run_id)
-    if kind:
-        q = q.where(RepresentativeRow.kind == kind)
+    analyses.get_run(session, run_id)
     return [RepresentativeOut(id=r.id, kind=r.kind, name=r.name, payload=json.loads(r.payload_json))
-            for r in session.scalars(q.order_by(RepresentativeRow.id))]
+            for r in analyses.list_representatives(session, run_id, kind=kind)]
 
 
 @router.get("/{run_id}/matrix.npz", response_class=Response)
 def get_matrix(run_id: int, session: SessionDep):
     """The primitives x variables matrix the run classified: arrays X, labels, names."""
-    r = _run(session, run_id)
+    r = analyses.get_run(session, run_id)
     return Response(r.matrix_npz or b"", media_type="application/octet-stream",
                     headers={"Content-Disposition": f'attachment; filename="analysis-{run_id}.npz"'})
 
 
 @router.delete("/{run_id}", status_code=status.HTTP_204_NO_CONTENT)
 def delete_run(run_id: int, session: SessionDep, _: TokenDep):
-    session.delete(_run(session, run_id))
+    analyses.delete_run(session, run_id)

@@ -11,7 +11,7 @@ from fastapi.responses import Response
 from matchlab.api.deps import SessionDep
 from matchlab.api.routes.matches import cached_match
 from matchlab.events.possession import possession
-from matchlab.store import crud
+from matchlab.store import matches as match_store
 from matchlab.viewer import render
 
 router = APIRouter(prefix="/api/matches", tags=["export"])
@@ -37,7 +37,7 @@ def export_clip(
 ):
     if fmt not in render.FORMATS:
         raise HTTPException(404, f"no export format {fmt!r}; use export.mp4 or export.gif")
-    crud.get_match_row(session, match_id)
+    match_store.get_match_row(session, match_id)
     match = cached_match(request, session, match_id)
     stop = min(match.n_frames, start + 300 if stop is None else stop)
     pos = possession(match)  # the ball's owner as the events engine sees it (thesis §4.2)

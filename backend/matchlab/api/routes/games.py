@@ -13,11 +13,9 @@ from typing import Annotated
 
 from fastapi import APIRouter, Query
 from pydantic import BaseModel
-from sqlalchemy import select
 
 from matchlab.api.deps import Offset, SessionDep
-from matchlab.errors import NotFoundError
-from matchlab.store import crud
+from matchlab.store import games as game_store
 from matchlab.store.models import GameRunRow
 
 router = APIRouter(prefix="/api/games", tags=["games"])
@@ -65,15 +63,10 @@ def catalogue():
 @router.get("", response_model=list[GameRunSummary])
 def list_runs(session: SessionDep, game: str | None = None,
               offset: Offset = 0, limit: Annotated[int, Query(ge=1, le=500)] = 50):
-    q = select(GameRunRow)
-    if game:
-        q = q.where(GameRunRow.game == game)
-    return [_summary(r) for r in session.scalars(q.order_by(GameRunRow.id.desc()).offset(offset).limit(limit))]
+    return [_summary(r) for r in game_store.list_game_runs(session, game=game, offset=offset, limit=limit)]
 
 
 @router.get("/{run_id}", response_model=GameRunOut)
 def get_run(run_id: int, session: SessionDep):
-    r = crud.get_row(session, GameRunRow, run_id)
-    if r is None:
-        raise NotFoundError(f"game run {run_id} not found")
+    r = game_store.get_game_run(session, run_id)
     return {**_summary(r), "results": json.loads(r.results_json)}

@@ -29,7 +29,7 @@ from matchlab.errors import ConflictError, MatchlabError, NotFoundError
 from matchlab.live import Channel, ChannelClosed, ChannelMeta, Hub, start_replay
 from matchlab.live.stream import frame_message, meta_message, ready_message
 from matchlab.model.frame import Frame, FrameFormatError
-from matchlab.store import crud
+from matchlab.store import matches as match_store
 
 log = logging.getLogger(__name__)
 router = APIRouter(tags=["live"])
@@ -161,7 +161,7 @@ def get_channel(name: str, request: Request):
 @router.post("/api/live/replay", response_model=ChannelOut, status_code=status.HTTP_201_CREATED,
              responses={404: {"description": "no such match"}, 409: {"description": "channel name in use"}})
 def start_replay_channel(body: ReplayIn, request: Request, session: SessionDep):
-    crud.get_match_row(session, body.match_id)
+    match_store.get_match_row(session, body.match_id)
     match = cached_match(request, session, body.match_id)
     name = body.channel or f"replay-{body.match_id}"
     channel = start_replay(_hub(request), name, match, match_id=body.match_id, speed=body.speed,

@@ -12,7 +12,7 @@ from fastapi.responses import JSONResponse
 from matchlab.api.deps import Offset, SessionDep, SettingsDep, TokenDep
 from matchlab.api.schemas import FramesOut, MatchDetail, MatchPage, MatchSummary, UploadResult
 from matchlab.io import read_match
-from matchlab.store import crud
+from matchlab.store import matches as match_store
 
 router = APIRouter(prefix="/api/matches", tags=["matches"])
 
@@ -21,7 +21,7 @@ MAX_FRAMES_PER_REQUEST = 5000
 
 def cached_match(request: Request, session, match_id: int):
     """Decompressed matches are kept in a small per-app LRU (scrubbing asks for many ranges)."""
-    return request.app.state.match_cache.get(match_id, lambda: crud.load_match(session, match_id))
+    return request.app.state.match_cache.get(match_id, lambda: match_store.load_match(session, match_id))
 
 
 @router.post("", response_model=UploadResult, status_code=status.HTTP_201_CREATED,
@@ -35,7 +35,7 @@ async def upload_match(session: SessionDep, settings: SettingsDep, file: Annotat
                             f"upload larger than the limit of {settings.max_upload_bytes} bytes")
     name = file.filename or "upload"
     match = read_match(data, name=name)  # LogFormatError -> 422 (see app.py)
-    row, created = crud.add_match(session, match, name=name)
+    row, created = match_store.add_match(session, match, name=name)
     body = UploadResult(match=MatchSummary.from_row(row), created=created)
     return JSONResponse(body.model_dump(mode="json"), status_code=201 if created else 200)
 
@@ -48,14 +48,14 @@ def list_matches(
     league: str | None = None,
     team: Annotated[str | None, Query(description="substring of either team's name")] = None,
 ):
-    page = crud.list_matches(session, offset=offset, limit=limit, league=league, team=team)
+    page = match_store.list_matches(session, offset=offset, limit=limit, league=league, team=team)
     return MatchPage(items=[MatchSummary.from_row(r) for r in page.items], total=page.total,
                      offset=page.offset, limit=page.limit)
 
 
 @router.get("/{match_id}", response_model=MatchDetail)
 def get_match(match_id: int, session: SessionDep):
-    return MatchDetail.from_row(crud.get_match_row(session, match_id))
+    return MatchDetail.from_row(match_store.get_match_row(session, match_id))
 
 
 def _nan_to_none(a: np.ndarray) -> list:
@@ -72,7 +72,7 @@ def get_frames(
     stop: Annotated[int | None, Query(ge=0, description="exclusive; default start + 100 * step")] = None,
     step: Annotated[int, Query(ge=1)] = 1,
 ):
-    crud.get_match_row(session, match_id)
+    match_store.get_match_row(session, match_id)
     match = cached_match(request, session, match_id)
     stop = min(match.n_frames, start + 100 * step if stop is None else stop)
     if stop < start:
@@ -92,5 +92,5 @@ def get_frames(
 @router.delete("/{match_id}", status_code=status.HTTP_204_NO_CONTENT,
                responses={401: {"description": "missing or wrong admin token"}})
 def delete_match(match_id: int, session: SessionDep, request: Request, _: TokenDep):
-    crud.delete_match(session, match_id)
+    match_store.delete_match(session, match_id)
     request.app.state.match_cache.discard(match_id)

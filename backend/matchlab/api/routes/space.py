@@ -21,7 +21,7 @@ from matchlab.api.deps import SessionDep
 from matchlab.api.routes.matches import cached_match
 from matchlab.services.match_analysis import EVENTS, SPATIAL_REPORT, TIMELINE, computed_once
 from matchlab.spatial.snapshot import frame_space
-from matchlab.store import crud
+from matchlab.store import matches as match_store
 
 router = APIRouter(prefix="/api/matches", tags=["space"])
 
@@ -70,7 +70,7 @@ class TimelineOut(BaseModel):
                        422: {"description": "the match has no frame of open play to report on"}})
 def get_space(match_id: int, request: Request, session: SessionDep):
     payload, cached = computed_once(session, SPATIAL_REPORT, match_id, lambda: cached_match(request, session, match_id))
-    meta = json.loads(crud.get_match_row(session, match_id).meta_json)
+    meta = json.loads(match_store.get_match_row(session, match_id).meta_json)
     area = float(meta["pitch"]["length"]) * float(meta["pitch"]["width"])
     return SpaceOut(match_id=match_id, cached=cached, pitch_area_m2=area, report=SpatialReportOut(**payload))
 
@@ -124,7 +124,7 @@ class CellsOut(BaseModel):
 def get_cells(match_id: int, request: Request, session: SessionDep,
               frame: Annotated[int, Query(ge=0, description="frame index (0-based)")] = 0):
     """One frame's player space and structure (thesis §3.3.1, Fig. 3.13), for other clients."""
-    crud.get_match_row(session, match_id)
+    match_store.get_match_row(session, match_id)
     m = cached_match(request, session, match_id)
     if frame >= m.n_frames:
         raise HTTPException(422, f"frame {frame} is past the match's last frame ({m.n_frames - 1})")

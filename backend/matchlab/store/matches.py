@@ -1,11 +1,9 @@
-"""The repository: every query the API, CLI and workers make goes through here."""
+"""Stored matches: metadata rows and their frames, one compressed blob per match."""
 
 from __future__ import annotations
 
-import hashlib
-import json
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TypeVar
 
 from sqlalchemy import func, or_, select
 from sqlalchemy.exc import IntegrityError
@@ -13,9 +11,8 @@ from sqlalchemy.orm import Session
 
 from matchlab.errors import NotFoundError
 from matchlab.model.match import Match
-from matchlab.store.models import ArtifactRow, MatchFramesRow, MatchRow
-
-T = TypeVar("T")
+from matchlab.store.models import MatchFramesRow, MatchRow
+from matchlab.store.rows import get_row
 
 
 @dataclass(frozen=True)
@@ -70,19 +67,6 @@ def add_match(session: Session, match: Match, *, name: str | None = None) -> tup
     return row, True
 
 
-# No row id exceeds a 64-bit signed integer (SQLite's INTEGER; PostgreSQL's are smaller still), and
-# the SQLite driver cannot even bind a larger one (OverflowError, a 500): an id from a URL or a
-# job's parameters beyond it names no row.
-MAX_ROW_ID = 2**63 - 1
-
-
-def get_row(session: Session, model: type[T], row_id: int) -> T | None:
-    """``session.get`` for an id from outside: None for an id no row can have."""
-    if not isinstance(row_id, int) or not -MAX_ROW_ID <= row_id <= MAX_ROW_ID:
-        return None
-    return session.get(model, row_id)
-
-
 def get_match_row(session: Session, match_id: int) -> MatchRow:
     row = get_row(session, MatchRow, match_id)
     if row is None:
@@ -117,35 +101,11 @@ def delete_match(session: Session, match_id: int) -> None:
     session.delete(row)
 
 
-# -- computed results -------------------------------------------------------------------------
-
-def artifact_key(*parts: object) -> str:
-    """Stable hash of an artifact's inputs (input sha256s, parameters, code version)."""
-    text = json.dumps(parts, sort_keys=True, default=str)
-    return hashlib.sha256(text.encode()).hexdigest()
+def sha256s(session: Session, match_ids: Sequence[int]) -> list[str]:
+    """The sha256 of each stored match, in the order asked (NotFoundError for an unknown id)."""
+    return [get_match_row(session, i).sha256 for i in match_ids]
 
 
-def get_artifact(session: Session, kind: str, key: str) -> ArtifactRow | None:
-    return session.scalar(select(ArtifactRow).where(ArtifactRow.kind == kind, ArtifactRow.key == key))
-
-
-def put_artifact(
-    session: Session, kind: str, key: str, *, payload: dict | list | None = None, blob: bytes | None = None,
-    match_id: int | None = None,
-) -> ArtifactRow:
-    """Insert (or return the identical existing) artifact; idempotent under concurrency."""
-    existing = get_artifact(session, kind, key)
-    if existing is not None:
-        return existing
-    row = ArtifactRow(kind=kind, key=key, match_id=match_id,
-                      payload=None if payload is None else json.dumps(payload), blob=blob)
-    try:
-        with session.begin_nested():
-            session.add(row)
-            session.flush()
-    except IntegrityError:
-        existing = get_artifact(session, kind, key)
-        if existing is None:
-            raise
-        return existing
-    return row
+def match_ids(session: Session) -> list[int]:
+    """Every stored match's id, ascending."""
+    return list(session.scalars(select(MatchRow.id).order_by(MatchRow.id)))
