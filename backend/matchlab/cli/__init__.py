@@ -1,7 +1,10 @@
 """The ``matchlab`` command line (Typer). Every command that prints results accepts ``--json``.
 
-Each command group lives in its own module exposing ``register(app)``; they are listed in
-``_COMMAND_MODULES`` and imported lazily so ``matchlab --help`` stays fast.
+Each command group lives in its own module: its commands are module-level functions, and its
+``register(app)`` adds them through :func:`matchlab.cli.output.command`, the one wrapper that turns
+the core's errors into ``error: <message>`` and exit code 2. The modules are listed in
+``_COMMAND_MODULES``; what a command needs beyond Typer is imported inside it, so
+``matchlab --help`` stays fast.
 """
 
 from __future__ import annotations

@@ -8,8 +8,7 @@ from typing import Annotated
 
 import typer
 
-from matchlab.cli.output import echo_json, fail, progress
-from matchlab.errors import MatchlabError
+from matchlab.cli.output import command, echo_json, progress
 
 
 def _read(files: list[Path], quiet: bool):
@@ -22,98 +21,87 @@ def _pct(x) -> str:
     return "–" if x is None else f"{100 * x:.1f} %"
 
 
-def register(app: typer.Typer) -> None:
-    register_crossleague(app)
+def abstract(
+    files: Annotated[list[Path], typer.Argument(help="log files (the corpus)")],
+    concept: Annotated[str, typer.Option(help="PASS, WINNING STRATEGY, IN HOME, ..., IAOP")] = "PASS",
+    desirable: Annotated[str | None, typer.Option(help="desirable primitives, e.g. 'goal_difference > 0'")] = None,
+    undesirable: Annotated[str | None, typer.Option(help="undesirable primitives (default: the rest)")] = None,
+    compare_with: Annotated[str | None, typer.Option(help="classify against this opposite concept (§4.6)")] = None,
+    top: Annotated[int, typer.Option(help="hubs shown per size / list")] = 5,
+    min_broadness: Annotated[float, typer.Option(help="broadness floor of ranked hubs and validation")] = 0.2,
+    n_train: Annotated[int, typer.Option(help="training primitives per class for validation")] = 25,
+    seed: Annotated[int, typer.Option(help="seed of the training sample")] = 0,
+    samples: Annotated[int, typer.Option(min=1, max=100, help="validate on this many training samples "
+                                         "(seeds SEED, SEED+1, ...): mean, min and max accuracies")] = 1,
+    include_outcome_variables: Annotated[bool, typer.Option(
+        help="keep variables that restate the outcome (e.g. who is at the ball when a pass arrives)")] = False,
+    matrix_out: Annotated[Path | None, typer.Option(help="write the classified matrix (.npz: X, labels, "
+                                                     "names) for other tools or benchmarks/hubs.py")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+):
+    """Primitives, significant and common variables, hubs and held-out validation of a concept."""
+    from matchlab.services.abstraction import AbstractionSettings, abstract as run
 
-    @app.command()
-    def abstract(
-        files: Annotated[list[Path], typer.Argument(help="log files (the corpus)")],
-        concept: Annotated[str, typer.Option(help="PASS, WINNING STRATEGY, IN HOME, ..., IAOP")] = "PASS",
-        desirable: Annotated[str | None, typer.Option(help="desirable primitives, e.g. 'goal_difference > 0'")] = None,
-        undesirable: Annotated[str | None, typer.Option(help="undesirable primitives (default: the rest)")] = None,
-        compare_with: Annotated[str | None, typer.Option(help="classify against this opposite concept (§4.6)")] = None,
-        top: Annotated[int, typer.Option(help="hubs shown per size / list")] = 5,
-        min_broadness: Annotated[float, typer.Option(help="broadness floor of ranked hubs and validation")] = 0.2,
-        n_train: Annotated[int, typer.Option(help="training primitives per class for validation")] = 25,
-        seed: Annotated[int, typer.Option(help="seed of the training sample")] = 0,
-        samples: Annotated[int, typer.Option(min=1, max=100, help="validate on this many training samples "
-                                             "(seeds SEED, SEED+1, ...): mean, min and max accuracies")] = 1,
-        include_outcome_variables: Annotated[bool, typer.Option(
-            help="keep variables that restate the outcome (e.g. who is at the ball when a pass arrives)")] = False,
-        matrix_out: Annotated[Path | None, typer.Option(help="write the classified matrix (.npz: X, labels, "
-                                                         "names) for other tools or benchmarks/hubs.py")] = None,
-        as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
-    ):
-        """Primitives, significant and common variables, hubs and held-out validation of a concept."""
-        from matchlab.services.abstraction import AbstractionSettings, abstract as run
+    settings = AbstractionSettings(concept=concept, desirable=desirable, undesirable=undesirable,
+                                   compare_with=compare_with, min_broadness=min_broadness, n_train=n_train,
+                                   seed=seed, validation_samples=samples,
+                                   include_outcome_variables=include_outcome_variables)
+    result = run(_read(files, as_json), settings)
+    rep = result.report(top=top)
+    if matrix_out is not None:
+        matrix_out.write_bytes(result.matrix_npz())
+    if as_json:
+        echo_json(rep)
+        return
+    typer.echo(f"{rep['concept']}: {rep['primitives']} primitives from {rep['matches']} matches "
+               f"({rep['desirable']} desirable, {rep['undesirable']} undesirable, {rep['indifferent']} indifferent)")
+    typer.echo(f"{len(rep['significant'])} significant and {len(rep['common'])} common of {rep['variables']} variables"
+               + (f" (left out: {', '.join(rep['excluded_variables'])})" if rep["excluded_variables"] else ""))
+    if rep["hubs"]:
+        typer.echo(f"{rep['hubs']['count']} maximal hubs{' (truncated)' if rep['hubs']['truncated'] else ''}; "
+                   "largest per support:")
+        for support, h in list(rep["hubs"]["largest_per_support"].items())[:top]:
+            typer.echo(f"  {support:>5}  spec {_pct(h['specificity'])}  broad {_pct(h['broadness'])}  "
+                       f"<{', '.join(h['variables'])}; R>")
+    if any(rep["ranked_hubs"].values()):
+        share = rep["desirable"] / max(rep["desirable"] + rep["undesirable"], 1)
+        typer.echo(f"best hub of each size over all labelled primitives ({_pct(share)} desirable), "
+                   f"broadness >= {_pct(min_broadness)}:")
+    for size, hubs in rep["ranked_hubs"].items():
+        if hubs:
+            h = hubs[0]
+            typer.echo(f"  {size}: spec {_pct(h['specificity'])} broad {_pct(h['broadness'])} "
+                       f"<{', '.join(h['variables'])}; R>")
+    v = rep["validation"]
+    if v:
+        typer.echo(f"held out, balanced ({v['n_test'][0]} + {v['n_test'][1]}, trained on {v['n_train'][0]} + "
+                   f"{v['n_train'][1]}): best single {_pct(v['best_single'])}, "
+                   f"pair {_pct(v['best_pair'])}, triple {_pct(v['best_triple'])}; sign test p = {v['sign_test_p']:.3g}")
+        if v["samples"]:
+            sp = v["samples"]
+            typer.echo(f"over {sp['samples']} training samples (mean, min-max): " + ", ".join(
+                f"{k.removeprefix('best_')} {_pct(sp[k]['mean'])} ({_pct(sp[k]['min'])}-{_pct(sp[k]['max'])})"
+                for k in ("best_single", "best_pair", "best_triple")))
+    for note in rep["notes"]:
+        typer.echo(f"note: {note}", err=True)
 
-        settings = AbstractionSettings(concept=concept, desirable=desirable, undesirable=undesirable,
-                                       compare_with=compare_with, min_broadness=min_broadness, n_train=n_train,
-                                       seed=seed, validation_samples=samples,
-                                       include_outcome_variables=include_outcome_variables)
-        try:
-            result = run(_read(files, as_json), settings)
-        except MatchlabError as exc:
-            fail(str(exc))
-        rep = result.report(top=top)
-        if matrix_out is not None:
-            matrix_out.write_bytes(result.matrix_npz())
-        if as_json:
-            echo_json(rep)
-            return
-        typer.echo(f"{rep['concept']}: {rep['primitives']} primitives from {rep['matches']} matches "
-                   f"({rep['desirable']} desirable, {rep['undesirable']} undesirable, {rep['indifferent']} indifferent)")
-        typer.echo(f"{len(rep['significant'])} significant and {len(rep['common'])} common of {rep['variables']} variables"
-                   + (f" (left out: {', '.join(rep['excluded_variables'])})" if rep["excluded_variables"] else ""))
-        if rep["hubs"]:
-            typer.echo(f"{rep['hubs']['count']} maximal hubs{' (truncated)' if rep['hubs']['truncated'] else ''}; "
-                       "largest per support:")
-            for support, h in list(rep["hubs"]["largest_per_support"].items())[:top]:
-                typer.echo(f"  {support:>5}  spec {_pct(h['specificity'])}  broad {_pct(h['broadness'])}  "
-                           f"<{', '.join(h['variables'])}; R>")
-        if any(rep["ranked_hubs"].values()):
-            share = rep["desirable"] / max(rep["desirable"] + rep["undesirable"], 1)
-            typer.echo(f"best hub of each size over all labelled primitives ({_pct(share)} desirable), "
-                       f"broadness >= {_pct(min_broadness)}:")
-        for size, hubs in rep["ranked_hubs"].items():
-            if hubs:
-                h = hubs[0]
-                typer.echo(f"  {size}: spec {_pct(h['specificity'])} broad {_pct(h['broadness'])} "
-                           f"<{', '.join(h['variables'])}; R>")
-        v = rep["validation"]
-        if v:
-            typer.echo(f"held out, balanced ({v['n_test'][0]} + {v['n_test'][1]}, trained on {v['n_train'][0]} + "
-                       f"{v['n_train'][1]}): best single {_pct(v['best_single'])}, "
-                       f"pair {_pct(v['best_pair'])}, triple {_pct(v['best_triple'])}; sign test p = {v['sign_test_p']:.3g}")
-            if v["samples"]:
-                sp = v["samples"]
-                typer.echo(f"over {sp['samples']} training samples (mean, min-max): " + ", ".join(
-                    f"{k.removeprefix('best_')} {_pct(sp[k]['mean'])} ({_pct(sp[k]['min'])}-{_pct(sp[k]['max'])})"
-                    for k in ("best_single", "best_pair", "best_triple")))
-        for note in rep["notes"]:
-            typer.echo(f"note: {note}", err=True)
+def multilevel(
+    files: Annotated[list[Path], typer.Argument(help="log files (the corpus)")],
+    as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+):
+    """Tables 4.15-4.17: variables and hubs of the four level N+1 plays against their level N plays."""
+    from matchlab.services.multilevel import multilevel as run
 
-    @app.command()
-    def multilevel(
-        files: Annotated[list[Path], typer.Argument(help="log files (the corpus)")],
-        as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
-    ):
-        """Tables 4.15-4.17: variables and hubs of the four level N+1 plays against their level N plays."""
-        from matchlab.services.multilevel import multilevel as run
-
-        try:
-            report = run(_read(files, as_json)).to_dict()
-        except MatchlabError as exc:
-            fail(str(exc))
-        if as_json:
-            echo_json(report)
-            return
-        typer.echo(f"{'level N+1':<18} {'alpha':<5} {'beta':<5} insig partial signif conflict  hubs  exact  "
-                   "exact without partial variables")
-        for r in report["rows"]:
-            typer.echo(f"{r['gamma']:<18} {r['alpha']:<5} {r['beta']:<5} {r['n_insignificant']:>5} {r['n_partial']:>7} "
-                       f"{r['n_significant']:>6} {r['n_conflicting']:>8} {r['gamma_hubs']:>5} {r['exact']:>6}  "
-                       f"{r['refined_exact']:>6}")
+    report = run(_read(files, as_json)).to_dict()
+    if as_json:
+        echo_json(report)
+        return
+    typer.echo(f"{'level N+1':<18} {'alpha':<5} {'beta':<5} insig partial signif conflict  hubs  exact  "
+               "exact without partial variables")
+    for r in report["rows"]:
+        typer.echo(f"{r['gamma']:<18} {r['alpha']:<5} {r['beta']:<5} {r['n_insignificant']:>5} {r['n_partial']:>7} "
+                   f"{r['n_significant']:>6} {r['n_conflicting']:>8} {r['gamma_hubs']:>5} {r['exact']:>6}  "
+                   f"{r['refined_exact']:>6}")
 
 
 def _paths(items: list[Path]) -> list[Path]:
@@ -122,26 +110,27 @@ def _paths(items: list[Path]) -> list[Path]:
     return _expand(items)
 
 
-def register_crossleague(app: typer.Typer) -> None:
-    @app.command()
-    def crossleague(
-        a: Annotated[list[Path], typer.Option("--a", help="a log (or folder) of the first league; repeat")],
-        b: Annotated[list[Path], typer.Option("--b", help="a log (or folder) of the second league; repeat")],
-        concept: Annotated[str, typer.Option(help="the concept in both, e.g. IN HOME or IN AWAY (§4.10)")] = "IN HOME",
-        as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
-    ):
-        """Variables and hubs common to a concept in two leagues, team-size variables scaled (§4.10)."""
-        from matchlab.services.multilevel import cross_league
+def crossleague(
+    a: Annotated[list[Path], typer.Option("--a", help="a log (or folder) of the first league; repeat")],
+    b: Annotated[list[Path], typer.Option("--b", help="a log (or folder) of the second league; repeat")],
+    concept: Annotated[str, typer.Option(help="the concept in both, e.g. IN HOME or IN AWAY (§4.10)")] = "IN HOME",
+    as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+):
+    """Variables and hubs common to a concept in two leagues, team-size variables scaled (§4.10)."""
+    from matchlab.services.multilevel import cross_league
 
-        try:
-            report = cross_league(_read(_paths(a), as_json), _read(_paths(b), as_json), concept)
-        except MatchlabError as exc:
-            fail(str(exc))
-        if as_json:
-            echo_json(report)
-            return
-        typer.echo(f"{report['concept']}: team sizes {report['team_size'][0]} and {report['team_size'][1]}, counts "
-                   f"scaled to {report['scaled_to']}; {len(report['shared_variables'])} variables significant in both "
-                   f"({len(report['opposite_variables'])} on opposite sides), {report['common_hubs']} common hubs")
-        for h in report["largest_per_support"][:10]:
-            typer.echo(f"  {h['support_a']:>3} + {h['support_b']:<3} <{', '.join(h['variables'])}; R>")
+    report = cross_league(_read(_paths(a), as_json), _read(_paths(b), as_json), concept)
+    if as_json:
+        echo_json(report)
+        return
+    typer.echo(f"{report['concept']}: team sizes {report['team_size'][0]} and {report['team_size'][1]}, counts "
+               f"scaled to {report['scaled_to']}; {len(report['shared_variables'])} variables significant in both "
+               f"({len(report['opposite_variables'])} on opposite sides), {report['common_hubs']} common hubs")
+    for h in report["largest_per_support"][:10]:
+        typer.echo(f"  {h['support_a']:>3} + {h['support_b']:<3} <{', '.join(h['variables'])}; R>")
+
+
+def register(app: typer.Typer) -> None:
+    command(app, crossleague)
+    command(app, abstract)
+    command(app, multilevel)

@@ -14,8 +14,8 @@ from typing import Annotated
 import numpy as np
 import typer
 
-from matchlab.cli.output import echo_json, fail
-from matchlab.errors import LogFormatError, MatchlabError
+from matchlab.cli.output import command, echo_json, fail
+from matchlab.errors import LogFormatError
 
 
 def parse_incidence_csv(text: str, source: str = "<incidence>") -> tuple[list[str], list[str], np.ndarray]:
@@ -43,36 +43,35 @@ def parse_incidence_csv(text: str, source: str = "<incidence>") -> tuple[list[st
     return names, variables, np.array(values, dtype=bool).reshape(len(values), len(variables))
 
 
-def register(app: typer.Typer) -> None:
-    @app.command()
-    def hubs(
-        incidence: Annotated[Path, typer.Option("--incidence", help="CSV: primitive name, then one 0/1 column per variable")],
-        min_support: Annotated[int, typer.Option(help="least number of primitives sharing a hub")] = 1,
-        min_size: Annotated[int, typer.Option(help="least number of variables in a hub")] = 1,
-        max_size: Annotated[int | None, typer.Option(help="most variables in a hub")] = None,
-        engine: Annotated[str | None, typer.Option(
-            help="c (matchlab's LCM kernel, the default when built), bitset (numpy) or pyfim")] = None,
-        json_out: Annotated[bool, typer.Option("--json", help="print JSON")] = False,
-    ):
-        """Mine all maximal hubs (closed variable sets) of an incidence matrix."""
-        from matchlab.concepts.mining.closed import DEFAULT_ENGINE, mine_hubs
+def hubs(
+    incidence: Annotated[Path, typer.Option("--incidence", help="CSV: primitive name, then one 0/1 column per variable")],
+    min_support: Annotated[int, typer.Option(help="least number of primitives sharing a hub")] = 1,
+    min_size: Annotated[int, typer.Option(help="least number of variables in a hub")] = 1,
+    max_size: Annotated[int | None, typer.Option(help="most variables in a hub")] = None,
+    engine: Annotated[str | None, typer.Option(
+        help="c (matchlab's LCM kernel, the default when built), bitset (numpy) or pyfim")] = None,
+    json_out: Annotated[bool, typer.Option("--json", help="print JSON")] = False,
+):
+    """Mine all maximal hubs (closed variable sets) of an incidence matrix."""
+    from matchlab.concepts.mining.closed import DEFAULT_ENGINE, mine_hubs
 
-        try:
-            text = incidence.read_text(encoding="utf-8")
-        except OSError as exc:
-            fail(f"{incidence}: {exc.strerror or exc}")
-        except UnicodeDecodeError:
-            fail(f"{incidence}: not a UTF-8 text file")
-        try:
-            _, variables, matrix = parse_incidence_csv(text, source=str(incidence))
-            found = mine_hubs(matrix, min_support, min_size=min_size, max_size=max_size,
-                              engine=engine or DEFAULT_ENGINE, variables=variables, relations=["1"] * len(variables))
-        except MatchlabError as exc:
-            fail(str(exc))
-        hubs_out = [{"variables": list(h.variables), "support": h.support} for h in found.hubs]
-        if json_out:
-            echo_json({"hubs": hubs_out, "n_primitives": int(matrix.shape[0]), "n_variables": len(variables)})
-            return
-        typer.echo(f"{len(hubs_out)} maximal hubs over {matrix.shape[0]} primitives x {len(variables)} variables")
-        for support, hub in found.largest_per_support().items():
-            typer.echo(f"  support {support}: largest hub has {hub.size} variables: {' '.join(hub.variables)}")
+    try:
+        text = incidence.read_text(encoding="utf-8")
+    except OSError as exc:
+        fail(f"{incidence}: {exc.strerror or exc}")
+    except UnicodeDecodeError:
+        fail(f"{incidence}: not a UTF-8 text file")
+    _, variables, matrix = parse_incidence_csv(text, source=str(incidence))
+    found = mine_hubs(matrix, min_support, min_size=min_size, max_size=max_size,
+                      engine=engine or DEFAULT_ENGINE, variables=variables, relations=["1"] * len(variables))
+    hubs_out = [{"variables": list(h.variables), "support": h.support} for h in found.hubs]
+    if json_out:
+        echo_json({"hubs": hubs_out, "n_primitives": int(matrix.shape[0]), "n_variables": len(variables)})
+        return
+    typer.echo(f"{len(hubs_out)} maximal hubs over {matrix.shape[0]} primitives x {len(variables)} variables")
+    for support, hub in found.largest_per_support().items():
+        typer.echo(f"  support {support}: largest hub has {hub.size} variables: {' '.join(hub.variables)}")
+
+
+def register(app: typer.Typer) -> None:
+    command(app, hubs)

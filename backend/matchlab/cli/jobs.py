@@ -9,11 +9,7 @@ from typing import Annotated
 
 import typer
 
-from matchlab.cli.output import echo_json, fail
-from matchlab.errors import MatchlabError
-
-jobs_app = typer.Typer(help="Queue, watch and cancel analysis jobs and simulated games.", no_args_is_help=True)
-
+from matchlab.cli.output import command, echo_json, fail
 
 def _settings():
     from matchlab.settings import get_settings
@@ -80,7 +76,6 @@ def _print_job(d: dict) -> None:
         typer.echo(json.dumps(d["result"], indent=2))
 
 
-@jobs_app.command("list")
 def list_(status: Annotated[str | None, typer.Option()] = None, kind: Annotated[str | None, typer.Option()] = None,
           limit: int = 50, as_json: Annotated[bool, typer.Option("--json")] = False):
     """Recent jobs, newest first."""
@@ -97,37 +92,28 @@ def list_(status: Annotated[str | None, typer.Option()] = None, kind: Annotated[
         typer.echo(f"{d['id']:>5}  {d['kind']:<18} {d['status']:<10} {d['progress'] * 100:>4.0f}%  {d['message']}")
 
 
-@jobs_app.command()
 def show(job_id: int, as_json: Annotated[bool, typer.Option("--json")] = False):
     """One job with its result or error and traceback."""
     from matchlab.store import jobs as job_store
     from matchlab.store.db import session_scope
 
     settings = _settings()
-    try:
-        with session_scope(settings.resolved_database_url) as s:
-            d = _job_dict(job_store.get_job(s, job_id))
-    except MatchlabError as exc:
-        fail(str(exc))
+    with session_scope(settings.resolved_database_url) as s:
+        d = _job_dict(job_store.get_job(s, job_id))
     echo_json(d) if as_json else _print_job(d)
 
 
-@jobs_app.command()
 def cancel(job_id: int, as_json: Annotated[bool, typer.Option("--json")] = False):
     """Cancel a queued or running job (a running one stops within about a second)."""
     from matchlab.jobs import service
     from matchlab.store.db import session_scope
 
     settings = _settings()
-    try:
-        with session_scope(settings.resolved_database_url) as s:
-            d = _job_dict(service.cancel(s, job_id))
-    except MatchlabError as exc:
-        fail(str(exc))
+    with session_scope(settings.resolved_database_url) as s:
+        d = _job_dict(service.cancel(s, job_id))
     echo_json(d) if as_json else _print_job(d)
 
 
-@jobs_app.command()
 def kinds(as_json: Annotated[bool, typer.Option("--json")] = False):
     """The job kinds and their parameters."""
     from matchlab.jobs.kinds import all_kinds, load_kinds
@@ -142,7 +128,6 @@ def kinds(as_json: Annotated[bool, typer.Option("--json")] = False):
         typer.echo(f"{r['name']:<20} {r['description']}  params: {', '.join(r['params'].get('properties', {}))}")
 
 
-@jobs_app.command()
 def run(
     kind: str,
     param: Annotated[list[str] | None, typer.Option("--param", "-p", help="KEY=VALUE (VALUE parsed as JSON)")] = None,
@@ -171,8 +156,6 @@ def run(
             job_id = job.id
     except service.JobParamsError as exc:
         fail(f"{exc}: " + "; ".join(f"{'.'.join(map(str, e['loc']))}: {e['msg']}" for e in exc.errors))
-    except MatchlabError as exc:
-        fail(str(exc))
     if not reused:
         if local:
             import threading
@@ -194,18 +177,25 @@ def run(
         raise typer.Exit(1)
 
 
+def worker(workers: Annotated[int | None, typer.Option(help="worker processes (default: cores - 1)")] = None):
+    """Run job workers against the configured database and queue (more machines may share them)."""
+    from matchlab.jobs.queue import run_consumer
+    from matchlab.jobs.service import reap_stale, start_reaper
+
+    settings = _settings()
+    n = workers if workers is not None else settings.workers
+    reap_stale(settings)
+    start_reaper(settings)
+    typer.echo(f"matchlab worker: {n} process(es) on {settings.resolved_database_url}", err=True)
+    run_consumer(settings, n)
+
+
 def register(app: typer.Typer) -> None:
+    jobs_app = typer.Typer(help="Queue, watch and cancel analysis jobs and simulated games.", no_args_is_help=True)
+    command(jobs_app, list_, "list")
+    command(jobs_app, show)
+    command(jobs_app, cancel)
+    command(jobs_app, kinds)
+    command(jobs_app, run)
     app.add_typer(jobs_app, name="jobs")
-
-    @app.command()
-    def worker(workers: Annotated[int | None, typer.Option(help="worker processes (default: cores - 1)")] = None):
-        """Run job workers against the configured database and queue (more machines may share them)."""
-        from matchlab.jobs.queue import run_consumer
-        from matchlab.jobs.service import reap_stale, start_reaper
-
-        settings = _settings()
-        n = workers if workers is not None else settings.workers
-        reap_stale(settings)
-        start_reaper(settings)
-        typer.echo(f"matchlab worker: {n} process(es) on {settings.resolved_database_url}", err=True)
-        run_consumer(settings, n)
+    command(app, worker)

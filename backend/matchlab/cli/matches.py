@@ -9,7 +9,7 @@ from typing import Annotated
 import numpy as np
 import typer
 
-from matchlab.cli.output import echo_json, fail, progress
+from matchlab.cli.output import command, echo_json, fail, progress
 from matchlab.errors import MatchlabError
 
 
@@ -36,128 +36,116 @@ def info_dict(match) -> dict:
     }
 
 
-def register(app: typer.Typer) -> None:
-    @app.command()
-    def serve(
-        host: Annotated[str | None, typer.Option(help="bind address (default 127.0.0.1)")] = None,
-        port: Annotated[int | None, typer.Option(help="dashboard/API port (default 8000)")] = None,
-        workers: Annotated[int | None, typer.Option(help="local job worker processes")] = None,
-        import_dir: Annotated[list[Path] | None, typer.Option("--import", help="import these logs first")] = None,
-    ):
-        """Serve the dashboard and API (OpenAPI at /docs)."""
-        import uvicorn
+def serve(
+    host: Annotated[str | None, typer.Option(help="bind address (default 127.0.0.1)")] = None,
+    port: Annotated[int | None, typer.Option(help="dashboard/API port (default 8000)")] = None,
+    workers: Annotated[int | None, typer.Option(help="local job worker processes")] = None,
+    import_dir: Annotated[list[Path] | None, typer.Option("--import", help="import these logs first")] = None,
+):
+    """Serve the dashboard and API (OpenAPI at /docs)."""
+    import uvicorn
 
-        from matchlab.api.app import create_app
-        from matchlab.settings import get_settings
+    from matchlab.api.app import create_app
+    from matchlab.settings import get_settings
 
-        settings = get_settings()
-        if host:
-            settings.host = host
-        if port:
-            settings.port = port
-        if workers is not None:
-            settings.workers = workers
-        settings.ensure_dirs()
-        from matchlab.store.db import upgrade
+    settings = get_settings()
+    if host:
+        settings.host = host
+    if port:
+        settings.port = port
+    if workers is not None:
+        settings.workers = workers
+    settings.ensure_dirs()
+    from matchlab.store.db import upgrade
 
-        upgrade(settings.resolved_database_url)
-        if import_dir:
-            _import_paths(import_dir, as_json=False, quiet=True)
-        typer.echo(f"matchlab dashboard on http://{settings.host}:{settings.port}/  (API docs at /docs)", err=True)
-        typer.echo(f"admin token in {settings.data_dir / 'token'}" if not settings.token else "admin token from MATCHLAB_TOKEN", err=True)
-        # The app's lifespan starts the job worker pool and stops it again on shutdown (uvicorn
-        # re-raises SIGTERM after shutting down, so code after uvicorn.run would never run).
-        uvicorn.run(create_app(settings, migrate=False, worker_pool=True), host=settings.host,
-                    port=settings.port, log_level="info")
+    upgrade(settings.resolved_database_url)
+    if import_dir:
+        _import_paths(import_dir, as_json=False, quiet=True)
+    typer.echo(f"matchlab dashboard on http://{settings.host}:{settings.port}/  (API docs at /docs)", err=True)
+    typer.echo(f"admin token in {settings.data_dir / 'token'}" if not settings.token else "admin token from MATCHLAB_TOKEN", err=True)
+    # The app's lifespan starts the job worker pool and stops it again on shutdown (uvicorn
+    # re-raises SIGTERM after shutting down, so code after uvicorn.run would never run).
+    uvicorn.run(create_app(settings, migrate=False, worker_pool=True), host=settings.host,
+                port=settings.port, log_level="info")
 
-    @app.command()
-    def migrate(as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False):
-        """Create or upgrade the database schema (Alembic)."""
-        from sqlalchemy.engine import make_url
+def migrate(as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False):
+    """Create or upgrade the database schema (Alembic)."""
+    from sqlalchemy.engine import make_url
 
-        from matchlab.settings import get_settings
-        from matchlab.store.db import current_revision, upgrade
+    from matchlab.settings import get_settings
+    from matchlab.store.db import current_revision, upgrade
 
-        settings = get_settings()
-        settings.ensure_dirs()
-        url = settings.resolved_database_url
-        before = current_revision(url)
-        upgrade(url)
-        after = current_revision(url)
-        shown = make_url(url).render_as_string(hide_password=True)
-        if as_json:
-            echo_json({"database": shown, "from_revision": before, "revision": after, "upgraded": before != after})
-        else:
-            typer.echo(f"database at {shown} is up to date (revision {after})", err=True)
+    settings = get_settings()
+    settings.ensure_dirs()
+    url = settings.resolved_database_url
+    before = current_revision(url)
+    upgrade(url)
+    after = current_revision(url)
+    shown = make_url(url).render_as_string(hide_password=True)
+    if as_json:
+        echo_json({"database": shown, "from_revision": before, "revision": after, "upgraded": before != after})
+    else:
+        typer.echo(f"database at {shown} is up to date (revision {after})", err=True)
 
-    @app.command("import")
-    def import_(
-        paths: Annotated[list[Path], typer.Argument(help="log files or folders of logs")],
-        as_json: Annotated[bool, typer.Option("--json", help="print a JSON report")] = False,
-    ):
-        """Read logs and store them (a file already stored, by sha256, is not stored twice)."""
-        _import_paths(paths, as_json=as_json, quiet=False)
+def import_(
+    paths: Annotated[list[Path], typer.Argument(help="log files or folders of logs")],
+    as_json: Annotated[bool, typer.Option("--json", help="print a JSON report")] = False,
+):
+    """Read logs and store them (a file already stored, by sha256, is not stored twice)."""
+    _import_paths(paths, as_json=as_json, quiet=False)
 
-    @app.command()
-    def info(
-        file: Annotated[Path, typer.Argument(help="a log file (.rcg, .rcg.gz, tracking .csv/.jsonl)")],
-        as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
-    ):
-        """Summarise a log: league, teams, score, frames, pitch."""
-        from matchlab.io import read_match
+def info(
+    file: Annotated[Path, typer.Argument(help="a log file (.rcg, .rcg.gz, tracking .csv/.jsonl)")],
+    as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+):
+    """Summarise a log: league, teams, score, frames, pitch."""
+    from matchlab.io import read_match
 
-        try:
-            d = info_dict(read_match(file))
-        except MatchlabError as exc:
-            fail(str(exc))
-        if as_json:
-            echo_json(d)
-            return
-        typer.echo(f"{d['teams'][0]} {d['score'][0]} - {d['score'][1]} {d['teams'][1]}  ({d['league']}, "
-                   f"{d['format']} v{d['format_version']})")
-        typer.echo(f"{d['frames']} frames ({d['running_frames']} with the clock running) at "
-                   f"{d['frame_rate_hz']:g} Hz; pitch {d['pitch']['length']:g} x {d['pitch']['width']:g} m")
+    d = info_dict(read_match(file))
+    if as_json:
+        echo_json(d)
+        return
+    typer.echo(f"{d['teams'][0]} {d['score'][0]} - {d['score'][1]} {d['teams'][1]}  ({d['league']}, "
+               f"{d['format']} v{d['format_version']})")
+    typer.echo(f"{d['frames']} frames ({d['running_frames']} with the clock running) at "
+               f"{d['frame_rate_hz']:g} Hz; pitch {d['pitch']['length']:g} x {d['pitch']['width']:g} m")
 
-    @app.command()
-    def export(
-        file: Annotated[Path, typer.Argument(help="a log file")],
-        out: Annotated[Path, typer.Option("--out", help="F.npz (arrays), F.csv (tracking format), or a clip: "
-                                                        "F.mp4 (H.264) / F.gif with overlays")],
-        start: Annotated[int, typer.Option(help="clips: first frame")] = 0,
-        stop: Annotated[int | None, typer.Option(help="clips: stop frame (exclusive; default the end)")] = None,
-        overlays: Annotated[str, typer.Option(help="clips: cells, per_player, delaunay, trees, trails, owner, "
-                                                   "numbers (or none)")] = "cells,trees,owner,numbers",
-        width: Annotated[int, typer.Option(help="clips: pixels")] = 960,
-        speed: Annotated[float, typer.Option(help="clips: times real time")] = 1.0,
-        as_json: Annotated[bool, typer.Option("--json")] = False,
-    ):
-        """Write a log's frame arrays (.npz: t, ball, players, playmode, ...), a tracking CSV, or a
-        replay clip with overlays (.mp4 / .gif)."""
-        from matchlab.io import read_match
-        from matchlab.io.tracking import write_tracking_csv
+def export(
+    file: Annotated[Path, typer.Argument(help="a log file")],
+    out: Annotated[Path, typer.Option("--out", help="F.npz (arrays), F.csv (tracking format), or a clip: "
+                                                    "F.mp4 (H.264) / F.gif with overlays")],
+    start: Annotated[int, typer.Option(help="clips: first frame")] = 0,
+    stop: Annotated[int | None, typer.Option(help="clips: stop frame (exclusive; default the end)")] = None,
+    overlays: Annotated[str, typer.Option(help="clips: cells, per_player, delaunay, trees, trails, owner, "
+                                               "numbers (or none)")] = "cells,trees,owner,numbers",
+    width: Annotated[int, typer.Option(help="clips: pixels")] = 960,
+    speed: Annotated[float, typer.Option(help="clips: times real time")] = 1.0,
+    as_json: Annotated[bool, typer.Option("--json")] = False,
+):
+    """Write a log's frame arrays (.npz: t, ball, players, playmode, ...), a tracking CSV, or a
+    replay clip with overlays (.mp4 / .gif)."""
+    from matchlab.io import read_match
+    from matchlab.io.tracking import write_tracking_csv
 
-        suffix = out.suffix.lower()
-        if suffix not in (".npz", ".csv", ".mp4", ".gif"):
-            fail(f"--out must end in .npz, .csv, .mp4 or .gif, not '{out.suffix}'")
-        try:
-            match = read_match(file)
-        except MatchlabError as exc:
-            fail(str(exc))
-        report = {"out": str(out), "frames": match.n_frames, "format": suffix[1:]}
-        if suffix == ".npz":
-            arrays = {k: v for k, v in match.arrays().items()}
-            arrays["playmode"] = np.array([match.playmode_names[c] for c in match.playmode], dtype=str)
-            arrays["teams"] = np.array(match.meta.team_names, dtype=str)
-            arrays["counter_names"] = np.array(match.counter_names, dtype=str)
-            np.savez_compressed(out, **arrays)
-        elif suffix == ".csv":
-            write_tracking_csv(match, out)
-        else:
-            report.update(_write_clip(match, out, suffix[1:], start, stop, overlays, width, speed, not as_json))
-        if as_json:
-            echo_json(report)
-        else:
-            typer.echo(f"wrote {out} ({report['frames']} frames)")
+    suffix = out.suffix.lower()
+    if suffix not in (".npz", ".csv", ".mp4", ".gif"):
+        fail(f"--out must end in .npz, .csv, .mp4 or .gif, not '{out.suffix}'")
+    match = read_match(file)
+    report = {"out": str(out), "frames": match.n_frames, "format": suffix[1:]}
+    if suffix == ".npz":
+        arrays = {k: v for k, v in match.arrays().items()}
+        arrays["playmode"] = np.array([match.playmode_names[c] for c in match.playmode], dtype=str)
+        arrays["teams"] = np.array(match.meta.team_names, dtype=str)
+        arrays["counter_names"] = np.array(match.counter_names, dtype=str)
+        np.savez_compressed(out, **arrays)
+    elif suffix == ".csv":
+        write_tracking_csv(match, out)
+    else:
+        report.update(_write_clip(match, out, suffix[1:], start, stop, overlays, width, speed, not as_json))
+    if as_json:
+        echo_json(report)
+    else:
+        typer.echo(f"wrote {out} ({report['frames']} frames)")
 
 
 def _write_clip(match, out: Path, fmt: str, start: int, stop: int | None, overlays: str, width: int,
@@ -168,14 +156,11 @@ def _write_clip(match, out: Path, fmt: str, start: int, stop: int | None, overla
 
     stop = match.n_frames if stop is None else min(stop, match.n_frames)
     pos = possession(match)  # the ball's owner as the events engine sees it, as the API draws it
-    try:
-        blob = render.export_clip(
-            match, start, stop, overlays=render.Overlays.parse(overlays), fmt=fmt, width=width, speed=speed,
-            owner=(pos.team, pos.player), max_frames=None,
-            progress=lambda images: progress(images, f"rendering {fmt}", enabled=bar, total=stop - start),
-        )
-    except MatchlabError as exc:
-        fail(str(exc))
+    blob = render.export_clip(
+        match, start, stop, overlays=render.Overlays.parse(overlays), fmt=fmt, width=width, speed=speed,
+        owner=(pos.team, pos.player), max_frames=None,
+        progress=lambda images: progress(images, f"rendering {fmt}", enabled=bar, total=stop - start),
+    )
     out.write_bytes(blob)
     return {"frames": stop - start, "start": start, "stop": stop, "bytes": len(blob)}
 
@@ -222,3 +207,11 @@ def _import_paths(paths: list[Path], *, as_json: bool, quiet: bool) -> None:
             typer.echo(f"error: {e['error']}", err=True)
     if errors and not results:
         sys.exit(2)
+
+
+def register(app: typer.Typer) -> None:
+    command(app, serve)
+    command(app, migrate)
+    command(app, import_, "import")
+    command(app, info)
+    command(app, export)

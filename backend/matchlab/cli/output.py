@@ -1,14 +1,18 @@
-"""Shared CLI output: JSON printing, errors with exit code 2, progress bars on stderr."""
+"""Shared CLI output: JSON printing, errors with exit code 2, progress bars on stderr, and the one
+wrapper that turns the core's errors into that exit."""
 
 from __future__ import annotations
 
+import functools
 import json
 import sys
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from typing import NoReturn, TypeVar
 
 import numpy as np
 import typer
+
+from matchlab.errors import MatchlabError
 
 T = TypeVar("T")
 
@@ -49,6 +53,20 @@ def _nan_to_null(obj):
 def fail(message: str, code: int = 2) -> NoReturn:
     typer.echo(f"error: {message}", err=True)
     raise typer.Exit(code)
+
+
+def command(app: typer.Typer, fn: Callable, name: str | None = None) -> None:
+    """Register ``fn`` on ``app`` so that a :class:`MatchlabError` it raises (a bad file, an unknown
+    concept, a missing job...) prints ``error: <message>`` and exits with code 2, not a traceback."""
+
+    @functools.wraps(fn)
+    def run(*args, **kwargs):
+        try:
+            return fn(*args, **kwargs)
+        except MatchlabError as exc:
+            fail(str(exc))
+
+    app.command(name)(run)
 
 
 def progress(items: Iterable[T], label: str, *, enabled: bool = True, total: int | None = None) -> Iterator[T]:
