@@ -1,9 +1,10 @@
 """Builds the optional C kernels; everything else is configured in pyproject.toml.
 
-Two hot loops have C twins: the text-log token scanner (matchlab/io/_scan.c) and the bounded
-Voronoi edges (matchlab/spatial/_voronoi.c). If no C compiler is available the build carries on
-without them and matchlab uses the numpy/Python versions they are tested against (same
-results, several times slower).
+Three hot loops have C twins: the text-log token scanner (matchlab/io/_scan.c), the bounded
+Voronoi edges (matchlab/spatial/_voronoi.c) and the closed-hub enumeration (LCM over bitsets,
+matchlab/concepts/mining/_lcm.c). If no C compiler is available the build carries on without
+them and matchlab uses the numpy/Python versions they are tested against (same results,
+several times slower).
 """
 
 from setuptools import Extension, setup
@@ -15,13 +16,13 @@ class OptionalBuildExt(build_ext):
         try:
             super().run()
         except Exception as exc:  # noqa: BLE001 - any compiler failure means "no extension"
-            print(f"warning: C scanner not built ({exc}); using the pure-Python scanner")
+            print(f"warning: C kernels not built ({exc}); using their numpy/Python versions")
 
     def build_extension(self, ext):
         try:
             super().build_extension(ext)
         except Exception as exc:  # noqa: BLE001
-            print(f"warning: {ext.name} not built ({exc}); using the pure-Python scanner")
+            print(f"warning: {ext.name} not built ({exc}); using its numpy/Python version")
 
 
 setup(

@@ -23,6 +23,10 @@ class LogFormatError(MatchlabError):
         super().__init__(where + message)
 
 
+class ModelError(MatchlabError):
+    """A match's arrays disagree with each other (shapes, play mode codes, counter names)."""
+
+
 class AnalysisError(MatchlabError):
     """An analysis was asked for something its inputs cannot give."""
 

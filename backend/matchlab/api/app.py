@@ -11,7 +11,7 @@ from fastapi.staticfiles import StaticFiles
 
 from matchlab import __version__
 from matchlab.api.limits import BodySizeLimit
-from matchlab.errors import AnalysisError, ConflictError, LogFormatError, MatchlabError, NotFoundError
+from matchlab.errors import AnalysisError, ConflictError, LogFormatError, MatchlabError, ModelError, NotFoundError
 from matchlab.settings import Settings, get_settings
 from matchlab.store.cache import LRU
 from matchlab.store.db import REPO_ROOT, upgrade
@@ -19,7 +19,7 @@ from matchlab.store.db import REPO_ROOT, upgrade
 FRONTEND_DIR = REPO_ROOT / "frontend"
 
 # The core raises domain errors; only here do they become HTTP status codes.
-_STATUS = ((LogFormatError, 422), (NotFoundError, 404), (ConflictError, 409), (AnalysisError, 422))
+_STATUS = ((LogFormatError, 422), (NotFoundError, 404), (ConflictError, 409), (AnalysisError, 422), (ModelError, 422))
 
 # One line per router module; each defines `router`.
 _ROUTERS: tuple[str, ...] = (

@@ -10,6 +10,7 @@ stops within a second.
 from __future__ import annotations
 
 import json
+import logging
 import os
 import signal
 import socket
@@ -23,6 +24,7 @@ from matchlab.store import jobs as job_store
 from matchlab.store.db import session_scope
 from matchlab.store.models import JobRow
 
+log = logging.getLogger(__name__)
 TERMINAL = ("succeeded", "failed", "cancelled")
 HEARTBEAT_S = 0.5
 
@@ -81,7 +83,9 @@ class _Watchdog(threading.Thread):
                         job.progress, job.message = snap
                         last = snap
                     cancel = job.cancel_requested
-            except Exception:  # noqa: BLE001 - a DB hiccup must not kill the job; retry next beat
+            except Exception as exc:  # noqa: BLE001 - a DB hiccup must not kill the job; retry next beat
+                log.warning("job %s: heartbeat not written (%s: %s); retrying", self.ctx.job_id,
+                            type(exc).__name__, exc)
                 continue
             reason = "cancelled" if cancel else None
             try:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import logging
 import threading
 from datetime import datetime, timedelta, timezone
 
@@ -17,6 +18,8 @@ from matchlab.settings import Settings
 from matchlab.store import jobs as job_store
 from matchlab.store.db import session_scope
 from matchlab.store.models import JobRow
+
+log = logging.getLogger(__name__)
 
 
 class JobParamsError(MatchlabError):
@@ -110,8 +113,9 @@ def start_reaper(settings: Settings, interval_s: float = 5.0) -> threading.Event
         while not stop.wait(interval_s):
             try:
                 reap_stale(settings)
-            except Exception:  # noqa: BLE001 - keep reaping after transient DB errors
-                pass
+            except Exception as exc:  # noqa: BLE001 - keep reaping after transient DB errors
+                log.warning("job reaper: stale jobs not checked (%s: %s); trying again in %g s",
+                            type(exc).__name__, exc, interval_s)
 
     threading.Thread(target=loop, daemon=True, name="job-reaper").start()
     return stop

@@ -12,6 +12,7 @@ event loop; subscribers wait either in a thread (:meth:`Subscription.get`) or in
 from __future__ import annotations
 
 import asyncio
+import logging
 import re
 import threading
 import time
@@ -24,6 +25,7 @@ from matchlab.errors import ConflictError, MatchlabError, NotFoundError
 from matchlab.live.meta import ChannelMeta
 from matchlab.model.frame import Frame
 
+log = logging.getLogger(__name__)
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
 _RATE_WINDOW_S = 2.0  # the publish rate is measured over this many seconds
 R = TypeVar("R")
@@ -306,5 +308,5 @@ class Hub:
         for cb in tuple(self._listeners):
             try:
                 cb()
-            except Exception:  # a listener's failure must not break publishing
-                pass
+            except Exception as exc:  # noqa: BLE001 - a listener's failure must not break publishing
+                log.warning("live hub: a channel listener failed (%s: %s)", type(exc).__name__, exc)

@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from matchlab.errors import ModelError
 from matchlab.model.pitch import LeagueConstants, Pitch
 
 LEFT, RIGHT = 0, 1
@@ -160,7 +161,7 @@ class Match:
         return self.playmode_names[int(self.playmode[i])]
 
     def validate(self) -> None:
-        """Raise ValueError when the arrays disagree with each other (reader bugs)."""
+        """Raise :class:`~matchlab.errors.ModelError` when the arrays disagree with each other (reader bugs)."""
         T = self.n_frames
         checks = {
             "t": (T,),
@@ -171,13 +172,13 @@ class Match:
         }
         for name, shape in checks.items():
             if getattr(self, name).shape != shape:
-                raise ValueError(f"{name}: expected shape {shape}, got {getattr(self, name).shape}")
+                raise ModelError(f"{name}: expected shape {shape}, got {getattr(self, name).shape}")
         if self.players.ndim != 4 or self.players.shape[:2] != (T, 2) or self.players.shape[3] != 2:
-            raise ValueError(f"players: expected (T, 2, N, 2), got {self.players.shape}")
+            raise ModelError(f"players: expected (T, 2, N, 2), got {self.players.shape}")
         if T and int(self.playmode.max(initial=0)) >= max(len(self.playmode_names), 1):
-            raise ValueError("playmode: code outside playmode_names")
+            raise ModelError("playmode: code outside playmode_names")
         if self.counters is not None and self.counters.shape[-1] != len(self.counter_names):
-            raise ValueError("counters: last axis does not match counter_names")
+            raise ModelError("counters: last axis does not match counter_names")
 
     # -- serialisation -------------------------------------------------------------------
     def arrays(self) -> dict[str, np.ndarray]:
