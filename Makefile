@@ -28,6 +28,7 @@ run: setup
 	$(BIN)/matchlab serve
 
 test: setup system-deps
+	$(BIN)/lint-imports
 	$(BIN)/python -m pytest -q
 
 bench: setup
