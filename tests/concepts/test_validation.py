@@ -6,7 +6,8 @@ import pytest
 
 from matchlab.concepts.mining.incidence import LabelledIncidence
 from matchlab.concepts.validation.heldout import (
-    ValidationReport, combination_counts, sign_test, split_balanced, validate, validation_spread,
+    ValidationReport, combination_counts, sign_test, split_balanced, split_halves, validate, validation_spread,
+    wilson_interval,
 )
 
 
@@ -74,3 +75,63 @@ def test_spread_over_training_samples_is_one_validation_per_seed():
     assert d["best_single"]["mean"] == pytest.approx(np.mean(singles))
     assert d["best_single"]["min"] == min(singles) and d["best_single"]["max"] == max(singles)
     assert d["sign_test_p_max"] == max(spread.sign_test_p)
+
+
+def test_wilson_interval_matches_the_formula():
+    z = 1.959963984540054
+    for k, n in ((13, 13), (437, 482), (3, 10)):
+        p = k / n
+        centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+        half = z / (1 + z * z / n) * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+        assert wilson_interval(k, n) == pytest.approx((centre - half, min(1.0, centre + half)), abs=1e-9)
+    assert wilson_interval(0, 0) is None
+
+
+def test_nested_accuracy_is_chosen_on_selection_and_measured_on_an_unseen_test_half():
+    rng = np.random.default_rng(0)
+    n = 600
+    labels = np.repeat(np.array([1, -1], np.int8), n // 2)
+    X = rng.normal(size=(n, 10))
+    X[labels == 1, 0] += 1.0
+    X[labels == 1, 1] += 1.0
+    report = validate(X, labels, n_train=25, seed=3)
+    nested = report.nested
+    # 275 + 275 held out: 137 + 137 to choose, 138 + 138 to measure
+    assert nested.n_selection == (137, 137) and nested.n_test == (138, 138) and nested.meaningful
+    pair = nested.best[2]
+    assert pair.chosen.indices == pair.hub.indices == (0, 1)
+    assert pair.chosen.n_desirable == 137 and pair.hub.n_desirable == 138  # counted on different halves
+    lo, hi = pair.interval
+    assert lo < nested.accuracy(2) < hi and hi - lo < 0.25
+    assert pair.interval == wilson_interval(pair.hub.support, pair.hub.contained)
+    train, test = split_balanced(labels, 25, seed=3)
+    selection, final = split_halves(labels, test, seed=3)
+    assert not set(selection) & set(final) and set(selection) | set(final) == set(test)
+    assert ValidationReport.from_dict(json.loads(json.dumps(report.to_dict()))) == report
+
+
+def test_on_noise_the_thesis_protocol_flatters_and_the_nested_figure_does_not():
+    # no variable carries any signal: the best of thousands of combinations chosen on the held-out
+    # set looks good on that same set; chosen elsewhere, it scores what a coin would
+    rng = np.random.default_rng(7)
+    n = 400
+    labels = np.repeat(np.array([1, -1], np.int8), n // 2)
+    X = rng.normal(size=(n, 30))
+    report = validate(X, labels, n_train=25, seed=1, min_broadness=0.1)
+    for size in (1, 2, 3):
+        lo, hi = report.nested.best[size].interval
+        assert lo < 0.5 < hi, size
+    assert report.accuracy(3) > report.nested.accuracy(3) + 0.1
+
+
+def test_a_test_half_too_small_gives_no_figure():
+    rng = np.random.default_rng(2)
+    labels = np.array([1] * 90 + [-1] * 60, np.int8)
+    X = rng.normal(size=(150, 6))
+    X[labels == 1, :3] += 1.0
+    report = validate(X, labels, n_train=25, seed=0)
+    nested = report.nested
+    assert nested.n_test == (18, 18) and not nested.meaningful
+    assert all(nested.accuracy(s) is None for s in (1, 2, 3))
+    assert "too small" in nested.reason and "18 + 18" in nested.reason
+    assert report.accuracy(1) is not None  # the thesis protocol still reports its figure
