@@ -26,8 +26,14 @@ def test_pass_abstraction_job(client, worker, corpus, shared_matches, shared_rcg
     assert run["primitives"] == direct["primitives"] and run["desirable"] == direct["desirable"]
     assert run["significant"] == len(direct["significant"])
     v = run["validation"]
-    assert v["best_single"] == pytest.approx(direct["validation"]["best_single"])
-    assert 0.5 < v["best_single"] <= v["best_pair"] <= 1.0 and v["sign_test_p"] < 0.01
+    t = v["thesis_protocol"]
+    assert t["best_single"] == pytest.approx(direct["validation"]["thesis_protocol"]["best_single"])
+    assert 0.5 < t["best_single"] <= t["best_pair"] <= 1.0 and v["sign_test_p"] < 0.01
+    n = v["nested"]
+    assert n["best_pair"]["accuracy"] == pytest.approx(direct["validation"]["nested"]["best_pair"]["accuracy"])
+    lo, hi = n["best_pair"]["interval"]
+    assert lo <= n["best_pair"]["accuracy"] <= hi and n["n_test"] == direct["validation"]["nested"]["n_test"]
+    assert run["ranked_exact"] is True
     assert "closer_to_ball_than_opponent_1_end" in run["report"]["excluded_variables"]
 
     hubs = client.get(f"/api/analyses/{run['id']}/hubs", params={"source": "ranked", "sort": "specificity",
@@ -84,4 +90,6 @@ def test_cli_runs_the_abstraction_on_all_stored_matches(client, worker, corpus, 
     d = json.loads(p.stdout)
     assert d["status"] == "succeeded" and d["params"]["match_ids"] == corpus
     run = client.get(f"/api/analyses/{d['result']['run_id']}").json()
-    assert run["match_ids"] == corpus and run["validation"]["best_single"] == d["result"]["validation"]["best_single"]
+    assert run["match_ids"] == corpus
+    assert run["validation"]["thesis_protocol"]["best_single"] == d["result"]["validation"]["thesis_protocol"]["best_single"]
+    assert run["validation"]["nested"]["n_test"] == d["result"]["validation"]["nested"]["n_test"]

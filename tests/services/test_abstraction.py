@@ -26,14 +26,46 @@ def test_pass_abstraction_on_all_shared_logs(corpus):
     assert rep["excluded_variables"] == ["closer_to_ball_than_opponent_1_end"]
     assert "closer_to_ball_than_opponent_1_end" not in r.variables
     v = rep["validation"]
+    t = v["thesis_protocol"]
     # the method beats chance by far on held-out balanced passes (thesis §4.3.4: 80 / 90.7 / 93.9 %)
-    assert 0.75 < v["best_single"] <= v["best_pair"] <= v["best_triple"] <= 1.0
+    assert 0.75 < t["best_single"] <= t["best_pair"] <= t["best_triple"] <= 1.0
     assert v["sign_test_p"] < 1e-6 and v["more_desirable"] > 5 * v["more_undesirable"]
-    assert v["n_test"][0] == v["n_test"][1]  # balanced held-out set
+    assert t["n_test"][0] == t["n_test"][1]  # balanced held-out set
+    # nested: chosen on one half of the held-out passes, measured on the other, which it never saw
+    n = v["nested"]
+    assert n["meaningful"] and n["reason"] is None
+    assert n["n_selection"] == n["n_test"] == [t["n_test"][0] // 2] * 2
+    for size in ("best_single", "best_pair", "best_triple"):
+        b = n[size]
+        lo, hi = b["interval"]
+        assert 0.7 < lo <= b["accuracy"] <= hi <= 1.0 and hi - lo < 0.1, (size, b)
+        assert b["accuracy"] == b["correct"] / b["contained"] and b["broadness"] >= 0.15
+    # the ranked search finished: every size proven the best
+    assert rep["ranked_search"]["proven_exact"] and set(rep["ranked_search"]["exact"]) == {str(k) for k in range(1, 9)}
     # ranked hubs: best specificity never falls as hubs grow (every superset was searched)
     best = [hs[0]["specificity"] for _, hs in sorted(rep["ranked_hubs"].items(), key=lambda kv: int(kv[0])) if hs]
     assert len(best) == 8 and all(b >= 0.2 for b in best)
     assert rep["hubs"] is None  # too many desirable primitives to list every maximal hub
+
+
+def test_one_match_is_too_small_for_a_nested_figure(shared_matches):
+    # m04 (164 good, 51 bad passes): every size reaches 100 % on the 26 + 26 held-out passes that chose it
+    match = next(m for name, m in shared_matches.items() if name.startswith("m04_"))
+    seen = []
+    r = abstract([match], AbstractionSettings(concept="PASS"), progress=lambda f, m: seen.append((f, m)))
+    rep = r.report()
+    v = rep["validation"]
+    t = v["thesis_protocol"]
+    assert t["best_single"] == t["best_pair"] == t["best_triple"] == 1.0 and t["n_test"] == [26, 26]
+    n = v["nested"]
+    assert not n["meaningful"] and n["n_test"] == [13, 13] and "too small" in n["reason"]
+    assert all(n[k]["accuracy"] is None and n[k]["interval"] is None for k in ("best_single", "best_pair", "best_triple"))
+    assert any("nested held-out accuracy not given" in note for note in rep["notes"])
+    assert rep["ranked_search"]["proven_exact"]
+    # the progress moves through the ranked search's sizes instead of sitting at "mining hubs"
+    ranked = [f for f, m in seen if m.startswith("ranked search")]
+    assert len({m.split(",")[0] for f, m in seen if m.startswith("ranked search")}) == 7  # sizes 2-8
+    assert ranked == sorted(ranked) and 0.4 <= ranked[0] < ranked[-1] <= 0.65
 
 
 def test_including_outcome_variables_is_an_explicit_choice(corpus):
@@ -76,10 +108,13 @@ def test_abstract_cli_json(shared_rcg, tmp_path):
     d = json.loads(p.stdout)
     assert {"significant", "common", "ranked_hubs", "validation"} <= set(d)
     v = d["validation"]
-    assert set(v) >= {"best_single", "best_pair", "best_triple", "sign_test_p"}
-    # three training samples, the first of them the reported one (seed 0)
-    assert v["samples"]["seeds"] == [0, 1, 2] and v["samples"]["best_single"]["values"][0] == v["best_single"]
-    assert v["samples"]["best_pair"]["min"] <= v["samples"]["best_pair"]["mean"] <= v["samples"]["best_pair"]["max"]
+    assert set(v) >= {"nested", "thesis_protocol", "sign_test_p"}
+    assert set(v["thesis_protocol"]) >= {"best_single", "best_pair", "best_triple", "n_test"}
+    # three training samples, the first of them the reported one (seed 0), in both protocols
+    sp = v["samples"]
+    assert sp["seeds"] == [0, 1, 2] and sp["best_single"]["values"][0] == v["thesis_protocol"]["best_single"]
+    assert sp["nested"]["best_pair"]["values"][0] == v["nested"]["best_pair"]["accuracy"]
+    assert sp["best_pair"]["min"] <= sp["best_pair"]["mean"] <= sp["best_pair"]["max"]
     z = np.load(tmp_path / "m.npz")
     assert z["X"].shape == (d["primitives"], d["variables"]) and len(z["names"]) == d["variables"]
     assert [(z["labels"] == 1).sum(), (z["labels"] == -1).sum()] == [d["desirable"], d["undesirable"]]

@@ -125,3 +125,52 @@ class KindOut(BaseModel):
     description: str
     time_limit_s: float
     params_schema: dict
+
+
+class NestedFigure(BaseModel):
+    """One size's best hub, chosen on the selection half and measured on the unseen test half."""
+
+    accuracy: float | None = Field(description="specificity on the test half; null when the test half is too small")
+    interval: list[float] | None = Field(description="Wilson confidence interval [low, high] of the accuracy")
+    correct: int | None = Field(description="desirable test primitives containing the hub")
+    contained: int | None = Field(description="test primitives containing the hub (the interval's n)")
+    selection_specificity: float | None = Field(description="its specificity on the selection half that chose it")
+    variables: list[str]
+
+
+class NestedValidationOut(BaseModel):
+    """Headline held-out accuracy: hubs chosen without the test primitives (nested validation)."""
+
+    meaningful: bool = Field(description="false when the test half is too small for a figure (see reason)")
+    reason: str | None
+    n_selection: list[int] = Field(description="[desirable, undesirable] primitives the best hubs were chosen on")
+    n_test: list[int] = Field(description="[desirable, undesirable] primitives they were measured on, never seen before")
+    confidence: float
+    best_single: NestedFigure | None
+    best_pair: NestedFigure | None
+    best_triple: NestedFigure | None
+
+
+class ThesisProtocolOut(BaseModel):
+    """The thesis's figures (§4.3.4, Table 4.13): the best hubs chosen on the held-out set that measures them."""
+
+    best_single: float | None
+    best_pair: float | None
+    best_triple: float | None
+    n_test: list[int] | None = Field(description="[desirable, undesirable] held-out primitives")
+
+
+class ValidationOut(BaseModel):
+    nested: NestedValidationOut | None = Field(description="null for runs stored before nested validation existed")
+    thesis_protocol: ThesisProtocolOut
+    sign_test_p: float | None
+    n_train: list[int] | None
+
+    @classmethod
+    def from_report(cls, v: dict | None) -> "ValidationOut | None":
+        """From a stored run's report; runs stored before had the thesis's figures at the top level."""
+        if not v:
+            return None
+        thesis = v.get("thesis_protocol") or {k: v.get(k) for k in ("best_single", "best_pair", "best_triple", "n_test")}
+        return cls(nested=v.get("nested"), thesis_protocol=thesis, sign_test_p=v.get("sign_test_p"),
+                   n_train=v.get("n_train"))

@@ -35,6 +35,11 @@ def abstract(
                                          "(seeds SEED, SEED+1, ...): mean, min and max accuracies")] = 1,
     include_outcome_variables: Annotated[bool, typer.Option(
         help="keep variables that restate the outcome (e.g. who is at the ball when a pass arrives)")] = False,
+    ranked_budget: Annotated[float | None, typer.Option(
+        min=0, help="seconds after which each ranked hub search returns the best found so far, marked as not "
+                    "proven exact (default 60)")] = None,
+    min_test: Annotated[int | None, typer.Option(
+        min=1, help="smallest test half (primitives per class) the nested accuracy is given for (default 30)")] = None,
     matrix_out: Annotated[Path | None, typer.Option(help="write the classified matrix (.npz: X, labels, "
                                                      "names) for other tools or benchmarks/hubs.py")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
@@ -45,7 +50,9 @@ def abstract(
     settings = AbstractionSettings(concept=concept, desirable=desirable, undesirable=undesirable,
                                    compare_with=compare_with, min_broadness=min_broadness, n_train=n_train,
                                    seed=seed, validation_samples=samples,
-                                   include_outcome_variables=include_outcome_variables)
+                                   include_outcome_variables=include_outcome_variables,
+                                   **({} if ranked_budget is None else {"ranked_time_budget_s": ranked_budget}),
+                                   **({} if min_test is None else {"min_test": min_test}))
     result = run(_read(files, as_json), settings)
     rep = result.report(top=top)
     if matrix_out is not None:
@@ -74,16 +81,42 @@ def abstract(
                        f"<{', '.join(h['variables'])}; R>")
     v = rep["validation"]
     if v:
-        typer.echo(f"held out, balanced ({v['n_test'][0]} + {v['n_test'][1]}, trained on {v['n_train'][0]} + "
-                   f"{v['n_train'][1]}): best single {_pct(v['best_single'])}, "
-                   f"pair {_pct(v['best_pair'])}, triple {_pct(v['best_triple'])}; sign test p = {v['sign_test_p']:.3g}")
-        if v["samples"]:
-            sp = v["samples"]
-            typer.echo(f"over {sp['samples']} training samples (mean, min-max): " + ", ".join(
-                f"{k.removeprefix('best_')} {_pct(sp[k]['mean'])} ({_pct(sp[k]['min'])}-{_pct(sp[k]['max'])})"
-                for k in ("best_single", "best_pair", "best_triple")))
+        for line in validation_lines(v):
+            typer.echo(line)
     for note in rep["notes"]:
         typer.echo(f"note: {note}", err=True)
+
+def validation_lines(v: dict) -> list[str]:
+    """The held-out accuracies, nested first (the headline), then the thesis's protocol."""
+    names = ("best_single", "best_pair", "best_triple")
+    n, t = v["nested"], v["thesis_protocol"]
+    lines = []
+    if n is not None and n["meaningful"]:
+        lines.append(f"held-out accuracy, nested (best hub chosen on {n['n_selection'][0]} + {n['n_selection'][1]} "
+                     f"primitives, measured on {n['n_test'][0]} + {n['n_test'][1]} it never saw; "
+                     f"{100 * n['confidence']:.0f} % Wilson interval):")
+        for name in names:
+            b = n[name]
+            if b is None or b["accuracy"] is None:
+                lines.append(f"  {name.removeprefix('best_')}: no hub of this size reached the broadness floor")
+                continue
+            lo, hi = b["interval"]
+            lines.append(f"  {name.removeprefix('best_')} {_pct(b['accuracy'])} [{_pct(lo)} - {_pct(hi)}] of "
+                         f"{b['contained']} test primitives <{', '.join(b['variables'])}; R>")
+    elif n is not None:
+        lines.append(f"held-out accuracy, nested: not given: {n['reason']}")
+    lines.append(f"thesis protocol (best hub chosen on the {t['n_test'][0]} + {t['n_test'][1]} held-out primitives "
+                 f"that measure it, §4.3.4; trained on {v['n_train'][0]} + {v['n_train'][1]}): "
+                 + ", ".join(f"{k.removeprefix('best_')} {_pct(t[k])}" for k in names)
+                 + f"; sign test p = {v['sign_test_p']:.3g}")
+    sp = v["samples"]
+    if sp:
+        for label, figures in (("nested", sp["nested"]), ("thesis protocol", sp)):
+            lines.append(f"over {sp['samples']} training samples, {label} (mean, min-max): " + ", ".join(
+                f"{k.removeprefix('best_')} {_pct(figures[k]['mean'])} ({_pct(figures[k]['min'])}-"
+                f"{_pct(figures[k]['max'])})" for k in names))
+    return lines
+
 
 def multilevel(
     files: Annotated[list[Path], typer.Argument(help="log files (the corpus)")],

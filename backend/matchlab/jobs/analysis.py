@@ -27,6 +27,11 @@ class AbstractParams(BaseModel):
     validation_samples: int = Field(1, ge=1, le=100, description="training samples (seeds seed, seed+1, ...) "
                                                                  "the held-out accuracies are measured on")
     include_outcome_variables: bool = False
+    ranked_time_budget_s: float | None = Field(60.0, gt=0, le=6 * 3600, description=(
+        "seconds after which each ranked hub search returns the best hubs found so far, marked as not proven "
+        "exact (null: no limit; the shared logs need well under a second)"))
+    min_test: int = Field(30, ge=1, description="smallest test half (primitives per class) the nested held-out "
+                                                "accuracy is given for")
 
     @field_validator("concept", "compare_with")
     @classmethod
@@ -65,6 +70,19 @@ def _load(ctx, match_ids: list[int], stop: float):
     return matches
 
 
+_SIZES = ("best_single", "best_pair", "best_triple")
+
+
+def _nested_figures(n: dict | None) -> dict | None:
+    """The job's summary of the nested accuracy: per size its figure and interval."""
+    if n is None:
+        return None
+    out = {k: n[k] for k in ("meaningful", "reason", "n_test")}
+    for k in _SIZES:
+        out[k] = None if n[k] is None else {"accuracy": n[k]["accuracy"], "interval": n[k]["interval"]}
+    return out
+
+
 def _abstract(ctx, p: AbstractParams) -> JobOutput:
     from matchlab.services.abstraction import abstract, store_run
     from matchlab.services.measurements import measurement_for
@@ -83,8 +101,12 @@ def _abstract(ctx, p: AbstractParams) -> JobOutput:
     report = result.report(top=5)
     summary = {k: report[k] for k in ("concept", "matches", "primitives", "desirable", "undesirable", "indifferent")}
     summary["n_significant"], summary["n_common"] = len(report["significant"]), len(report["common"])
-    summary["validation"] = None if report["validation"] is None else {
-        k: report["validation"][k] for k in ("best_single", "best_pair", "best_triple", "sign_test_p")}
+    v = report["validation"]
+    summary["validation"] = None if v is None else {
+        "nested": _nested_figures(v["nested"]),
+        "thesis_protocol": {k: v["thesis_protocol"][k] for k in _SIZES},
+        "sign_test_p": v["sign_test_p"]}
+    summary["ranked_exact"] = report["ranked_search"]["proven_exact"]
 
     def write(session) -> dict:
         return {"run_id": store_run(session, result, p.match_ids, job_id=ctx.job_id)}

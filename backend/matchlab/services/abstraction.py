@@ -56,6 +56,9 @@ class AbstractionSettings:
     sizes: tuple[int, ...] = tuple(range(1, 9))
     top: int = 20
     min_broadness: float = 0.2
+    # seconds after which the ranked search (and each of validation's) returns the best hubs found
+    # so far, marked as not proven exact; None: no limit. The shared logs need well under 1 s.
+    ranked_time_budget_s: float | None = 60.0
     # closed hubs: every maximal hub when the desirable set is small; above `auto_closed_limit`
     # desirable primitives none unless closed_min_support is given (an int is a number of
     # primitives, a float a fraction): real pass corpora have millions (NOTES: 52.7 M at 1 %).
@@ -68,6 +71,8 @@ class AbstractionSettings:
     seed: int = 0
     # >1: also validate on the training samples of seeds seed+1 ... (mean, min, max per size)
     validation_samples: int = 1
+    # nested accuracy: the smallest test half (primitives per class) a figure is given for
+    min_test: int = 30
     representatives: int = 5
 
     def to_dict(self) -> dict:
@@ -114,12 +119,16 @@ class AbstractionResult:
         val = None
         if self.validation is not None:
             v = self.validation
-            val = {"best_single": v.accuracy(1), "best_pair": v.accuracy(2), "best_triple": v.accuracy(3),
-                   "best_hubs": {k: (None if h is None else _hub_brief(h)) for k, h in
-                                 (("single", v.best.get(1)), ("pair", v.best.get(2)), ("triple", v.best.get(3)))},
+            val = {"nested": _nested_brief(v.nested),
+                   "thesis_protocol": {
+                       "best_single": v.accuracy(1), "best_pair": v.accuracy(2), "best_triple": v.accuracy(3),
+                       "best_hubs": {k: (None if h is None else _hub_brief(h)) for k, h in
+                                     (("single", v.best.get(1)), ("pair", v.best.get(2)), ("triple", v.best.get(3)))},
+                       "n_test": [v.n_test_desirable, v.n_test_undesirable],
+                       "chosen_on": "the held-out primitives that measure it (thesis §4.3.4, Table 4.13)"},
                    "sign_test_p": v.sign_test_p, "more_desirable": v.more_desirable,
                    "more_undesirable": v.more_undesirable, "equal": v.equal, "n_train": [v.n_train_desirable,
-                   v.n_train_undesirable], "n_test": [v.n_test_desirable, v.n_test_undesirable],
+                   v.n_train_undesirable], "n_held_out": [v.n_test_desirable, v.n_test_undesirable],
                    "min_broadness": v.min_broadness,
                    "samples": None if self.validation_spread is None else self.validation_spread.to_dict()}
         closed = None
@@ -141,6 +150,10 @@ class AbstractionResult:
             "common": [{"name": c.name, "value": c.value} for c in self.classes.common],
             "hubs": closed,
             "ranked_hubs": {str(k): [_hub_brief(h) for h in hs[:top]] for k, hs in self.ranked.by_size.items()},
+            "ranked_search": {"exact": {str(k): e for k, e in self.ranked.exact.items()},
+                              "proven_exact": self.ranked.proven_exact, "elapsed_s": self.ranked.elapsed_s,
+                              "time_budget_s": self.ranked.time_budget_s, "nodes": self.ranked.expanded,
+                              "evaluated": self.ranked.evaluated},
             "validation": val,
             "representatives": [r.to_dict() for r in self.representatives],
             "chance": {str(k): {"frequency": f, "chance_probability": p} for k, (f, p) in self.chance.items()},
@@ -152,6 +165,31 @@ class AbstractionResult:
         buf = io.BytesIO()
         np.savez_compressed(buf, X=self.X, labels=self.labels, names=np.array(self.variables, dtype=str))
         return buf.getvalue()
+
+
+_SIZE_NAMES = {1: "best_single", 2: "best_pair", 3: "best_triple"}
+
+
+def _nested_brief(n) -> dict | None:
+    """The nested accuracy for the JSON report: no figure when the test half is too small."""
+    if n is None:
+        return None
+    out = {"meaningful": n.meaningful, "reason": n.reason, "n_selection": list(n.n_selection),
+           "n_test": list(n.n_test), "min_test": n.min_test, "confidence": n.confidence, "exact": n.exact,
+           "chosen_on": "a selection half of the held-out primitives; measured on the other half"}
+    for size, name in _SIZE_NAMES.items():
+        got = n.best.get(size)
+        if got is None:
+            out[name] = None
+            continue
+        shown = n.meaningful
+        out[name] = {"accuracy": got.accuracy if shown else None,
+                     "interval": list(got.interval) if shown and got.interval else None,
+                     "correct": got.hub.support if shown else None, "contained": got.hub.contained if shown else None,
+                     "broadness": got.hub.broadness if shown else None,
+                     "selection_specificity": got.chosen.specificity,
+                     "variables": list(got.hub.variables), "relations": list(got.hub.relations)}
+    return out
 
 
 def _hub_brief(h) -> dict:
@@ -242,20 +280,27 @@ def abstract(matches: Sequence[Match], settings: AbstractionSettings | None = No
     ranked = RankedHubs(by_size={}, top=s.top, min_broadness=s.min_broadness, min_support=1, closed=False)
     if run_ranked:
         t = time.perf_counter()
-        ranked = top_hubs(inc, s.sizes, s.top, s.min_broadness)
+        ranked = top_hubs(inc, s.sizes, s.top, s.min_broadness, time_budget_s=s.ranked_time_budget_s,
+                          progress=lambda f, m: progress(0.4 + 0.25 * f, m))
         timings["ranked_search"] = time.perf_counter() - t
+        if not ranked.proven_exact:
+            cut = [k for k, e in sorted(ranked.exact.items()) if not e]
+            notes.append(f"ranked search stopped at its time budget of {s.ranked_time_budget_s:g} s: hubs of size "
+                         f"{', '.join(map(str, cut))} are the best found so far, not proven the best")
 
     validation, spread = None, None
     if s.validate and min(n_des, n_und) >= 2 * s.n_train:
         progress(0.7, f"validating on held-out primitives ({s.n_train} + {s.n_train} training)")
         t = time.perf_counter()
-        validation = validate(X, labels, names, n_train=s.n_train, seed=s.seed, min_broadness=s.min_broadness,
-                              common_tolerance=s.common_tolerance)
+        options = dict(n_train=s.n_train, min_broadness=s.min_broadness, common_tolerance=s.common_tolerance,
+                       min_test=s.min_test, time_budget_s=s.ranked_time_budget_s)
+        validation = validate(X, labels, names, seed=s.seed, **options)
+        if validation.nested is not None and not validation.nested.meaningful:
+            notes.append(f"nested held-out accuracy not given: {validation.nested.reason}")
         if s.validation_samples > 1:
             progress(0.75, f"validating on {s.validation_samples} training samples")
             spread = validation_spread(X, labels, names, seeds=range(s.seed, s.seed + s.validation_samples),
-                                       first=validation, n_train=s.n_train, min_broadness=s.min_broadness,
-                                       common_tolerance=s.common_tolerance)
+                                       first=validation, **options)
         timings["validation"] = time.perf_counter() - t
     elif s.validate:
         notes.append(f"no held-out validation: needs at least {2 * s.n_train} desirable and undesirable "
@@ -285,7 +330,7 @@ def store_run(session, result: AbstractionResult, match_ids: Sequence[int], *, j
     summary = {**report, "classes": result.classes.to_dict(),
                "validation_full": None if result.validation is None else result.validation.to_dict(),
                "ranked_params": {"top": result.ranked.top, "min_broadness": result.ranked.min_broadness,
-                                 "evaluated": result.ranked.evaluated}}
+                                 "evaluated": result.ranked.evaluated, "exact": result.ranked.proven_exact}}
     c = result.counts
     run = dict(concept=result.settings.concept, params_json=json.dumps(result.settings.to_dict()),
                input_hash=input_hash or result.measurement.input_hash, job_id=job_id,

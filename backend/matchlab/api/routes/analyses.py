@@ -13,6 +13,7 @@ from pydantic import BaseModel, Field
 
 from matchlab.api.deps import Offset, SessionDep, SettingsDep, TokenDep
 from matchlab.api.jobs import queue_job
+from matchlab.api.schemas import ValidationOut
 from matchlab.store import analyses
 from matchlab.store.models import AnalysisRunRow
 
@@ -32,7 +33,10 @@ class RunSummary(BaseModel):
     significant: int
     common: int
     hubs: int = Field(description="maximal (closed) hubs stored")
-    validation: dict | None
+    validation: ValidationOut | None = Field(description="held-out accuracy: nested (the headline) and the thesis's "
+                                                         "protocol; null when the corpus was too small to validate")
+    ranked_exact: bool = Field(description="false when the ranked search stopped at its time budget "
+                                                   "(its hubs are the best found, not proven the best)")
 
 
 class RunDetail(RunSummary):
@@ -74,8 +78,9 @@ def _summary(r: AnalysisRunRow) -> dict:
     return {"id": r.id, "concept": r.concept, "created_at": r.created_at, "job_id": r.job_id,
             "match_ids": json.loads(r.match_ids_json), "primitives": r.n_primitives, "desirable": r.n_desirable,
             "undesirable": r.n_undesirable, "variables": r.n_variables, "significant": r.n_significant,
-            "common": r.n_common, "hubs": r.n_hubs,
-            "validation": None if not v else {k: v.get(k) for k in ("best_single", "best_pair", "best_triple", "sign_test_p")}}
+            "common": r.n_common, "hubs": r.n_hubs, "validation": ValidationOut.from_report(v),
+            # runs stored before the time budget existed were always searched to the end
+            "ranked_exact": (report.get("ranked_search") or {}).get("proven_exact", True)}
 
 
 @router.get("", response_model=list[RunSummary])

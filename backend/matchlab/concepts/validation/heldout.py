@@ -38,8 +38,9 @@ from scipy.stats import binom, binomtest
 from matchlab.concepts.classify.labels import DESIRABLE, UNDESIRABLE, check_labels
 from matchlab.concepts.classify.variables import classify_variables
 from matchlab.concepts.mining.bitsets import column_bitsets
-from matchlab.concepts.mining.closed import mine_hubs
-from matchlab.concepts.mining.hubs import Hub, evaluate_hubs, rank_key
+from matchlab.concepts.mining.bitsets import count_containing
+from matchlab.concepts.mining.closed import iter_closed
+from matchlab.concepts.mining.hubs import Hub, evaluate_hubs, make_hub, rank_key
 from matchlab.concepts.mining.incidence import LabelledIncidence, labelled_incidence
 from matchlab.concepts.mining.ranked import top_hubs
 from matchlab.errors import AnalysisError
@@ -280,6 +281,41 @@ def nested_accuracy(
     )
 
 
+def training_hubs_held_out(
+    training: LabelledIncidence, held_out: LabelledIncidence, min_broadness: float, max_hubs: int
+) -> tuple[int, tuple[Hub, ...]]:
+    """Table 4.13: every maximal hub of the training desirable primitives counted on the held-out
+    ones; returns (how many hubs, the best ``max_hubs`` by held-out specificity with held-out
+    broadness >= ``min_broadness``, ranked as :func:`~matchlab.concepts.mining.hubs.rank_key`).
+
+    The tens of thousands of training hubs are counted as masks; only the kept ones become Hubs.
+    """
+    n_hubs, kept = 0, []
+    nd, nu = len(held_out.desirable), len(held_out.undesirable)
+    for masks, _ in iter_closed(training.desirable, 1):
+        n_hubs += len(masks)
+        if max_hubs <= 0:
+            continue
+        g, b = count_containing(held_out.desirable, masks), count_containing(held_out.undesirable, masks)
+        keep = (g + b) / max(nd + nu, 1) >= min_broadness - 1e-12
+        kept.append((masks[keep], g[keep], b[keep]))
+    if not kept:
+        return n_hubs, ()
+    masks, g, b = (np.concatenate(x) for x in zip(*kept))
+    size = masks.sum(axis=1)
+    spec = g / np.maximum(g + b, 1)
+    order = np.lexsort((-size, -g, -size * g, -spec))  # rank_key("specificity") but for the indices
+    cut = order[:max_hubs]
+    if len(order) > max_hubs:  # the indices decide ties at the cut: take every hub tied with the last kept
+        last = order[max_hubs - 1]
+        tied = (spec == spec[last]) & (size * g == size[last] * g[last]) & (g == g[last]) & (size == size[last])
+        cut = np.union1d(cut, np.flatnonzero(tied))
+    hubs = [make_hub(np.flatnonzero(masks[r]), held_out.variables, held_out.relations, g[r], b[r], nd, nu)
+            for r in cut]
+    hubs.sort(key=rank_key("specificity"))
+    return n_hubs, tuple(hubs[:max_hubs])
+
+
 def validate(
     X: np.ndarray,
     labels: np.ndarray,
@@ -316,16 +352,15 @@ def validate(
     nested = nested_accuracy(labelled_incidence(X[selection], lab[selection], classes),
                              labelled_incidence(X[final], lab[final], classes), sizes, min_broadness, min_test,
                              time_budget_s=time_budget_s)
-    training = mine_hubs(labelled_incidence(X[train], lab[train], classes))
-    measured = [h for h in evaluate_hubs(training.hubs, held_out) if h.broadness >= min_broadness - 1e-12]
-    measured.sort(key=rank_key("specificity"))
+    n_training, measured = training_hubs_held_out(labelled_incidence(X[train], lab[train], classes), held_out,
+                                                  min_broadness, max_hubs)
     return ValidationReport(
         n_train_desirable=n_train, n_train_undesirable=n_train, n_test_desirable=nd, n_test_undesirable=nu,
         n_significant=len(classes.significant), more_desirable=more_d, more_undesirable=more_u, equal=equal,
         sign_test_p=sign_test(more_u, more_d + more_u), min_broadness=min_broadness,
         best={s: ranked.best(s) for s in sizes},
         combinations={s: combination_counts(held_out, s) for s in sizes if s <= 3},
-        hubs=tuple(measured[:max_hubs]), n_training_hubs=len(training), nested=nested,
+        hubs=measured, n_training_hubs=n_training, nested=nested,
     )
 
 
