@@ -4,6 +4,7 @@ its progress bar move, open the hubs when it finishes."""
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -73,7 +74,22 @@ def test_launch_pass_abstraction_from_the_dashboard(served, browser):
         title = page.inner_text("#run-title")
         assert "PASS" in title
         facts = page.inner_text("#run-facts")
-        assert "held-out accuracy" in facts and "thesis 80.0 %" in facts
+        assert "held-out accuracy, nested" in facts and "thesis 80.0 %" in facts
+        # the nested accuracy with its interval, as the API gives it, beside the thesis-protocol figure
+        run_id = page.evaluate("new URLSearchParams(location.search).get('run')")
+        v = json.loads(urllib.request.urlopen(f"{served}/api/analyses/{run_id}").read())["validation"]
+        n = v["nested"]
+        assert n["meaningful"]
+        pair = n["best_pair"]
+        shown = f"{100 * pair['accuracy']:.1f} % [{100 * pair['interval'][0]:.1f}–{100 * pair['interval'][1]:.1f} %]"
+        nested_text = page.inner_text("#run-facts dd[data-field=nested]")
+        assert f"best pair {shown} of {pair['contained']}" in nested_text, nested_text
+        assert f"measured on {n['n_test'][0]} + {n['n_test'][1]} others it never saw" in nested_text
+        thesis_text = page.inner_text("#run-facts dd[data-field=thesis]")
+        assert f"pair {100 * v['thesis_protocol']['best_pair']:.1f} %" in thesis_text and "chosen on the same" in thesis_text
+        labels = page.locator("#run-facts dt").all_inner_texts()
+        assert labels.index("held-out accuracy, nested") + 1 == labels.index("thesis protocol (§4.3.4)")
+        assert shown in page.inner_text("#runs tbody tr td.nested")
         # sorting by specificity (server-side) puts the most specific hub first
         page.click("#hubs th[data-sort=specificity]")
         page.wait_for_timeout(500)
