@@ -3,6 +3,7 @@
     python benchmarks/hubs.py                       # synthetic PASS-like corpus, 2000 x 100
     python benchmarks/hubs.py --matrix passes.npz   # arrays X (n, m) float and labels (n,) int (1 / -1 / 0)
     python benchmarks/hubs.py --matrix passes.npz --supports 15,10 --count-only
+    python benchmarks/hubs.py --curve-only          # the per-corpus-size curve on the shared logs only
 
 ``passes.npz`` is what ``matchlab abstract ../shared/data/rcg/*.rcg.gz --concept PASS
 --matrix-out passes.npz`` writes. ``--count-only`` skips the ranked search and the numpy miner
@@ -11,7 +12,14 @@ hub list): at low support the hubs number in the billions and no list fits in me
 run in a child process under an address-space cap (``--pyfim-memory-gb``) so that running out
 ends it with MemoryError instead of the machine's OOM killer.
 
-Prints wall times and, for enumeration, the ratios of the numpy bitset miner and of the C kernel
+First (when the shared logs are there, ``--logs``), the worst case: the ranked search (sizes 1-8,
+top 20, broadness >= 20 %) on corpora of 1, 2, 3, 6 and 12 shared logs, for PASS, WINNING STRATEGY
+and the eight plays: small corpora are where many hubs tie at specificity 1.0. For each corpus size
+it prints the slowest corpus and its ratio to the anchor measured on that same corpus in the same
+run: scoring every pair of its significant variables with numpy (§4.3.4's 3570 pairs), the
+brute-force step the ranked search replaces. The goal is under 5 s for any of them.
+
+Then it prints wall times and, for enumeration, the ratios of the numpy bitset miner and of the C kernel
 (engine "c", when built) to pyfim's fastest closed-set miner measured in the same run (the machine
 is shared: read ratios, not seconds).
 
@@ -23,6 +31,10 @@ its group's latent Gaussian (within-group correlation drawn from 0.2-0.9, like t
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import glob
+import os
+import random
 import time
 
 import numpy as np
@@ -32,6 +44,7 @@ from matchlab.concepts.classify.variables import classify_variables
 from matchlab.concepts.mining.closed import DEFAULT_ENGINE, iter_closed, resolve_support
 from matchlab.concepts.mining.incidence import labelled_incidence
 from matchlab.concepts.mining.ranked import top_hubs
+from matchlab.concepts.validation.heldout import combination_counts
 
 
 def synthetic(n: int = 2000, m: int = 100, seed: int = 0, groups: int = 12, rho=(0.2, 0.9), effect: float = 0.4):
@@ -126,6 +139,72 @@ def count_only(matrix: np.ndarray, supports: str, memory_gb: float) -> None:
                   "address-space cap; no ratio")
 
 
+CURVE_SIZES = (1, 2, 3, 6, 12)
+CURVE_CONCEPTS = ("PASS", "WINNING STRATEGY", "IN HOME", "IN AWAY", "IN POSSESSION", "OUT OF POSSESSION",
+                  "IHIP", "IAIP", "IHOP", "IAOP")
+
+
+def _combine(parts):
+    """One Measurement of several matches from their own (rows stacked in the given order)."""
+    first = parts[0]
+    return dataclasses.replace(first, primitives=tuple(p for m in parts for p in m.primitives),
+                               matrix=np.concatenate([m.matrix for m in parts]),
+                               match_sha256s=tuple(s for m in parts for s in m.match_sha256s))
+
+
+def corpus_curve(logs: str, seed: int = 0, per_size: int = 6) -> None:
+    from matchlab.concepts.measure.measurement import measure_concepts
+    from matchlab.concepts.mining.incidence import labelled_incidence
+    from matchlab.errors import AnalysisError
+    from matchlab.io import read_match
+    from matchlab.services.abstraction import AbstractionSettings, abstract
+
+    files = sorted(glob.glob(os.path.join(logs, "*.rcg*")))
+    files = [f for f in files if ".rcl" not in f]
+    if not files:
+        print(f"per-corpus-size curve: no logs in {logs}; skipped")
+        return
+    (per_match, dt) = timed(lambda: [measure_concepts([read_match(f)], CURVE_CONCEPTS) for f in files])
+    tags = [os.path.basename(f).split("_")[0] for f in files]
+    rng = random.Random(seed)
+    print(f"per-corpus-size curve: {len(files)} shared logs measured for {len(CURVE_CONCEPTS)} concepts in {dt:.1f} s; "
+          "ranked search sizes 1-8, top 20, broadness >= 20 %")
+    print(f"  {'matches':>7} {'corpora':>7} {'slowest ranked search':>22} {'ratio to anchor':>15}  slowest corpus")
+    worst_s, worst_ratio = 0.0, 0.0
+    for n in CURVE_SIZES:
+        if n > len(files):
+            continue
+        subsets = [tuple(range(len(files)))] if n == len(files) else (
+            [(i,) for i in range(len(files))] if n == 1 else
+            sorted({tuple(sorted(rng.sample(range(len(files)), n))) for _ in range(per_size)}))
+        if n == 2 and {"m04", "m14"} <= set(tags):  # the issue's two-match corpus
+            subsets.append(tuple(sorted((tags.index("m04"), tags.index("m14")))))
+        slowest = (-1.0, 0.0, "")
+        count = 0
+        for subset in subsets:
+            for concept in CURVE_CONCEPTS:
+                measured = _combine([per_match[i][concept] for i in subset])
+                try:
+                    run = abstract([], AbstractionSettings(concept=concept, ranked=False, validate=False,
+                                                           closed_min_support=10**9), measurement=measured)
+                except AnalysisError:  # e.g. a drawn match has no desirable strategy
+                    continue
+                inc = labelled_incidence(run.X, run.labels, run.classes)
+                ranked, dt_ranked = timed(lambda: top_hubs(inc, range(1, 9), 20, 0.2))
+                _, dt_anchor = timed(lambda: combination_counts(inc, 2))
+                count += 1
+                ratio = dt_ranked / max(dt_anchor, 1e-9)
+                worst_ratio = max(worst_ratio, ratio)
+                if dt_ranked > slowest[0]:
+                    slowest = (dt_ranked, ratio, f"{concept} {'+'.join(tags[i] for i in subset)} "
+                                                  f"({len(inc.desirable)} / {len(inc.undesirable)}, "
+                                                  f"{len(inc.variables)} variables, {ranked.expanded} nodes"
+                                                  f"{'' if ranked.proven_exact else ', NOT exact'})")
+        worst_s = max(worst_s, slowest[0])
+        print(f"  {n:>7} {count:>7} {slowest[0]:>20.3f} s {slowest[1]:>15.2f}  {slowest[2]}")
+    print(f"  worst ranked search: {worst_s:.3f} s (goal < 5 s); worst ratio_ranked_vs_pair_scoring: {worst_ratio:.2f}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--matrix", help=".npz with X (n, m) float, labels (n,) int and optionally names (m,) str")
@@ -138,7 +217,17 @@ def main() -> None:
     ap.add_argument("--min-broadness", type=float, default=0.2)
     ap.add_argument("--count-only", action="store_true", help="C kernel vs pyfim's count-only mode only")
     ap.add_argument("--pyfim-memory-gb", type=float, default=16.0)
+    ap.add_argument("--logs", default=os.path.join(os.path.dirname(__file__), "..", "..", "shared", "data", "rcg"),
+                    help="shared logs for the per-corpus-size curve")
+    ap.add_argument("--no-curve", action="store_true", help="skip the per-corpus-size curve")
+    ap.add_argument("--curve-only", action="store_true", help="only the per-corpus-size curve")
     args = ap.parse_args()
+
+    if not args.no_curve and not args.matrix and not args.count_only:
+        corpus_curve(args.logs, args.seed)
+        if args.curve_only:
+            return
+        print()
 
     if args.matrix:
         data = np.load(args.matrix)
