@@ -58,6 +58,9 @@ def test_strategy_abstraction_lists_maximal_hubs(client, worker, corpus):
     assert supports == sorted(supports, reverse=True) and supports[0] <= run["desirable"]
     bad = client.post("/api/jobs", json={"kind": "abstract", "params": {"concept": "DRIBBLE", "match_ids": corpus}})
     assert bad.status_code == 422 and "unknown concept" in str(bad.json()["detail"])
+    bad = client.post("/api/jobs", json={"kind": "abstract", "params": {"concept": "PASS", "match_ids": corpus,
+                                                                         "ranked_time_budget_s": -1}})
+    assert bad.status_code == 422 and "ranked_time_budget_s" in str(bad.json()["detail"])
     bad = client.post("/api/jobs", json={"kind": "abstract", "params": {"concept": "PASS", "match_ids": [999]}})
     assert bad.status_code == 404
 
