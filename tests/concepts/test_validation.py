@@ -11,6 +11,18 @@ from matchlab.concepts.validation.heldout import (
 )
 
 
+def planted(seed: int, n: int, m: int, shift: dict[int, float] | None = None, n_desirable: int | None = None):
+    """n primitives of m Gaussian variables, the first ``n_desirable`` (default half) desirable and
+    shifted by ``shift[column]`` on those columns, the rest undesirable."""
+    rng = np.random.default_rng(seed)
+    nd = n // 2 if n_desirable is None else n_desirable
+    labels = np.array([1] * nd + [-1] * (n - nd), np.int8)
+    X = rng.normal(size=(n, m))
+    for column, delta in (shift or {}).items():
+        X[labels == 1, column] += delta
+    return X, labels
+
+
 def test_sign_test_reproduces_thesis():
     # §4.3.4: 11 of 84 variables occur more often in unsuccessful passes -> 1.12e-12
     assert sign_test(11, 84) == pytest.approx(1.12e-12, rel=5e-3)
@@ -39,13 +51,7 @@ def test_split_is_balanced_and_disjoint():
 
 def test_validation_finds_planted_hub():
     # two variables that each separate weakly and together strongly, plus noise variables
-    rng = np.random.default_rng(0)
-    n = 600
-    labels = np.repeat(np.array([1, -1], np.int8), n // 2)
-    good = labels == 1
-    X = rng.normal(size=(n, 10))
-    X[good, 0] += 1.0
-    X[good, 1] += 1.0
+    X, labels = planted(0, 600, 10, {0: 1.0, 1: 1.0})
     report = validate(X, labels, n_train=25, seed=3)
     assert report.n_test_desirable == report.n_test_undesirable == 275
     best1, best2 = report.best[1], report.best[2]
@@ -59,11 +65,7 @@ def test_validation_finds_planted_hub():
 
 
 def test_spread_over_training_samples_is_one_validation_per_seed():
-    rng = np.random.default_rng(1)
-    n = 400
-    labels = np.repeat(np.array([1, -1], np.int8), n // 2)
-    X = rng.normal(size=(n, 6))
-    X[labels == 1, 0] += 0.8
+    X, labels = planted(1, 400, 6, {0: 0.8})
     seeds = [4, 5, 6]
     singles = [validate(X, labels, n_train=25, seed=s).accuracy(1) for s in seeds]
     first = validate(X, labels, n_train=25, seed=4)
@@ -88,12 +90,7 @@ def test_wilson_interval_matches_the_formula():
 
 
 def test_nested_accuracy_is_chosen_on_selection_and_measured_on_an_unseen_test_half():
-    rng = np.random.default_rng(0)
-    n = 600
-    labels = np.repeat(np.array([1, -1], np.int8), n // 2)
-    X = rng.normal(size=(n, 10))
-    X[labels == 1, 0] += 1.0
-    X[labels == 1, 1] += 1.0
+    X, labels = planted(0, 600, 10, {0: 1.0, 1: 1.0})
     report = validate(X, labels, n_train=25, seed=3)
     nested = report.nested
     # 275 + 275 held out: 137 + 137 to choose, 138 + 138 to measure
@@ -113,10 +110,7 @@ def test_nested_accuracy_is_chosen_on_selection_and_measured_on_an_unseen_test_h
 def test_on_noise_the_thesis_protocol_flatters_and_the_nested_figure_does_not():
     # no variable carries any signal: the best of thousands of combinations chosen on the held-out
     # set looks good on that same set; chosen elsewhere, it scores what a coin would
-    rng = np.random.default_rng(7)
-    n = 400
-    labels = np.repeat(np.array([1, -1], np.int8), n // 2)
-    X = rng.normal(size=(n, 30))
+    X, labels = planted(7, 400, 30)
     report = validate(X, labels, n_train=25, seed=1, min_broadness=0.1)
     for size in (1, 2, 3):
         lo, hi = report.nested.best[size].interval
@@ -125,10 +119,7 @@ def test_on_noise_the_thesis_protocol_flatters_and_the_nested_figure_does_not():
 
 
 def test_a_test_half_too_small_gives_no_figure():
-    rng = np.random.default_rng(2)
-    labels = np.array([1] * 90 + [-1] * 60, np.int8)
-    X = rng.normal(size=(150, 6))
-    X[labels == 1, :3] += 1.0
+    X, labels = planted(2, 150, 6, {0: 1.0, 1: 1.0, 2: 1.0}, n_desirable=90)
     report = validate(X, labels, n_train=25, seed=0)
     nested = report.nested
     assert nested.n_test == (18, 18) and not nested.meaningful
