@@ -36,7 +36,7 @@ class RunSummary(BaseModel):
     validation: ValidationOut | None = Field(description="held-out accuracy: nested (the headline) and the thesis's "
                                                          "protocol; null when the corpus was too small to validate")
     ranked_exact: bool = Field(description="false when the ranked search stopped at its time budget "
-                                                   "(its hubs are the best found, not proven the best)")
+                                           "(its hubs are the best found, not proven the best)")
 
 
 class RunDetail(RunSummary):
