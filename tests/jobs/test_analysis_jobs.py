@@ -26,8 +26,14 @@ def test_pass_abstraction_job(client, worker, corpus, shared_matches, shared_rcg
     assert run["primitives"] == direct["primitives"] and run["desirable"] == direct["desirable"]
     assert run["significant"] == len(direct["significant"])
     v = run["validation"]
-    assert v["best_single"] == pytest.approx(direct["validation"]["best_single"])
-    assert 0.5 < v["best_single"] <= v["best_pair"] <= 1.0 and v["sign_test_p"] < 0.01
+    t = v["thesis_protocol"]
+    assert t["best_single"] == pytest.approx(direct["validation"]["thesis_protocol"]["best_single"])
+    assert 0.5 < t["best_single"] <= t["best_pair"] <= 1.0 and v["sign_test_p"] < 0.01
+    n = v["nested"]
+    assert n["best_pair"]["accuracy"] == pytest.approx(direct["validation"]["nested"]["best_pair"]["accuracy"])
+    lo, hi = n["best_pair"]["interval"]
+    assert lo <= n["best_pair"]["accuracy"] <= hi and n["n_test"] == direct["validation"]["nested"]["n_test"]
+    assert run["ranked_exact"] is True
     assert "closer_to_ball_than_opponent_1_end" in run["report"]["excluded_variables"]
 
     hubs = client.get(f"/api/analyses/{run['id']}/hubs", params={"source": "ranked", "sort": "specificity",
@@ -52,6 +58,9 @@ def test_strategy_abstraction_lists_maximal_hubs(client, worker, corpus):
     assert supports == sorted(supports, reverse=True) and supports[0] <= run["desirable"]
     bad = client.post("/api/jobs", json={"kind": "abstract", "params": {"concept": "DRIBBLE", "match_ids": corpus}})
     assert bad.status_code == 422 and "unknown concept" in str(bad.json()["detail"])
+    bad = client.post("/api/jobs", json={"kind": "abstract", "params": {"concept": "PASS", "match_ids": corpus,
+                                                                         "ranked_time_budget_s": -1}})
+    assert bad.status_code == 422 and "ranked_time_budget_s" in str(bad.json()["detail"])
     bad = client.post("/api/jobs", json={"kind": "abstract", "params": {"concept": "PASS", "match_ids": [999]}})
     assert bad.status_code == 404
 
@@ -84,4 +93,6 @@ def test_cli_runs_the_abstraction_on_all_stored_matches(client, worker, corpus, 
     d = json.loads(p.stdout)
     assert d["status"] == "succeeded" and d["params"]["match_ids"] == corpus
     run = client.get(f"/api/analyses/{d['result']['run_id']}").json()
-    assert run["match_ids"] == corpus and run["validation"]["best_single"] == d["result"]["validation"]["best_single"]
+    assert run["match_ids"] == corpus
+    assert run["validation"]["thesis_protocol"]["best_single"] == d["result"]["validation"]["thesis_protocol"]["best_single"]
+    assert run["validation"]["nested"]["n_test"] == d["result"]["validation"]["nested"]["n_test"]
