@@ -6,7 +6,7 @@ SHARED ?= ../shared
 SUDO   := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 APT_PACKAGES = chromium postgresql fonts-dejavu-core
 
-.PHONY: run test setup system-deps bench clean
+.PHONY: run test setup system-deps bench proto clean
 
 $(BIN)/.installed: pyproject.toml setup.py
 	$(PYTHON) -m venv $(VENV)
@@ -33,6 +33,10 @@ test: setup system-deps
 
 bench: setup
 	@for b in benchmarks/*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done
+
+# Regenerate the committed protobuf code (backend/matchlab/wire/proto/*/*_pb2.py) from the .proto files.
+proto: setup
+	$(BIN)/python -m matchlab.wire.proto.build
 
 clean:
 	rm -rf $(VENV) var build *.egg-info backend/*.egg-info

@@ -35,6 +35,12 @@ def shared_rcg(shared_rcg_dir: Path) -> list[Path]:
 
 
 @pytest.fixture(scope="session")
+def vision_dir() -> Path:
+    """../shared/data/vision: packets captured from FIRASim and grSim (see its README)."""
+    return _need(VISION_DIR)
+
+
+@pytest.fixture(scope="session")
 def reference_dir() -> Path:
     return _need(REFERENCE_DIR)
 
