@@ -1,0 +1,198 @@
+"""Simulated matches: world + referee + vision + two teams, recorded as a :class:`~matchlab.model.Match`.
+
+One camera frame = ``frame_steps`` physics steps of ``step_ms`` (16 ms x 2 = 32 ms by default,
+31.25 Hz, the nearest to the thesis's 30 fps camera on FIRASim's 16 ms step; ``--step-ms
+16.667 --frame-steps 2`` gives exactly 30 Hz). Each frame: the referee applies the rules to
+the true state, the frame is recorded, each team's vision turns the state into its snapshot,
+the teams answer with wheel pulses, the world steps. Everything random draws from one
+``numpy`` seed sequence (one stream per team's vision and per team), and pymunk is
+deterministic for the same inputs, so one seed gives one match, byte for byte.
+
+The record is the true state (what an analyst's tracking log would ideally hold); the teams
+act on what their vision saw. Play modes and scores are the referee's
+(:mod:`matchlab.sim.referee`), so :func:`matchlab.events.detect_events` finds goals, passes
+(kicks are inferred from the ball, as for any tracking log) and shots in it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, replace
+from typing import Callable
+
+import numpy as np
+
+from matchlab.model.match import Match, MatchMeta, TeamInfo
+from matchlab.model.pitch import LeagueConstants
+from matchlab.sim.constants import League, VisionSpec, league as league_named
+from matchlab.sim.errors import SimError
+from matchlab.sim.motion import pulses_to_speed
+from matchlab.sim.referee import Referee
+from matchlab.sim.state import WorldState, snapshot_for
+from matchlab.sim.teams import Team, TeamSetup, make_team
+from matchlab.sim.vision import Vision
+from matchlab.sim.world import World
+
+MAX_MINUTES = 600.0
+
+
+@dataclass(frozen=True)
+class MatchConfig:
+    home: str = "role"  # the left team (defends x < 0)
+    away: str = "role"
+    league: str = "mirosot"
+    robots: int | None = None  # per team; the league's default when None
+    minutes: float = 10.0  # whole match, two halves
+    seed: int = 0
+    step_ms: float = 16.0
+    frame_steps: int = 2
+    noise: bool = True  # vision noise (Appendix A.1) on what the teams see
+    latency_frames: int = 0
+    drop_rate: float = 0.0
+    goal_area_rule: bool = False
+
+    def checked(self) -> "MatchConfig":
+        """Itself, or :class:`SimError` naming the first impossible setting."""
+        if not (isinstance(self.minutes, (int, float)) and 0 < self.minutes <= MAX_MINUTES):
+            raise SimError(f"minutes must be in (0, {MAX_MINUTES:g}], not {self.minutes}")
+        if not 1 <= int(self.frame_steps) <= 10:
+            raise SimError(f"frame_steps must be 1-10, not {self.frame_steps}")
+        if not 0 <= self.drop_rate < 1:
+            raise SimError(f"drop_rate must be in [0, 1), not {self.drop_rate}")
+        if not 0 <= self.latency_frames <= 30:
+            raise SimError(f"latency_frames must be 0-30, not {self.latency_frames}")
+        if not 1 <= self.step_ms <= 50:
+            raise SimError(f"step_ms must be 1-50, not {self.step_ms}")
+        self.make_league()
+        for name in (self.home, self.away):
+            make_team(name)
+        return self
+
+    def make_league(self) -> League:
+        lg = league_named(self.league, self.robots)
+        vis = lg.vision if self.noise else VisionSpec(sigma_pos=0.0, sigma_theta=0.0)
+        vis = replace(vis, latency_frames=self.latency_frames, drop_rate=self.drop_rate)
+        return replace(lg, vision=vis)
+
+    @property
+    def frame_s(self) -> float:
+        return self.step_ms / 1000.0 * self.frame_steps
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def league_constants(lg: League, frame_s: float) -> LeagueConstants:
+    """The match model's constants for a simulated league (what events/ and concepts/ read)."""
+    r = lg.robot
+    return LeagueConstants(
+        player_radius=r.size / math.sqrt(2.0), ball_radius=lg.ball.radius,
+        kickable_distance=0.08, player_max_speed=r.max_speed, player_max_accel=r.max_tangential_accel,
+        ball_max_speed=4.0, extra={"ball_decay": round(lg.ball.decay(frame_s), 6)},
+    )
+
+
+class Recorder:
+    """Frame arrays of a match being played (preallocated for ``frames`` frames)."""
+
+    def __init__(self, frames: int, n: int):
+        self.players = np.full((frames, 2, n, 2), np.nan)
+        self.body = np.full((frames, 2, n), np.nan)
+        self.vel = np.full((frames, 2, n, 2), np.nan)
+        self.ball = np.full((frames, 2), np.nan)
+        self.ball_vel = np.full((frames, 2), np.nan)
+        self.t = np.zeros(frames)
+        self.mode = np.zeros(frames, dtype=np.int16)
+        self.score = np.zeros((frames, 2), dtype=np.int16)
+        self.names: list[str] = []
+        self.count = 0
+
+    def add(self, st: WorldState, mode: str, score) -> None:
+        i = self.count
+        self.players[i] = st.robots[..., :2]
+        self.body[i] = st.robots[..., 2]
+        self.vel[i] = st.robot_vel[..., :2]
+        self.ball[i], self.ball_vel[i], self.t[i] = st.ball, st.ball_vel, st.t
+        if mode not in self.names:
+            self.names.append(mode)
+        self.mode[i] = self.names.index(mode)
+        self.score[i] = score
+        self.count += 1
+
+    def match(self, meta: MatchMeta) -> Match:
+        T = self.count
+        m = Match(meta=meta, frame=np.arange(T, dtype=np.int64), t=self.t[:T].round(6), ball=self.ball[:T],
+                  players=self.players[:T], playmode=self.mode[:T], score=self.score[:T],
+                  stopped=np.zeros(T, dtype=bool), playmode_names=tuple(self.names), ball_vel=self.ball_vel[:T],
+                  player_vel=self.vel[:T], body=self.body[:T])
+        m.validate()
+        return m
+
+
+FrameHook = Callable[[int, WorldState, str, tuple[int, int]], None]
+
+
+def run_match(config: MatchConfig, *, home: Team | None = None, away: Team | None = None,
+              progress: Callable[[float], None] | None = None, on_frame: FrameHook | None = None) -> Match:
+    """Play one match and return it as a :class:`Match` (left = ``home``).
+
+    ``home``/``away`` replace the named teams by team objects (a :class:`TargetTeam` driven
+    by the controller, say). ``on_frame(i, state, mode, score)`` sees every recorded frame
+    (the live view); ``progress(share)`` is called about a hundred times.
+    """
+    cfg = config.checked()
+    lg = cfg.make_league()
+    world = World(lg, step_s=cfg.step_ms / 1000.0)
+    frame_s = cfg.frame_s
+    total = int(round(cfg.minutes * 60.0 / frame_s))
+    referee = Referee(world, half_s=total * frame_s / 2.0, goal_area_rule=cfg.goal_area_rule)
+    seeds = np.random.SeedSequence(cfg.seed).spawn(4)
+    teams = [home or make_team(cfg.home), away or make_team(cfg.away)]
+    visions = []
+    for side in (0, 1):
+        team_seed = int(seeds[2 + side].generate_state(1)[0])
+        teams[side].reset(TeamSetup(n=lg.robots_per_team, pitch=lg.pitch, robot=lg.robot, frame_s=frame_s,
+                                    seed=team_seed))
+        visions.append(Vision(lg.vision, np.random.default_rng(seeds[side]), frame_s))
+    rec = Recorder(total + 1, lg.robots_per_team)
+    referee.start()
+    tick = max(1, total // 100)
+    for i in range(total + 1):
+        st = world.state()
+        if referee.update(st):
+            st = world.state()
+        score = (referee.score[0], referee.score[1])
+        rec.add(st, referee.mode, score)
+        if on_frame is not None:
+            on_frame(i, st, referee.mode, score)
+        if referee.finished:
+            break
+        for side in (0, 1):
+            seen = visions[side].observe(st)
+            snap = snapshot_for(side, seen, frame=i, mode=referee.kind, taker=referee.taker, score=score,
+                                pitch=lg.pitch)
+            world.set_wheels(side, pulses_to_speed(_pulses(teams[side](snap), lg), lg.robot))
+        world.step(cfg.frame_steps)
+        if progress is not None and i % tick == 0:
+            progress(i / total)
+    meta = MatchMeta(
+        league=lg.name, format="sim", format_version="1",
+        teams=(TeamInfo(teams[0].name, tuple(range(1, lg.robots_per_team + 1))),
+               TeamInfo(teams[1].name, tuple(range(1, lg.robots_per_team + 1)))),
+        final_score=(referee.score[0], referee.score[1]), pitch=lg.pitch, constants=league_constants(lg, frame_s),
+        frame_rate_hz=1.0 / frame_s, source_name=f"sim-{teams[0].name}-{teams[1].name}-seed{cfg.seed}",
+        params={"sim": cfg.to_dict()},
+    )
+    if progress is not None:
+        progress(1.0)
+    return rec.match(meta)
+
+
+def _pulses(cmd, lg: League) -> np.ndarray:
+    """A team's answer as (n, 2) int pulses; anything else stops its robots (robots stop when in doubt)."""
+    try:
+        p = np.asarray(cmd, dtype=float).reshape(lg.robots_per_team, 2)
+    except (TypeError, ValueError):
+        return np.zeros((lg.robots_per_team, 2), dtype=np.int64)
+    p = np.where(np.isfinite(p), p, 0.0)
+    return np.clip(np.rint(p), -lg.robot.max_pulses, lg.robot.max_pulses).astype(np.int64)
