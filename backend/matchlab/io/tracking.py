@@ -274,6 +274,49 @@ def write_tracking_csv(match: Match, out: str | Path | io.TextIOBase) -> None:
             fh.close()
 
 
+def write_tracking_jsonl(match: Match, out: str | Path | io.TextIOBase, extra_meta: dict | None = None) -> None:
+    """Write ``match`` as tracking JSON Lines (readable back by :func:`read_tracking`).
+
+    The first line carries the metadata of the CSV header (plus ``extra_meta``, JSON-safe
+    values, which the reader keeps in ``meta.params``); rows hold the same columns, numbers
+    written as in the CSV, NaN as null, so equal matches give equal bytes.
+    """
+    own = isinstance(out, (str, Path))
+    fh = open(out, "w", newline="") if own else out
+    try:
+        meta = match.meta
+        head = {"league": meta.league, "teams": list(meta.team_names), "frame_rate_hz": meta.frame_rate_hz,
+                "pitch_length": meta.pitch.length, "pitch_width": meta.pitch.width, "goal_width": meta.pitch.goal_width,
+                "final_score": f"{meta.final_score[0]}-{meta.final_score[1]}", "constants": meta.constants.to_dict()}
+        if meta.played_at:
+            head["played_at"] = meta.played_at
+        head.update(extra_meta or {})
+        fh.write(json.dumps({"matchlab_tracking": 1, "meta": head}, sort_keys=True) + "\n")
+        keys = REQUIRED + OPTIONAL
+        quote = {"team", "playmode"}
+
+        class _Rows:
+            def writerow(self, row) -> None:
+                parts = []
+                for k, v in zip(keys, row):
+                    v = "null" if v == "" else (json.dumps(v) if k in quote else str(v))
+                    parts.append(f'"{k}":{v}')
+                fh.write("{" + ",".join(parts) + "}\n")
+
+        _write_rows(match, _Rows())
+    finally:
+        if own:
+            fh.close()
+
+
+def write_tracking(match: Match, path: str | Path, extra_meta: dict | None = None) -> None:
+    """Write ``match`` in the tracking format its suffix names: ``.jsonl`` JSON Lines, else CSV."""
+    if str(path).lower().endswith((".jsonl", ".ndjson")):
+        write_tracking_jsonl(match, path, extra_meta)
+    else:
+        write_tracking_csv(match, path)
+
+
 def _fmt(v: float) -> str:
     return "" if not np.isfinite(v) else f"{v:.6g}"
 

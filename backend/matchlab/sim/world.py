@@ -2,15 +2,17 @@
 
 Robots are differential-drive boxes (thesis Fig. A.8). Each physics step the drive turns the
 two wheel speeds into the body's velocity within Appendix A's limits before pymunk resolves
-contacts: the forward speed moves towards the wheels' mean by at most the tangential limit
-(2.8 m/s², A.4.1), the spin towards their difference over the track within the wheels' own
-limit, and the sideways velocity (what turning leaves behind) is removed by at most the
-centripetal limit (4.26 m/s², A.4.2), so a robot turning harder than that slides. Contacts
+contacts: the forward speed moves towards the wheels' mean and the sideways velocity (what
+turning leaves behind) towards zero, together within the acceleration ellipse of Fig. A.10
+(semi-axes 2.8 m/s² tangential, A.4.1, and 4.26 m/s² centripetal, A.4.2), so a robot turning
+harder than that slides; the spin follows the wheels' difference over the track within the
+wheels' own limit. Contacts
 (robot pushes ball, robots collide, ball bounces off walls) are pymunk's. The ball rolls with a
 constant plus a speed-proportional resistance.
 
-One pymunk step per ``step_s`` (16 ms by default, FIRASim's ODE step): walls are thick static
-polygons, so neither the ball (≤ 4 cm a step) nor a robot can pass through one.
+The drive acts once per ``step_s`` (16 ms by default, FIRASim's ODE step); pymunk resolves
+contacts in ``substeps`` sub-steps of it (4: a 4 m/s ball moves 1.6 cm in each, less than its
+radius) against thick static wall polygons, so neither the ball nor a robot passes a wall.
 """
 
 from __future__ import annotations
@@ -65,11 +67,12 @@ class World:
     as on FIRASim. Team 0 plays on the left (defends x < 0).
     """
 
-    def __init__(self, league: League, *, step_s: float = 0.016):
+    def __init__(self, league: League, *, step_s: float = 0.016, substeps: int = 4):
         if not 0.001 <= step_s <= 0.05:
             raise SimError(f"physics step must be 1-50 ms, not {step_s * 1000:g} ms")
         self.league = league
         self.step_s = float(step_s)
+        self.substeps = max(1, int(substeps))  # contact sub-steps: a 4 m/s ball moves 1.6 cm in each
         self.n = league.robots_per_team
         self.steps = 0
         rb, bb = league.robot, league.ball
@@ -169,8 +172,14 @@ class World:
             c, s = math.cos(th), math.sin(th)
             u = vx * c + vy * s
             lat = vy * c - vx * s
-            u += _clamp(0.5 * (vl + vr) - u, dv)
-            lat -= _clamp(lat, dlat)
+            # Fig. A.10 (after Lepetic et al. 2003): the wheels' grip is an ellipse with semi-axes
+            # at the tangential and centripetal limits; a demand outside it is scaled back onto it
+            du, dl = 0.5 * (vl + vr) - u, -lat
+            e = math.sqrt((du / dv) ** 2 + (dl / dlat) ** 2)
+            if e > 1.0:
+                du, dl = du / e, dl / e
+            u += du
+            lat += dl
             out += (u * c - lat * s, u * s + lat * c, w)
             i += 6
         out += (0.0, 0.0, 0.0)  # the static body
@@ -179,9 +188,11 @@ class World:
         batch.set_space_bodies(self.space, _SET, buf)
 
     def step(self, n: int = 1) -> None:
+        sub = self.step_s / self.substeps
         for _ in range(n):
             self._drive_and_roll()
-            self.space.step(self.step_s)
+            for _ in range(self.substeps):
+                self.space.step(sub)
             self.steps += 1
 
     @property

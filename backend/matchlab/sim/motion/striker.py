@@ -24,7 +24,18 @@ class StrikeParams:
     cone: float = 0.35  # rad, half-angle behind the ball that counts as lined up
     round_radius: float = 0.11  # m, how wide the robot passes round the ball
     lead_speed: float = 1.2  # m/s assumed approach speed for the look-ahead
-    max_lead: float = 0.6  # s
+    max_lead: float = 0.8  # s
+    ball_damping: float = 0.45  # 1/s, the ball's speed-proportional rolling loss (BallSpec.damping)
+
+
+def _ahead(x, y, bx, by, bvx, bvy, p: StrikeParams):
+    """Where the ball will be when a robot at (x, y) gets there (two fixed-point rounds)."""
+    px, py = bx, by
+    for _ in range(2):
+        t = min(math.hypot(x - px, y - py) / p.lead_speed, p.max_lead)
+        k = (1.0 - math.exp(-p.ball_damping * t)) / p.ball_damping if p.ball_damping > 0 else t
+        px, py = bx + k * bvx, by + k * bvy
+    return px, py
 
 
 def _inside(x, y, bounds, margin):
@@ -43,8 +54,7 @@ def strike_one(x, y, bx, by, bvx, bvy, ax, ay, p: StrikeParams = StrikeParams(),
     get behind it) a robot near the ball pushes it from where it stands instead, which
     frees it along the wall, and round-the-ball points are kept inside the field.
     """
-    lead = min(math.hypot(x - bx, y - by) / p.lead_speed, p.max_lead)
-    bx, by = bx + lead * bvx, by + lead * bvy
+    bx, by = _ahead(x, y, bx, by, bvx, bvy, p)
     dx, dy = ax - bx, ay - by
     norm = math.hypot(dx, dy) or 1e-9
     ux, uy = dx / norm, dy / norm
@@ -59,10 +69,10 @@ def strike_one(x, y, bx, by, bvx, bvy, ax, ay, p: StrikeParams = StrikeParams(),
     if not reachable and rx * rx + ry * ry < 0.15 * 0.15:
         dist = math.sqrt(rx * rx + ry * ry) or 1e-9
         return bx - rx / dist * p.through, by - ry / dist * p.through, math.atan2(-ry, -rx), True
-    if along > -(p.contact + 0.5 * p.behind):
+    if along > -(p.contact + 0.5 * p.behind) - 0.01:
         # beside or in front of the ball: swing round on our own side, slightly behind it
         s = p.round_radius if lateral >= 0 else -p.round_radius
-        back = 0.5 * p.contact
+        back = d  # level with the run-up point, so from there the robot moves across to it
         tx, ty, _ = _inside(bx + s * uy - ux * back, by - s * ux - uy * back, bounds, 0.045)
         return tx, ty, heading, False
     return sx, sy, heading, False
@@ -70,10 +80,9 @@ def strike_one(x, y, bx, by, bvx, bvy, ax, ay, p: StrikeParams = StrikeParams(),
 
 def predict_ball(ball, ball_vel, pos, params: StrikeParams = StrikeParams()) -> np.ndarray:
     """(n, 2) where the ball will be when each robot at ``pos`` (n, 2) could reach it."""
-    pos = np.asarray(pos, float).reshape(-1, 2)
-    d = np.hypot(*(pos - ball).T)
-    lead = np.clip(d / params.lead_speed, 0.0, params.max_lead)
-    return np.asarray(ball, float)[None, :] + lead[:, None] * np.asarray(ball_vel, float)[None, :]
+    (bx, by), (bvx, bvy) = np.asarray(ball, float).tolist(), np.asarray(ball_vel, float).tolist()
+    return np.array([_ahead(x, y, bx, by, bvx, bvy, params)
+                     for x, y in np.asarray(pos, float).reshape(-1, 2).tolist()]).reshape(-1, 2)
 
 
 def strike_targets(pos, ball, ball_vel, aim, params: StrikeParams = StrikeParams(), bounds=None):
