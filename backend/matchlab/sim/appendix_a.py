@@ -28,7 +28,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from matchlab.sim.constants import MIROSOT, League
-from matchlab.sim.motion import GoToParams, drive_to, pulses_to_speed, strike_one
+from matchlab.sim.motion import GoToParams, drive_to, strike_one
 from matchlab.sim.state import snapshot_for
 from matchlab.sim.vision import Vision
 from matchlab.sim.world import World
@@ -87,7 +87,7 @@ def goto_trial(*, method: str = "trajectory", distance: float = 1.5, seed: int =
         inside_since = (inside_since if inside_since is not None else st.t) if d <= radius else None
         seen = vision.observe(st)
         cmd = drive_to(seen.robots[0], seen.robot_vel[0], [target], lg.robot, method=method, params=params)
-        w.set_wheels(0, pulses_to_speed(cmd, lg.robot))
+        w.command(0, cmd)
         w.step(FRAME_STEPS)
     final = float(np.hypot(*(w.state().robots[0, 0, :2] - target)))
     return GoToResult(inside_since is not None, inside_since if inside_since is not None else math.inf, final,
@@ -130,7 +130,7 @@ def _strike_run(w: World, lg: League, rng, vision: Vision, horizon: float = 6.0)
         tx, ty, th, pushing = strike_one(x, y, sbx, sby, svx, svy, aim[0], aim[1], bounds=(L, p.half_width))
         cmd = drive_to(snap.own, snap.own_vel, [(tx, ty, th)], lg.robot, params=params,
                        final_speed=1.0 if pushing else 0.3)
-        w.set_wheels(0, pulses_to_speed(cmd, lg.robot))
+        w.command(0, cmd)
         w.step(FRAME_STEPS)
     return StrikeResult(False, hit, math.nan, horizon)
 

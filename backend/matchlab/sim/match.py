@@ -26,7 +26,6 @@ from matchlab.model.match import Match, MatchMeta, TeamInfo
 from matchlab.model.pitch import LeagueConstants
 from matchlab.sim.constants import League, VisionSpec, league as league_named
 from matchlab.sim.errors import SimError
-from matchlab.sim.motion import pulses_to_speed
 from matchlab.sim.referee import Referee
 from matchlab.sim.state import WorldState, snapshot_for
 from matchlab.sim.teams import Team, TeamSetup, make_team
@@ -171,7 +170,7 @@ def run_match(config: MatchConfig, *, home: Team | None = None, away: Team | Non
             seen = visions[side].observe(st)
             snap = snapshot_for(side, seen, frame=i, mode=referee.kind, taker=referee.taker, score=score,
                                 pitch=lg.pitch)
-            world.set_wheels(side, pulses_to_speed(_pulses(teams[side](snap), lg), lg.robot))
+            world.command(side, _pulses(teams[side](snap), lg))
         world.step(cfg.frame_steps)
         if progress is not None and i % tick == 0:
             progress(i / total)
@@ -190,6 +189,8 @@ def run_match(config: MatchConfig, *, home: Team | None = None, away: Team | Non
 
 def _pulses(cmd, lg: League) -> np.ndarray:
     """A team's answer as (n, 2) int pulses; anything else stops its robots (robots stop when in doubt)."""
+    if isinstance(cmd, np.ndarray) and cmd.dtype == np.int64 and cmd.shape == (lg.robots_per_team, 2):
+        return cmd  # the usual answer (drive_to's); World.command clips it
     try:
         p = np.asarray(cmd, dtype=float).reshape(lg.robots_per_team, 2)
     except (TypeError, ValueError):

@@ -35,7 +35,6 @@ import numpy as np
 from matchlab.sim.clock import RealClock
 from matchlab.sim.constants import league as league_named
 from matchlab.sim.errors import SimError
-from matchlab.sim.motion import pulses_to_speed
 from matchlab.sim.referee import Referee
 from matchlab.sim.state import WorldState, snapshot_for
 from matchlab.sim.teams import TeamSetup, make_team
@@ -248,7 +247,7 @@ class FiraServer:
         for side, team in self._teams.items():
             snap = snapshot_for(side, self._visions[side].observe(st), frame=self.stats.frames, mode=kind,
                                 taker=taker, score=score, pitch=self.league.pitch)
-            self.world.set_wheels(side, pulses_to_speed(np.asarray(team(snap)), self.league.robot))
+            self.world.command(side, team(snap))
         self.world.step()
         st = self.world.state()
         if self.referee is not None and self.referee.update(st):

@@ -26,6 +26,7 @@ import pymunk.batch as batch
 
 from matchlab.sim.constants import League
 from matchlab.sim.errors import SimError
+from matchlab.sim.motion.drive import pulses_to_speed
 from matchlab.sim.state import WorldState
 
 WALL = 0.1  # m, thickness of the static wall blocks
@@ -97,6 +98,8 @@ class World:
                 self.robots[side].append(body)
         self.wheels = np.zeros((2, self.n, 2))  # m/s, (left, right) wheel per robot
         self._wheel_list = self.wheels.reshape(-1, 2).tolist()
+        self._max_p = rb.max_pulses
+        self._speed_of_pulse = pulses_to_speed(np.arange(-rb.max_pulses, rb.max_pulses + 1), rb)
         self._buf = batch.Buffer()
         self._dv = rb.max_tangential_accel * self.step_s
         self._dw = rb.max_angular_accel * self.step_s
@@ -137,6 +140,12 @@ class World:
         v = np.asarray(speeds, dtype=float).reshape(self.n, 2)
         top = self.league.robot.max_speed
         self.wheels[side] = np.clip(np.nan_to_num(v), -top, top)
+        self._wheel_list = self.wheels.reshape(-1, 2).tolist()
+
+    def command(self, side: int, pulses) -> None:
+        """Wheel commands (n, 2) int pulses (-255..255, the radio's unit) through the speed law (A.3)."""
+        p = np.asarray(pulses, dtype=np.int64).reshape(self.n, 2)
+        self.wheels[side] = self._speed_of_pulse[np.clip(p, -self._max_p, self._max_p) + self._max_p]
         self._wheel_list = self.wheels.reshape(-1, 2).tolist()
 
     def set_wheel(self, side: int, k: int, left: float, right: float) -> None:
