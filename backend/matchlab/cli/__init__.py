@@ -30,6 +30,7 @@ _COMMAND_MODULES: tuple[str, ...] = (
     "matchlab.cli.game",
     "matchlab.cli.events",
     "matchlab.cli.abstract",
+    "matchlab.cli.sim",
 )
 
 

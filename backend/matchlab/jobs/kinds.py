@@ -42,7 +42,7 @@ class UnknownJobKind(MatchlabError):
 
 
 _REGISTRY: dict[str, JobKind] = {}
-_BUILTIN_MODULES = ("matchlab.jobs.builtin", "matchlab.jobs.games", "matchlab.jobs.analysis")
+_BUILTIN_MODULES = ("matchlab.jobs.builtin", "matchlab.jobs.games", "matchlab.jobs.analysis", "matchlab.jobs.sim")
 _loaded: set[str] = set()
 
 

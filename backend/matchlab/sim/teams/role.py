@@ -47,6 +47,8 @@ class RoleParams:
 
 
 class RoleBasedTeam:
+    """Listing 2.1's role-based team: goalkeeper, arc and line defenders, sweeper, attackers, kick-off play."""
+
     name = "role"
 
     def __init__(self, params: RoleParams = RoleParams(), *, method: str = "trajectory"):

@@ -1,0 +1,123 @@
+"""Job kinds of the simulator (issue 12): one simulated match stored like any log, and tournaments
+whose matches fan out through ``ctx.map`` (over Dask when ``MATCHLAB_DASK_ADDRESS`` is set)."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+
+from pydantic import BaseModel, Field, field_validator, model_validator
+
+from matchlab.errors import MatchlabError
+from matchlab.jobs.kinds import JobKind, JobOutput, register
+
+
+def _team(v: str) -> str:
+    from matchlab.sim.teams import TEAMS
+
+    if v.lower() not in TEAMS:
+        raise ValueError(f"unknown team {v!r}; expected one of {sorted(TEAMS)}")
+    return v.lower()
+
+
+class SimRules(BaseModel):
+    league: str = Field("mirosot", description="mirosot (5 v 5, 2.2 x 1.8 m) or vss (3 v 3, 1.5 x 1.3 m)")
+    robots: int | None = Field(None, ge=1, le=5, description="robots a side (default: the league's)")
+    minutes: float = Field(10.0, gt=0, le=60, description="whole match, two halves")
+    noise: bool = Field(True, description="vision noise on what the teams see (Appendix A.1)")
+    latency_frames: int = Field(0, ge=0, le=30)
+    drop_rate: float = Field(0.0, ge=0, lt=1)
+    goal_area_rule: bool = False
+
+    @model_validator(mode="after")
+    def _league(self):
+        from matchlab.sim.constants import league
+
+        try:
+            league(self.league, self.robots)
+        except MatchlabError as exc:
+            raise ValueError(str(exc)) from None
+        return self
+
+    def config(self, **kw):
+        from matchlab.sim.match import MatchConfig
+
+        return MatchConfig(league=self.league, robots=self.robots, minutes=self.minutes, noise=self.noise,
+                           latency_frames=self.latency_frames, drop_rate=self.drop_rate,
+                           goal_area_rule=self.goal_area_rule, **kw).checked()
+
+
+class SimMatchParams(SimRules):
+    home: str = "role"
+    away: str = "role"
+    seed: int = 0
+    live: str | None = Field(None, description="live channel name: the viewer shows the match while it runs")
+
+    @field_validator("home", "away")
+    @classmethod
+    def _teams(cls, v: str) -> str:
+        return _team(v)
+
+
+class SimTournamentParams(SimRules):
+    teams: list[str] = Field(default_factory=lambda: ["role", "random", "stationary"], min_length=2, max_length=8)
+    games: int = Field(1, ge=1, le=20, description="matches per ordered pairing")
+    seed: int = 0
+    minutes: float = Field(2.0, gt=0, le=60)
+
+    @field_validator("teams")
+    @classmethod
+    def _teams(cls, v):
+        return [_team(t) for t in v]
+
+
+def _run_match(ctx, p: SimMatchParams) -> JobOutput:
+    from matchlab.live.publisher import service_publisher
+    from matchlab.services import simulation
+
+    cfg = p.config(home=p.home, away=p.away, seed=p.seed)
+    pub = service_publisher(p.live, simulation.channel_meta(cfg)) if p.live else None
+    if pub is not None and pub.error:
+        ctx.progress(0.0, pub.error)
+    try:
+        sim = simulation.simulate(cfg,
+                                  progress=lambda f: ctx.progress(0.95 * f, "simulating"),
+                                  live=pub.send if pub is not None and pub.connected else None)
+    finally:
+        if pub is not None:
+            pub.close()
+    summary = simulation.summary(sim)
+
+    def write(session) -> dict:
+        match_id, created = simulation.store(session, sim)
+        return {"match_id": match_id, "created": created}
+
+    return JobOutput(summary=summary, write=write)
+
+
+def _run_tournament(ctx, p: SimTournamentParams) -> JobOutput:
+    from matchlab.sim.tournament import Standings, play_task, tournament_tasks
+
+    tasks = tournament_tasks(p.teams, p.games, p.seed, p.config())
+    outcomes = ctx.map(play_task, tasks, label="matches", stop=0.98)
+    result = Standings(tuple(p.teams), tuple(outcomes)).to_dict()
+
+    def write(session) -> dict:
+        from matchlab.store.models import GameRunRow
+
+        text = json.dumps(p.model_dump(mode="json"), sort_keys=True)
+        run = GameRunRow(game="sim-tournament", params_json=text,
+                         input_hash=hashlib.sha256(f"sim-tournament:{text}".encode()).hexdigest(),
+                         results_json=json.dumps(result), match_id=None)
+        session.add(run)
+        session.flush()
+        return {"game_run_id": run.id}
+
+    return JobOutput(summary={"table": result["table"]}, write=write)
+
+
+register(JobKind(name="sim-match", params=SimMatchParams, run=_run_match, time_limit_s=3600,
+                 description="one simulated Mirosot/VSS match (role-based team of Listing 2.1 and others), "
+                             "stored as a match with its events and team space"))
+register(JobKind(name="sim-tournament", params=SimTournamentParams, run=_run_tournament, time_limit_s=6 * 3600,
+                 description="every ordered pairing of simulated teams plays K matches: a league table"))

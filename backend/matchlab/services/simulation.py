@@ -1,0 +1,71 @@
+"""Simulated matches as stored matches: play, write the tracking log, read it back, store it.
+
+The log's bytes are the match's identity (its sha256), and one seed gives one log, so playing
+the same match twice stores it once. Used by ``matchlab sim match --store``, the ``sim-match``
+and ``sim-tournament`` job kinds.
+"""
+
+from __future__ import annotations
+
+import io
+from dataclasses import dataclass
+from typing import Callable
+
+from matchlab.events import detect_events
+from matchlab.io import read_match
+from matchlab.io.tracking import write_tracking_jsonl
+from matchlab.model.frame import Frame
+from matchlab.model.match import Match
+from matchlab.sim.match import MatchConfig, run_match
+from matchlab.store import crud
+
+
+@dataclass(frozen=True, eq=False)
+class SimulatedMatch:
+    match: Match  # as read back from ``data``
+    data: bytes  # the tracking JSON Lines log
+    name: str
+
+
+def log_name(cfg: MatchConfig) -> str:
+    return f"sim-{cfg.league}-{cfg.home}-v-{cfg.away}-seed{cfg.seed}-{cfg.minutes:g}min.jsonl"
+
+
+def simulate(cfg: MatchConfig, *, progress: Callable[[float], None] | None = None,
+             live: Callable[[Frame], None] | None = None, home=None, away=None) -> SimulatedMatch:
+    """Play ``cfg`` and return the match as its log reads back. ``live(frame)`` sees every frame."""
+    hook = None
+    if live is not None:
+        def hook(i, st, mode, score):
+            live(Frame(t=st.t, ball=st.ball, players=st.robots[..., :2], cycle=i, playmode=mode, score=score))
+    m = run_match(cfg, progress=progress, on_frame=hook, home=home, away=away)
+    buf = io.StringIO()
+    write_tracking_jsonl(m, buf, {"sim": cfg.to_dict()})
+    data = buf.getvalue().encode()
+    name = log_name(cfg)
+    return SimulatedMatch(read_match(data, name=name), data, name)
+
+
+def channel_meta(cfg: MatchConfig):
+    """What a live channel showing ``cfg``'s match carries (pitch, teams, ids, rate)."""
+    from matchlab.live.meta import ChannelMeta
+    from matchlab.sim.match import league_constants
+
+    lg = cfg.make_league()
+    ids = tuple(range(1, lg.robots_per_team + 1))
+    return ChannelMeta(pitch=lg.pitch, team_names=(cfg.home, cfg.away), player_ids=(ids, ids), league=lg.name,
+                       frame_rate_hz=1.0 / cfg.frame_s, kickable_distance=league_constants(lg, cfg.frame_s).kickable_distance)
+
+
+def summary(sim: SimulatedMatch) -> dict:
+    m = sim.match
+    ev = detect_events(m)
+    return {"name": sim.name, "teams": list(m.meta.team_names), "score": list(m.meta.final_score),
+            "frames": m.n_frames, "frame_rate_hz": m.meta.frame_rate_hz, "sha256": m.meta.source_sha256,
+            "events": [ev.team_summary(0), ev.team_summary(1)]}
+
+
+def store(session, sim: SimulatedMatch) -> tuple[int, bool]:
+    """(match id, created) of the stored match."""
+    row, created = crud.add_match(session, sim.match, name=sim.name)
+    return row.id, created
