@@ -28,7 +28,7 @@ export function showMessage(el, text, kind = "error") {
   el.innerHTML = text ? `<div class="msg ${kind}">${esc(text)}</div>` : "";
 }
 
-const PAGES = [["/", "Matches"], ["/analyses.html", "Analyses & hubs"], ["/jobs.html", "Jobs"], ["/games.html", "Games"], ["/docs", "API"]];
+const PAGES = [["/", "Matches"], ["/analyses.html", "Analyses & hubs"], ["/jobs.html", "Jobs"], ["/games.html", "Games"], ["/sim.html", "Simulator"], ["/docs", "API"]];
 
 export function header(active) {
   const nav = PAGES.map(([href, label]) => `<a href="${href}" class="${href === active ? "active" : ""}">${label}</a>`).join("");

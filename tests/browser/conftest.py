@@ -73,6 +73,39 @@ def server(tmp_path_factory) -> Server:
             proc.wait()
 
 
+def serve_matchlab(base: Path, import_paths=(), **env_extra: str):
+    """`matchlab serve` (with its embedded worker pool) on free ports, as a generator: yields its
+    URL and stops the process group when resumed. ``import_paths`` are imported first."""
+    import signal
+
+    port = free_port()
+    env = {**os.environ, "MATCHLAB_DATA_DIR": str(base / "var"), "DATABASE_URL": "", "MATCHLAB_TOKEN": TOKEN,
+           "MATCHLAB_PORT": str(port), "MATCHLAB_VIEWER_PORT": str(free_port()), "MATCHLAB_WORKERS": "1", **env_extra}
+    if import_paths:
+        subprocess.run([sys.executable, "-m", "matchlab", "import", *map(str, import_paths)], env=env, check=True,
+                       capture_output=True)
+    log = open(base / "serve.log", "wb")
+    proc = subprocess.Popen([sys.executable, "-m", "matchlab", "serve"], env=env, stdout=log, stderr=subprocess.STDOUT,
+                            start_new_session=True)
+    url = f"http://127.0.0.1:{port}"
+    deadline = time.monotonic() + 60
+    while True:
+        try:
+            urllib.request.urlopen(url + "/api/health", timeout=2)
+            break
+        except OSError:
+            if proc.poll() is not None or time.monotonic() > deadline:
+                pytest.fail("matchlab serve did not come up:\n" + (base / "serve.log").read_text()[-3000:])
+            time.sleep(0.3)
+    yield url
+    os.killpg(proc.pid, signal.SIGTERM)
+    try:
+        proc.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+    log.close()
+
+
 # Module scope, not session: Playwright's sync API keeps an asyncio loop running on the main
 # thread while it is open, and later tests calling asyncio.run() would fail.
 @pytest.fixture(scope="module")

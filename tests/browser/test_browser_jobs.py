@@ -4,46 +4,16 @@ its progress bar move, open the hubs when it finishes."""
 
 from __future__ import annotations
 
-import os
-import signal
-import subprocess
-import sys
 import time
-import urllib.request
 
 import pytest
 
-from conftest import TOKEN, free_port
+from conftest import serve_matchlab
 
 
 @pytest.fixture(scope="module")
 def served(tmp_path_factory, shared_rcg):
-    base = tmp_path_factory.mktemp("serve")
-    port = free_port()
-    env = {**os.environ, "MATCHLAB_DATA_DIR": str(base / "var"), "DATABASE_URL": "", "MATCHLAB_TOKEN": TOKEN,
-           "MATCHLAB_PORT": str(port), "MATCHLAB_VIEWER_PORT": str(free_port()), "MATCHLAB_WORKERS": "1"}
-    subprocess.run([sys.executable, "-m", "matchlab", "import", *map(str, shared_rcg[:4])], env=env, check=True,
-                   capture_output=True)
-    log = open(base / "serve.log", "wb")
-    proc = subprocess.Popen([sys.executable, "-m", "matchlab", "serve"], env=env, stdout=log, stderr=subprocess.STDOUT,
-                            start_new_session=True)
-    url = f"http://127.0.0.1:{port}"
-    deadline = time.monotonic() + 60
-    while True:
-        try:
-            urllib.request.urlopen(url + "/api/health", timeout=2)
-            break
-        except OSError:
-            if proc.poll() is not None or time.monotonic() > deadline:
-                pytest.fail("matchlab serve did not come up:\n" + (base / "serve.log").read_text()[-3000:])
-            time.sleep(0.3)
-    yield url
-    os.killpg(proc.pid, signal.SIGTERM)
-    try:
-        proc.wait(timeout=20)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-    log.close()
+    yield from serve_matchlab(tmp_path_factory.mktemp("serve"), shared_rcg[:4])
 
 
 def test_launch_pass_abstraction_from_the_dashboard(served, browser):

@@ -31,6 +31,7 @@ _ROUTERS: tuple[str, ...] = (
     "matchlab.api.routes.space",
     "matchlab.api.routes.export",
     "matchlab.api.routes.live",
+    "matchlab.api.routes.sim",
 )
 
 

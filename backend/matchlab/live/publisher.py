@@ -75,4 +75,4 @@ def service_publisher(channel: str, meta: ChannelMeta, *, max_rate_hz: float = 3
 
     s = get_settings()
     host = "127.0.0.1" if s.host in ("0.0.0.0", "::", "") else s.host
-    return Publisher(publish_url(host, s.port, channel), meta, token=s.resolved_token, max_rate_hz=max_rate_hz)
+    return Publisher(publish_url(host, s.port, channel), meta, token=s.resolved_token(), max_rate_hz=max_rate_hz)

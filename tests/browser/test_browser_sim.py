@@ -1,0 +1,62 @@
+"""The simulator page as a user works it, in headless Chromium against `matchlab serve` (embedded
+worker): play a short match with the live view on, watch its channel appear while it runs, then
+open the stored match and find its goals, passes and team space on the match page."""
+
+from __future__ import annotations
+
+import json
+import time
+import urllib.request
+
+import pytest
+
+from conftest import serve_matchlab
+
+
+@pytest.fixture(scope="module")
+def served(tmp_path_factory):
+    yield from serve_matchlab(tmp_path_factory.mktemp("serve-sim"))
+
+
+def _json(url: str):
+    with urllib.request.urlopen(url, timeout=10) as r:
+        return json.loads(r.read())
+
+
+def test_play_a_match_watch_it_live_and_open_it(served, browser):
+    page = browser.new_page()
+    try:
+        page.goto(served + "/sim.html")
+        page.wait_for_selector("#leagues option", state="attached")
+        page.fill("#match input[name=minutes]", "1.5")
+        page.fill("#match input[name=seed]", "1")
+        page.click("#match button[type=submit]")
+        page.wait_for_selector("#launch-msg .msg.ok")
+        page.wait_for_selector("#watch")
+        channel = page.get_attribute("#watch", "href")
+        assert "live=sim-role-role-1-" in channel
+        # the running match is a live channel with frames arriving
+        seen_live = False
+        deadline = time.monotonic() + 180
+        while time.monotonic() < deadline:
+            chans = [c for c in _json(served + "/api/live") if c["name"].startswith("sim-role-role-1-")]
+            if chans and chans[0]["frames"] > 0:
+                seen_live = True
+                assert chans[0]["league"] == "mirosot" and chans[0]["teams"] == ["role", "role"]
+            if page.locator("#jobs a.open-match").count():
+                break
+            time.sleep(0.3)
+        assert seen_live, "no live frames seen while the match ran"
+        page.click("#jobs a.open-match")
+        page.wait_for_url("**/match.html?id=*")
+        match_id = int(page.url.split("id=")[1])
+        m = _json(f"{served}/api/matches/{match_id}")
+        assert m["league"] == "mirosot" and m["frames"] == int(1.5 * 60 / 0.032) + 1
+        ev = _json(f"{served}/api/matches/{match_id}/events")
+        goals = [t["goals"] for t in ev["teams"]]
+        assert goals == [m["score"][0], m["score"][1]] and sum(t["passes"] for t in ev["teams"]) > 0
+        space = _json(f"{served}/api/matches/{match_id}/space")
+        assert 30 < space["report"]["team_area_mean_pct"][0] < 70
+        page.wait_for_selector("text=passes")
+    finally:
+        page.close()
