@@ -51,7 +51,7 @@ def test_play_a_match_watch_it_live_and_open_it(served, browser):
         page.wait_for_url("**/match.html?id=*")
         match_id = int(page.url.split("id=")[1])
         m = _json(f"{served}/api/matches/{match_id}")
-        assert m["league"] == "mirosot" and m["frames"] == int(1.5 * 60 / 0.032) + 1
+        assert m["league"] == "mirosot" and m["frames"] == round(1.5 * 60 / 0.032) + 1
         ev = _json(f"{served}/api/matches/{match_id}/events")
         goals = [t["goals"] for t in ev["teams"]]
         assert goals == [m["score"][0], m["score"][1]] and sum(t["passes"] for t in ev["teams"]) > 0

@@ -36,7 +36,7 @@ def test_the_log_reads_back_as_the_match_it_was(three_minutes):
     m, path = three_minutes
     r = read_match(path)
     assert r.meta.format == "tracking-jsonl" and r.meta.league == "mirosot"
-    assert r.n_frames == m.n_frames == int(3 * 60 / 0.032) + 1
+    assert r.n_frames == m.n_frames == round(3 * 60 / 0.032) + 1
     assert r.meta.frame_rate_hz == pytest.approx(31.25)
     assert np.nanmax(np.abs(r.players - m.players)) < 1e-5
     assert r.meta.final_score == m.meta.final_score
