@@ -292,21 +292,47 @@ def write_tracking_jsonl(match: Match, out: str | Path | io.TextIOBase, extra_me
             head["played_at"] = meta.played_at
         head.update(extra_meta or {})
         fh.write(json.dumps({"matchlab_tracking": 1, "meta": head}, sort_keys=True) + "\n")
-        keys = REQUIRED + OPTIONAL
-        quote = {"team", "playmode"}
-
-        class _Rows:
-            def writerow(self, row) -> None:
-                parts = []
-                for k, v in zip(keys, row):
-                    v = "null" if v == "" else (json.dumps(v) if k in quote else str(v))
-                    parts.append(f'"{k}":{v}')
-                fh.write("{" + ",".join(parts) + "}\n")
-
-        _write_rows(match, _Rows())
+        _write_jsonl_rows(match, fh)
     finally:
         if own:
             fh.close()
+
+
+def _g(v: float) -> str:
+    """A number as the CSV writes it (``%.6g``), or null for NaN / infinity."""
+    return format(v, ".6g") if v == v and v not in (math.inf, -math.inf) else "null"
+
+
+def _write_jsonl_rows(match: Match, fh) -> None:
+    """The rows of :func:`_write_rows` as JSON objects, built from plain lists (one pass, no numpy scalars)."""
+    T, N = match.n_frames, match.n_slots
+    nan2 = np.full((T, 2), np.nan)
+    ball, bvel = match.ball.tolist(), (match.ball_vel if match.ball_vel is not None else nan2).tolist()
+    players = match.players.tolist()
+    vel = (match.player_vel if match.player_vel is not None else np.full(match.players.shape, np.nan)).tolist()
+    body = (match.body if match.body is not None else np.full(match.players.shape[:3], np.nan)).tolist()
+    names = [json.dumps(n) for n in match.playmode_names] or ['"play_on"']
+    modes, scores, ts = match.playmode.tolist(), match.score.tolist(), match.t.tolist()
+    ids = [match.meta.teams[s].player_ids for s in (0, 1)]
+    out = []
+    for i in range(T):
+        tail = f'"playmode":{names[modes[i]]},"score_left":{scores[i][0]},"score_right":{scores[i][1]}}}\n'
+        head = f'{{"frame":{i},"t":{ts[i]:.6f},'
+        (bx, by), (bvx, bvy) = ball[i], bvel[i]
+        out.append(f'{head}"team":"ball","id":0,"x":{_g(bx)},"y":{_g(by)},"theta":null,"vx":{_g(bvx)},'
+                   f'"vy":{_g(bvy)},{tail}')
+        for side, team in ((0, "left"), (1, "right")):
+            for k, rid in enumerate(ids[side][:N]):
+                x, y = players[i][side][k]
+                if not (x == x and x not in (math.inf, -math.inf)):
+                    continue
+                vx, vy = vel[i][side][k]
+                out.append(f'{head}"team":"{team}","id":{rid},"x":{_g(x)},"y":{_g(y)},"theta":{_g(body[i][side][k])},'
+                           f'"vx":{_g(vx)},"vy":{_g(vy)},{tail}')
+        if len(out) > 4096:
+            fh.write("".join(out))
+            out.clear()
+    fh.write("".join(out))
 
 
 def write_tracking(match: Match, path: str | Path, extra_meta: dict | None = None) -> None:
