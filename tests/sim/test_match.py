@@ -101,3 +101,11 @@ def test_the_right_team_sees_itself_attacking_plus_x():
 def test_impossible_settings_are_refused(cfg, message):
     with pytest.raises(SimError, match=message):
         run_match(cfg)
+
+
+def test_a_paced_match_sleeps_one_frame_at_a_time():
+    from matchlab.sim.clock import ManualClock
+
+    clock = ManualClock(100.0)
+    m = run_match(MatchConfig(minutes=0.05, seed=0, home="stationary", away="stationary"), clock=clock)
+    assert clock.now() == pytest.approx(100.0 + (m.n_frames - 1) * 0.032)

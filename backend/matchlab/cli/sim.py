@@ -54,6 +54,7 @@ def match(
     step_ms: Annotated[float, typer.Option(help="physics step, ms")] = 16.0,
     frame_steps: Annotated[int, typer.Option(help="physics steps per camera frame")] = 2,
     live: Annotated[Optional[str], typer.Option(help="publish to this live channel of the running service")] = None,
+    realtime: Annotated[bool, typer.Option("--realtime", help="pace the match in real time (default: flat out)")] = False,
     as_json: AsJson = False,
 ):
     """Play one simulated match and write / store it as a tracking log (info, space, events read it)."""
@@ -77,7 +78,10 @@ def match(
     try:
         if bar is not None:
             bar.start()
-        sim = simulation.simulate(cfg, progress=update, live=pub.send if pub is not None and pub.connected else None)
+        from matchlab.sim.clock import RealClock
+
+        sim = simulation.simulate(cfg, progress=update, live=pub.send if pub is not None and pub.connected else None,
+                                  clock=RealClock() if realtime else None)
     finally:
         if bar is not None:
             bar.stop()

@@ -32,13 +32,13 @@ def log_name(cfg: MatchConfig) -> str:
 
 
 def simulate(cfg: MatchConfig, *, progress: Callable[[float], None] | None = None,
-             live: Callable[[Frame], None] | None = None, home=None, away=None) -> SimulatedMatch:
+             live: Callable[[Frame], None] | None = None, home=None, away=None, clock=None) -> SimulatedMatch:
     """Play ``cfg`` and return the match as its log reads back. ``live(frame)`` sees every frame."""
     hook = None
     if live is not None:
         def hook(i, st, mode, score):
             live(Frame(t=st.t, ball=st.ball, players=st.robots[..., :2], cycle=i, playmode=mode, score=score))
-    m = run_match(cfg, progress=progress, on_frame=hook, home=home, away=away)
+    m = run_match(cfg, progress=progress, on_frame=hook, home=home, away=away, clock=clock)
     buf = io.StringIO()
     write_tracking_jsonl(m, buf, {"sim": cfg.to_dict()})
     data = buf.getvalue().encode()

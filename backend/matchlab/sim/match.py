@@ -132,12 +132,14 @@ FrameHook = Callable[[int, WorldState, str, tuple[int, int]], None]
 
 
 def run_match(config: MatchConfig, *, home: Team | None = None, away: Team | None = None,
-              progress: Callable[[float], None] | None = None, on_frame: FrameHook | None = None) -> Match:
+              progress: Callable[[float], None] | None = None, on_frame: FrameHook | None = None,
+              clock=None) -> Match:
     """Play one match and return it as a :class:`Match` (left = ``home``).
 
     ``home``/``away`` replace the named teams by team objects (a :class:`TargetTeam` driven
     by the controller, say). ``on_frame(i, state, mode, score)`` sees every recorded frame
-    (the live view); ``progress(share)`` is called about a hundred times.
+    (the live view); ``progress(share)`` is called about a hundred times. ``clock``
+    (:class:`~matchlab.sim.clock.RealClock`) paces the frames in real time; none runs flat out.
     """
     cfg = config.checked()
     lg = cfg.make_league()
@@ -156,7 +158,10 @@ def run_match(config: MatchConfig, *, home: Team | None = None, away: Team | Non
     rec = Recorder(total + 1, lg.robots_per_team)
     referee.start()
     tick = max(1, total // 100)
+    t0 = clock.now() if clock is not None else 0.0
     for i in range(total + 1):
+        if clock is not None:
+            clock.sleep_until(t0 + i * frame_s)
         st = world.state()
         if referee.update(st):
             st = world.state()
