@@ -16,11 +16,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from matchlab.cli.output import echo_json, fail
-from matchlab.errors import MatchlabError
-
-sim_app = typer.Typer(help="Simulated robot football (Mirosot/VSS on pymunk; thesis §2.3, §5.4, Appendix A).",
-                      no_args_is_help=True)
+from matchlab.cli.output import command, echo_json, fail
 
 League = Annotated[str, typer.Option(help="mirosot (5 v 5, 2.2 x 1.8 m) or vss (3 v 3, 1.5 x 1.3 m)")]
 Robots = Annotated[Optional[int], typer.Option(help="robots a side (default: the league's)")]
@@ -61,12 +57,9 @@ def match(
     from matchlab.services import simulation
     from matchlab.sim.match import MatchConfig
 
-    try:
-        cfg = MatchConfig(home=home, away=away, league=league, robots=robots, minutes=minutes, seed=seed,
-                          step_ms=step_ms, frame_steps=frame_steps, noise=noise, latency_frames=latency,
-                          drop_rate=drop_rate, goal_area_rule=goal_area_rule).checked()
-    except MatchlabError as exc:
-        fail(str(exc))
+    cfg = MatchConfig(home=home, away=away, league=league, robots=robots, minutes=minutes, seed=seed,
+                      step_ms=step_ms, frame_steps=frame_steps, noise=noise, latency_frames=latency,
+                      drop_rate=drop_rate, goal_area_rule=goal_area_rule).checked()
     if out is not None and out.suffix.lower() not in (".jsonl", ".csv"):
         fail(f"--out must end in .jsonl or .csv, not '{out.suffix}'")
     from matchlab.live.publisher import service_publisher
@@ -138,22 +131,18 @@ def tournament(
     """Every ordered pair of teams plays GAMES matches: the league table."""
     from concurrent.futures import ProcessPoolExecutor
 
+    from matchlab.cli.output import progress
+    from matchlab.services import simulation
     from matchlab.sim.match import MatchConfig
-    from matchlab.sim.tournament import Standings, play_task, tournament_tasks
 
     names = [t.strip() for t in teams.split(",") if t.strip()]
-    try:
-        tasks = tournament_tasks(names, games, seed, MatchConfig(league=league, robots=robots, minutes=minutes).checked())
-    except MatchlabError as exc:
-        fail(str(exc))
+    base = MatchConfig(league=league, robots=robots, minutes=minutes).checked()
+    bar = (lambda it: progress(it, "matches", total=simulation.tournament_size(names, games))) if not as_json else None
     if workers > 1:
         with ProcessPoolExecutor(workers) as ex:
-            outcomes = list(ex.map(play_task, tasks))
+            result = simulation.tournament(names, games=games, seed=seed, base=base, map=ex.map, progress=bar)
     else:
-        from matchlab.cli.output import progress
-
-        outcomes = [play_task(t) for t in progress(tasks, "matches", enabled=not as_json)]
-    result = Standings(tuple(names), tuple(outcomes)).to_dict()
+        result = simulation.tournament(names, games=games, seed=seed, base=base, progress=bar)
     if as_json:
         echo_json(result)
         return
@@ -194,13 +183,11 @@ def serve(
 
     vhost, vport = _address(vision, fira.VISION_PORT)
     chost, cport = _address(commands, fira.COMMAND_PORT)
+    cfg = ServeConfig(league=league, robots=robots, vision_address=vhost, vision_port=vport, interface=interface,
+                      bind=chost, command_port=cport, wheel_radius=wheel_radius, blue_side=blue_side, blue=blue,
+                      yellow=yellow, referee=referee, command_timeout=command_timeout)
     try:
-        cfg = ServeConfig(league=league, robots=robots, vision_address=vhost, vision_port=vport, interface=interface,
-                          bind=chost, command_port=cport, wheel_radius=wheel_radius, blue_side=blue_side, blue=blue,
-                          yellow=yellow, referee=referee, command_timeout=command_timeout)
         server = FiraServer(cfg)
-    except MatchlabError as exc:
-        fail(str(exc))
     except OSError as exc:
         fail(f"cannot open the sockets: {exc}")
     signal.signal(signal.SIGTERM, lambda *_: server.stop())
@@ -278,9 +265,9 @@ def teams(as_json: AsJson = False):
             typer.echo(f"{name:<12}{doc}")
 
 
-for _command in (match, tournament, serve, bench, teams):
-    sim_app.command()(_command)
-
-
 def register(app: typer.Typer) -> None:
+    sim_app = typer.Typer(help="Simulated robot football (Mirosot/VSS on pymunk; thesis §2.3, §5.4, Appendix A).",
+                          no_args_is_help=True)
+    for fn in (match, tournament, serve, bench, teams):
+        command(sim_app, fn)
     app.add_typer(sim_app, name="sim")

@@ -3,9 +3,6 @@ whose matches fan out through ``ctx.map`` (over Dask when ``MATCHLAB_DASK_ADDRES
 
 from __future__ import annotations
 
-import hashlib
-import json
-
 from pydantic import BaseModel, Field, field_validator, model_validator
 
 from matchlab.errors import MatchlabError
@@ -96,24 +93,12 @@ def _run_match(ctx, p: SimMatchParams) -> JobOutput:
 
 
 def _run_tournament(ctx, p: SimTournamentParams) -> JobOutput:
-    from matchlab.sim.tournament import Standings, play_task, tournament_tasks
+    from matchlab.services import simulation
 
-    tasks = tournament_tasks(p.teams, p.games, p.seed, p.config())
-    outcomes = ctx.map(play_task, tasks, label="matches", stop=0.98)
-    result = Standings(tuple(p.teams), tuple(outcomes)).to_dict()
-
-    def write(session) -> dict:
-        from matchlab.store.models import GameRunRow
-
-        text = json.dumps(p.model_dump(mode="json"), sort_keys=True)
-        run = GameRunRow(game="sim-tournament", params_json=text,
-                         input_hash=hashlib.sha256(f"sim-tournament:{text}".encode()).hexdigest(),
-                         results_json=json.dumps(result), match_id=None)
-        session.add(run)
-        session.flush()
-        return {"game_run_id": run.id}
-
-    return JobOutput(summary={"table": result["table"]}, write=write)
+    result = simulation.tournament(p.teams, games=p.games, seed=p.seed, base=p.config(),
+                                   map=lambda fn, items: ctx.map(fn, list(items), label="matches", stop=0.98))
+    return JobOutput(summary={"table": result["table"]},
+                     write=lambda session: simulation.store_tournament(session, p.model_dump(mode="json"), result))
 
 
 register(JobKind(name="sim-match", params=SimMatchParams, run=_run_match, time_limit_s=3600,

@@ -1,13 +1,17 @@
 """Simulated matches as stored matches: play, write the tracking log, read it back, store it.
 
 The log's bytes are the match's identity (its sha256), and one seed gives one log, so playing
-the same match twice stores it once. Used by ``matchlab sim match --store``, the ``sim-match``
-and ``sim-tournament`` job kinds.
+the same match twice stores it once. What ``matchlab sim match --store`` / ``sim tournament``
+and the ``sim-match`` / ``sim-tournament`` job kinds share; tournaments take a ``map``-like
+callable for their matches (the CLI's process pool, a job's ``ctx.map`` over Dask).
 """
 
 from __future__ import annotations
 
+import hashlib
 import io
+import json
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Callable
 
@@ -17,7 +21,9 @@ from matchlab.io.tracking import write_tracking_jsonl
 from matchlab.model.frame import Frame
 from matchlab.model.match import Match
 from matchlab.sim.match import MatchConfig, run_match
-from matchlab.store import crud
+from matchlab.sim.tournament import Standings, play_task, tournament_tasks
+
+MapLike = Callable[[Callable, Iterable], Iterable]
 
 
 @dataclass(frozen=True, eq=False)
@@ -67,5 +73,32 @@ def summary(sim: SimulatedMatch) -> dict:
 
 def store(session, sim: SimulatedMatch) -> tuple[int, bool]:
     """(match id, created) of the stored match."""
-    row, created = crud.add_match(session, sim.match, name=sim.name)
+    from matchlab.store import matches
+
+    row, created = matches.add_match(session, sim.match, name=sim.name)
     return row.id, created
+
+
+def tournament(teams: Sequence[str], *, games: int, seed: int, base: MatchConfig, map: MapLike = map,
+               progress: Callable[[Iterable], Iterable] | None = None) -> dict:
+    """Every ordered pairing plays ``games`` matches: ``{"teams", "table", "matches"}``."""
+    tasks = tournament_tasks(teams, games, seed, base)
+    outcomes = map(play_task, tasks)
+    if progress is not None:
+        outcomes = progress(outcomes)
+    return Standings(tuple(teams), tuple(outcomes)).to_dict()
+
+
+def tournament_size(teams: Sequence[str], games: int) -> int:
+    return len(teams) * (len(teams) - 1) * games
+
+
+def store_tournament(session, params: dict, result: dict) -> dict:
+    """Keep a tournament's table as a game run (the games page lists it); returns its id."""
+    from matchlab.store import games as game_store
+
+    text = json.dumps(params, sort_keys=True)
+    run = game_store.add_game_run(session, game="sim-tournament", params_json=text,
+                                  input_hash=hashlib.sha256(f"sim-tournament:{text}".encode()).hexdigest(),
+                                  results_json=json.dumps(result))
+    return {"game_run_id": run.id}
