@@ -149,6 +149,7 @@ LEAGUE_CONSTANTS: dict[str, LeagueConstants] = {
     "robocup2d": ROBOCUP_2D_CONSTANTS,
     "mirosot": MIROSOT_CONSTANTS,
     "simurosot": MIROSOT_CONSTANTS,
+    "vss": MIROSOT_CONSTANTS,  # the same 7.5 cm robots and golf ball on the smaller field
 }
 
 LEAGUE_PITCHES: dict[str, Pitch] = {

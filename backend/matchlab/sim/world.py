@@ -131,7 +131,7 @@ class World:
             s = -1.0 if side == 0 else 1.0
             for k in range(self.n):
                 y = (k - (self.n - 1) / 2) * 0.2
-                self.place_robot(side, k, s * L * (0.2 + 0.6 * k / max(1, self.n - 1)) * (1 if k else 1), y,
+                self.place_robot(side, k, s * L * (0.2 + 0.6 * k / max(1, self.n - 1)), y,
                                  0.0 if side == 0 else math.pi)
 
     # --- commands --------------------------------------------------------------------------------
