@@ -3,6 +3,7 @@ spatial match report (thesis chapter 3, §3.2-3.4; variables of Tables 4.4 and 4
 
 from matchlab.spatial.relations import (
     Marking,
+    ahead_of_ball,
     behind_ball,
     closer_than_kth_opponent,
     closer_to_ball,
@@ -29,7 +30,7 @@ __all__ = [
     "team_space", "TeamSpace", "neighbour_counts", "team_tree", "TeamTree", "mst_length",
     "team_mst_length",
     "closer_than_kth_opponent", "closer_to_ball", "closer_to_goal", "closer_to_player",
-    "in_goal_triangle", "behind_ball", "marking", "Marking",
+    "in_goal_triangle", "behind_ball", "ahead_of_ball", "marking", "Marking",
     "spatial_report", "SpatialReport", "included_frames", "lagged_correlation",
     "weighted_space", "WeightedSpace", "projected_positions",
 ]

@@ -105,6 +105,17 @@ def behind_ball(players: np.ndarray, ball: np.ndarray, pitch: Pitch) -> tuple[np
     return closer, further
 
 
+def ahead_of_ball(players: np.ndarray, ball: np.ndarray, pitch: Pitch) -> np.ndarray:
+    """(T, 2) players strictly closer to the opponents' goal than the ball is: the inverse of x8
+    that thesis ch. 5 uses as its x9 (§5.2, Table 5.2)."""
+    T, N = _check_players(players)
+    b = np.asarray(ball, dtype=np.float64)
+    away = np.array([pitch.goal_centre(1), pitch.goal_centre(0)])
+    d_away = np.hypot(*(players - away[None, :, None, :]).transpose(3, 0, 1, 2))
+    ball_away = np.hypot(*(b[:, None, :] - away[None]).transpose(2, 0, 1))
+    return (d_away < ball_away[:, :, None]).sum(axis=2)
+
+
 @dataclass(frozen=True, eq=False)
 class Marking:
     """Marking relations (thesis x55-x66, §3.3.2 strong marking).

@@ -6,22 +6,34 @@ A builder takes a :class:`FrameState` (one frame seen from one team) and returns
 geometry clipped to the field; the variable's per-frame value is the number of home players
 strictly inside it (the tests check that against the vectorised measurement). "Closer to q
 than the k-th opponent" is the open disc about q whose radius is that opponent's distance.
+
+Builders made of one analytic shape (a disc, its complement, a convex polygon) are
+:class:`Region` objects: ``region(state)`` is the geometry as before and
+``region.shape(state)`` the :mod:`~matchlab.concepts.catalogue.shapes` object it comes from,
+which a controller tests candidate points against and intersects analytically (Listing 5.2).
 """
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 import shapely
 
 from matchlab.concepts.catalogue.geometry import (
-    away_goal, home_goal, home_posts, lane_radius, marking_radius,
+    away_goal,
+    home_goal,
+    home_posts,
+    lane_radius,
+    marking_radius,
 )
+from matchlab.concepts.catalogue.shapes import QUAD_SEGS, ConvexPolygon, Disc, Shape, box
 from matchlab.model.match import Match
 from matchlab.model.pitch import Pitch
 
-_QUAD_SEGS = 32  # disc resolution: 128 segments per circle
+_QUAD_SEGS = QUAD_SEGS
 
 
 @dataclass(frozen=True)
@@ -39,6 +51,7 @@ class FrameState:
     opponents: np.ndarray
     passer: np.ndarray | None = None
     receiver: np.ndarray | None = None
+    _sorted: dict = dataclasses.field(default_factory=dict, init=False, repr=False, compare=False)
 
     @classmethod
     def from_match(cls, match: Match, frame: int, team: int, *, passer: tuple[int, int] | None = None,
@@ -56,6 +69,15 @@ class FrameState:
     def field(self) -> shapely.Polygon:
         return shapely.box(*self.pitch.bounds)
 
+    def opponent_distances(self, target: str) -> np.ndarray:
+        """(m,) sorted distances from ``target`` ("ball", "home_goal", "away_goal") to the
+        opponents, computed once per frame state (several variables ask for one target)."""
+        d = self._sorted.get(target)
+        if d is None:
+            q = _target(self, target)
+            d = self._sorted[target] = np.sort(np.sqrt(((self.opponents - q) ** 2).sum(axis=1)))
+        return d
+
     def count_inside(self, geometry, who: str = "home", *, exclude: np.ndarray | None = None) -> int:
         """Players of ``who`` ("home"/"opponents") strictly inside ``geometry``, leaving out a
         player standing at ``exclude`` (the passer or receiver a disc is centred on)."""
@@ -67,10 +89,26 @@ class FrameState:
         return int(shapely.contains_xy(geometry, pts[:, 0], pts[:, 1]).sum())
 
 
+@dataclass(frozen=True)
+class Region:
+    """A region builder made of one analytic shape (see the module docstring)."""
+
+    name: str
+    shape_of: Callable[[FrameState], Shape]
+
+    def shape(self, s: FrameState) -> Shape:
+        return self.shape_of(s)
+
+    def __call__(self, s: FrameState) -> shapely.Geometry:
+        return self.shape_of(s).geometry(s.field)
+
+
 def _disc(centre, radius: float, field) -> shapely.Geometry:
-    if not np.isfinite(radius):
-        return field
-    return shapely.Point(*centre).buffer(max(radius, 0.0), quad_segs=_QUAD_SEGS).intersection(field)
+    return Disc(_xy(centre), float(radius)).geometry(field)
+
+
+def _xy(p) -> tuple[float, float]:
+    return (float(p[0]), float(p[1]))
 
 
 def kth_distance(points: np.ndarray, centre, k: int) -> float:
@@ -81,19 +119,19 @@ def kth_distance(points: np.ndarray, centre, k: int) -> float:
     return float(d[k - 1])
 
 
-def closer_than_kth_opponent(target: str, k: int):
+def closer_than_kth_opponent(target: str, k: int) -> Region:
     """Builder: the disc about ``target`` ("ball", "home_goal", "away_goal", "receiver",
     "passer") of radius the k-th closest opponent's distance (x22-x54; pass x27-x59, x80-x90)."""
 
-    def build(s: FrameState):
+    def shape(s: FrameState) -> Disc:
         q = _target(s, target)
-        opp = s.opponents
-        if target in ("receiver", "passer"):
-            opp = opp[np.linalg.norm(opp - q, axis=1) > 0]  # the target is not its own opponent
-        return _disc(q, kth_distance(opp, q, k), s.field)
+        if target not in ("receiver", "passer"):
+            d = s.opponent_distances(target)
+            return Disc(_xy(q), float(d[k - 1]) if len(d) >= k else float("inf"))
+        opp = s.opponents[np.linalg.norm(s.opponents - q, axis=1) > 0]  # the target is not its own opponent
+        return Disc(_xy(q), kth_distance(opp, q, k))
 
-    build.__name__ = f"closer_to_{target}_than_opponent_{k}"
-    return build
+    return Region(f"closer_to_{target}_than_opponent_{k}", shape)
 
 
 def _target(s: FrameState, target: str) -> np.ndarray:
@@ -110,28 +148,42 @@ def _target(s: FrameState, target: str) -> np.ndarray:
     raise ValueError(f"the frame state has no {target}")
 
 
-def goal_side_of_ball(s: FrameState):
-    """x7: where a player is closer to the home goal than the ball is."""
-    g = home_goal(s.pitch, s.team)
-    return _disc(g, float(np.linalg.norm(s.ball - g)), s.field)
+def _ball_disc(goal: Callable, outside: bool = False) -> Callable[[FrameState], Disc]:
+    def shape(s: FrameState) -> Disc:
+        g = goal(s.pitch, s.team)
+        return Disc(_xy(g), float(np.linalg.norm(s.ball - g)), outside)
+
+    return shape
 
 
-def behind_ball(s: FrameState):
-    """x8: where a player is further from the away goal than the ball is."""
-    g = away_goal(s.pitch, s.team)
-    return s.field.difference(_disc(g, float(np.linalg.norm(s.ball - g)), s.field))
+goal_side_of_ball = Region("goal_side_of_ball", _ball_disc(home_goal))
+"""x7: where a player is closer to the home goal than the ball is."""
+
+behind_ball = Region("behind_ball", _ball_disc(away_goal, outside=True))
+"""x8: where a player is further from the away goal than the ball is."""
+
+# §5.2: "we are using the inverse of the x9 variable used in section 4.5, as this is an easier
+# structure to construct" -- the players closer to the away goal than the ball (Table 5.2 x9).
+ahead_of_ball = Region("ahead_of_ball", _ball_disc(away_goal))
+"""Thesis ch. 5 x9: where a player is closer to the away goal than the ball is."""
 
 
-def goal_triangle(s: FrameState):
-    """x9: the triangle formed by the ball and the home goal posts."""
+def _goal_triangle(s: FrameState) -> ConvexPolygon:
     a, b = home_posts(s.pitch, s.team)
-    return shapely.Polygon([tuple(s.ball), tuple(a), tuple(b)])
+    return ConvexPolygon((_xy(s.ball), _xy(a), _xy(b)))
 
 
-def home_half(s: FrameState):
-    """x6 (where the ball is, not players): the half the home team defends."""
+goal_triangle = Region("goal_triangle", _goal_triangle)
+"""x9: the triangle formed by the ball and the home goal posts."""
+
+
+def _home_half(s: FrameState) -> ConvexPolygon:
     xmin, ymin, xmax, ymax = s.pitch.bounds
-    return shapely.box(xmin, ymin, 0.0, ymax) if s.team == 0 else shapely.box(0.0, ymin, xmax, ymax)
+    return box(xmin, ymin, 0.0, ymax) if s.team == 0 else box(0.0, ymin, xmax, ymax)
+
+
+home_half = Region("home_half", _home_half)
+"""x6 (where the ball is, not players): the half the home team defends."""
 
 
 def marking_zone(s: FrameState):
@@ -157,11 +209,6 @@ def ball_path(s: FrameState):
     return line.buffer(lane_radius(s.pitch), quad_segs=_QUAD_SEGS).intersection(s.field)
 
 
-def near_player(role: str):
+def near_player(role: str) -> Region:
     """Pass x16, x22, x79: the disc of marking radius about the passer or receiver."""
-
-    def build(s: FrameState):
-        return _disc(_target(s, role), marking_radius(s.pitch), s.field)
-
-    build.__name__ = f"near_{role}"
-    return build
+    return Region(f"near_{role}", lambda s: Disc(_xy(_target(s, role)), marking_radius(s.pitch)))
