@@ -1,0 +1,134 @@
+"""The controller's model of the pitch in one frame (thesis §5.3: "we begin by dividing the pitch
+up into regions which correspond to the variables given in the representative. These regions
+will intersect to form segments").
+
+A :class:`PitchModel` holds the analytic shape of each requirement's region in this frame (built
+by the catalogue's region builders, :mod:`matchlab.concepts.catalogue.regions`) and answers, for
+many points at once, which regions hold them (a point's *signature*: a row of the effect
+matrix, Listing 5.3) and how far they are from the nearest boundary. A *segment* is a set of
+points with one signature; two points with the same signature have the same effect on every
+variable (Table 5.4: "every target within a particular segment will give the same effect").
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from matchlab.concepts.catalogue.regions import FrameState
+from matchlab.concepts.catalogue.shapes import ConvexPolygon, Disc, Shape, box
+from matchlab.control.strategy import PlayRepresentative
+from matchlab.model.pitch import Pitch
+
+
+@dataclass(frozen=True, eq=False)
+class PitchModel:
+    """The regions of ``representative`` in one frame, seen from team ``team``.
+
+    ``ball`` (2,) m; ``opponents`` (m, 2) m, the opponents on the pitch; ``shapes`` one per
+    requirement, in the representative's order.
+    """
+
+    pitch: Pitch
+    team: int
+    representative: PlayRepresentative
+    ball: np.ndarray
+    opponents: np.ndarray
+    shapes: tuple[Shape, ...]
+
+    @property
+    def field(self) -> ConvexPolygon:
+        return box(*self.pitch.bounds)
+
+    @property
+    def n_regions(self) -> int:
+        return len(self.shapes)
+
+    def signatures(self, xy: np.ndarray) -> np.ndarray:
+        """(P, R) bool: which regions hold each of the points (P, 2)."""
+        xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+        if not self.shapes:
+            return np.zeros((len(xy), 0), dtype=bool)
+        return np.stack([s.contains(xy) for s in self.shapes], axis=1)
+
+    def region_margin(self, xy: np.ndarray) -> np.ndarray:
+        """(P,) m from each point to the nearest region boundary (inf when no region has one)."""
+        xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+        out = np.full(len(xy), np.inf)
+        for s in self.shapes:
+            out = np.minimum(out, s.boundary_distance(xy))
+        return out
+
+    def evaluate(self, xy: np.ndarray, known: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """(P, R) signatures and (P,) region margins of the points (P, 2) in one pass: the
+        distance to each distinct disc centre (ball, goals) is computed once, not per region;
+        ``known`` maps a centre to distances already computed for these points."""
+        xy = np.asarray(xy).reshape(-1, 2)
+        if xy.dtype.kind != "f":
+            xy = xy.astype(np.float64)
+        sig = np.empty((len(xy), len(self.shapes)), dtype=bool)
+        margin = np.full(len(xy), np.inf, dtype=xy.dtype)
+        dist = dict(known or {})
+        for j, s in enumerate(self.shapes):
+            if isinstance(s, Disc):
+                d = dist.get(s.centre)
+                if d is None:
+                    d = dist[s.centre] = np.sqrt((xy[:, 0] - s.centre[0]) ** 2 + (xy[:, 1] - s.centre[1]) ** 2)
+                if s.outside:
+                    np.greater(d, s.radius, out=sig[:, j])
+                else:
+                    np.less(d, s.radius, out=sig[:, j])
+                if s.bounded:
+                    np.minimum(margin, np.abs(d - s.radius), out=margin)
+            else:
+                sig[:, j] = s.contains(xy)
+                np.minimum(margin, s.boundary_distance(xy), out=margin)
+        return sig, margin
+
+    def centres(self) -> set[tuple[float, float]]:
+        return {s.centre for s in self.shapes if isinstance(s, Disc)}
+
+    def on_field(self, xy: np.ndarray, inset: float = 0.0) -> np.ndarray:
+        """(P,) bool: inside the field lines shrunk by ``inset`` m."""
+        xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+        return ((np.abs(xy[:, 0]) <= self.pitch.half_length - inset)
+                & (np.abs(xy[:, 1]) <= self.pitch.half_width - inset))
+
+
+def pitch_model(representative: PlayRepresentative, pitch: Pitch, team: int, ball: np.ndarray,
+                home: np.ndarray, opponents: np.ndarray) -> PitchModel:
+    """Build every requirement's region for one frame with the catalogue's builders.
+
+    ``home`` (n, 2) and ``opponents`` (m, 2) are the robots on the pitch (no NaN rows).
+    """
+    state = FrameState(pitch, int(team), np.asarray(ball, dtype=np.float64), np.asarray(home, dtype=np.float64),
+                       np.asarray(opponents, dtype=np.float64))
+    shapes = tuple(r.variable.region.shape(state) for r in representative.requirements)
+    return PitchModel(pitch, int(team), representative, state.ball, state.opponents, shapes)
+
+
+def circles(shapes: tuple[Shape, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """(C, 2) centres and (C,) radii of the bounded discs among ``shapes``, each circle once
+    (nested variables often share one: x37 and x41 of one representative may coincide)."""
+    seen = dict.fromkeys((s.centre[0], s.centre[1], s.radius) for s in shapes if isinstance(s, Disc) and s.bounded)
+    if not seen:
+        return np.zeros((0, 2)), np.zeros(0)
+    arr = np.array(list(seen), dtype=np.float64)
+    return arr[:, :2], arr[:, 2]
+
+
+def polygons(shapes: tuple[Shape, ...]) -> list[ConvexPolygon]:
+    return [s for s in shapes if isinstance(s, ConvexPolygon)]
+
+
+def pack(signatures: np.ndarray) -> np.ndarray:
+    """(P, R) bool -> (P,) int64 keys, bit j set when region j holds the point (R <= 62)."""
+    sig = np.asarray(signatures, dtype=bool)
+    P, R = sig.shape
+    if R > 62:
+        raise ValueError("at most 62 regions per representative")
+    packed = np.packbits(sig, axis=1, bitorder="little")  # (P, ceil(R / 8)) bytes, low bits first
+    out = np.zeros((P, 8), dtype=np.uint8)
+    out[:, : packed.shape[1]] = packed
+    return out.view("<i8").ravel()
