@@ -57,7 +57,7 @@ class ControllerSettings:
     team: int = 0  # 0 defends the goal at x = -length/2
     segments: SegmentSettings = SegmentSettings()
     keep_band: float = 0.5  # robots of closeness a new plan must gain to replace the kept one
-    keep_margin: float = 0.03  # m a kept target must lie inside its segment
+    keep_margin: float = 0.03  # m a kept target must lie inside its segment (half as deep as its deepest point if less)
     keep_bonus: float = 0.15  # m a robot travels further to keep its previous target
     greedy_full: bool = False  # Listing 5.4 with "at its maximum" counted as overvalued (see selection.greedy)
     top: int = 8  # plans compared by movement
@@ -313,7 +313,10 @@ def _segment_targets(segs: Segments, model: PitchModel, robots: np.ndarray, per:
     scale = model.pitch.length / 2.2
     keep = None
     if mine is not None:
-        keep = (segs.extra_segment >= 0) & (segs.extra_margin >= s.keep_margin * scale)
+        # deep enough: keep_margin, or half as deep as the segment's deepest point if it is small
+        seg = segs.extra_segment
+        floor = np.minimum(s.keep_margin * scale, 0.5 * segs.depth[np.maximum(seg, 0)])
+        keep = (seg >= 0) & (segs.extra_margin >= floor)
     cols, group = [], []
     for g in np.flatnonzero(per):
         seeds = mine[keep & (segs.extra_segment == g)] if keep is not None else None
