@@ -13,7 +13,7 @@ one, which §5.3 reduces to the ball's half ("The representative for IN HOME is 
 ball is in the home half of the pitch"; the halfway line is home, as in the measurement).
 
 :func:`builtin` gives Table 5.1's five strategies with Table 5.2's values; Table 5.3's integers
-come out of :func:`matchlab.concepts.representative.robot_count`, and the tests check them
+come out of :func:`matchlab.concepts.mining.representative.robot_count`, and the tests check them
 against the table.
 """
 
@@ -25,7 +25,7 @@ from functools import cached_property, lru_cache
 import numpy as np
 
 from matchlab.concepts.catalogue.geometry import in_home_half
-from matchlab.concepts.representative import robot_count
+from matchlab.concepts.mining.representative import robot_count
 from matchlab.control.variables import CHAPTER5, PlayVariable, play_variable
 from matchlab.errors import AnalysisError
 
