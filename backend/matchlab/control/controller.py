@@ -43,6 +43,21 @@ from matchlab.model.pitch import Pitch
 
 SELECTIONS = ("greedy", "exact")
 TARGETS = ("delaunay", "segments")
+AIMS = ("values", "slack")
+
+
+def aim(rep: PlayRepresentative, n: int, how: str) -> np.ndarray:
+    """(R,) the counts the exact selection comes as close to as it can among placements meeting
+    as many requirements: the representative's own values ("values", §5.3: "recreate values
+    close to those stated in the representative"), or one robot inside each bound that can be
+    crossed ("slack": at most hi - 1 for '<', at least lo + 1 for '>'), so that one robot out of
+    place -- late, pushed, or a region moving past it -- does not break the requirement."""
+    if how == "values":
+        return rep.values
+    lo, hi = rep.bounds(n)
+    rel = np.array([r.relation for r in rep.requirements])
+    out = np.where(rel == "<", np.maximum(hi - 1, lo), np.where(rel == ">", np.minimum(lo + 1, hi), lo))
+    return out.astype(np.float64)
 
 
 @dataclass(frozen=True)
@@ -59,6 +74,7 @@ class ControllerSettings:
     keep_band: float = 0.5  # robots of closeness a new plan must gain to replace the kept one
     keep_margin: float = 0.03  # m a kept target must lie inside its segment (half as deep as its deepest point if less)
     keep_bonus: float = 0.15  # m a robot travels further to keep its previous target
+    aim: str = "slack"  # what the exact selection stays close to: "values" or "slack" (see aim())
     greedy_full: bool = False  # Listing 5.4 with "at its maximum" counted as overvalued (see selection.greedy)
     top: int = 8  # plans compared by movement
     max_states: int = 200_000
@@ -67,6 +83,8 @@ class ControllerSettings:
     def __post_init__(self):
         if self.selection not in SELECTIONS:
             raise AnalysisError(f"unknown selection {self.selection!r} (expected one of {', '.join(SELECTIONS)})")
+        if self.aim not in AIMS:
+            raise AnalysisError(f"unknown aim {self.aim!r} (expected one of {', '.join(AIMS)})")
         if self.targets not in TARGETS:
             raise AnalysisError(f"unknown target generator {self.targets!r} (expected one of {', '.join(TARGETS)})")
         if self.team not in (0, 1):
@@ -202,7 +220,7 @@ def _delaunay(model: PitchModel, robots: np.ndarray, obs: Observation, s: Contro
     complete = True
     if s.selection == "exact" and len(acts):
         keys, first, inverse, cap = np.unique(acts.keys, return_index=True, return_inverse=True, return_counts=True)
-        plans, complete = exact(acts.effect[first], cap, len(robots), lo, hi, model.representative.values,
+        plans, complete = exact(acts.effect[first], cap, len(robots), lo, hi, aim(model.representative, len(robots), s.aim),
                                 top=s.top, incumbent=inverse[chosen] if len(chosen) == len(robots) else None,
                                 max_states=s.max_states)
         if plans:
@@ -265,9 +283,10 @@ def _segments(model: PitchModel, robots: np.ndarray, obs: Observation, s: Contro
     if s.selection == "greedy":
         per = np.bincount(by_greedy(), minlength=len(segs))
     else:
-        plans, complete = exact(segs.effect, np.full(len(segs), n), n, lo, hi, rep.values, top=s.top,
+        goal = aim(rep, n, s.aim)
+        plans, complete = exact(segs.effect, np.full(len(segs), n), n, lo, hi, goal, top=s.top,
                                 incumbent=by_greedy, max_states=s.max_states)
-        kept = _kept_plan(segs, prev, plans, n, lo, hi, rep.values, s.keep_band) if prev is not None else None
+        kept = _kept_plan(segs, prev, plans, n, lo, hi, goal, s.keep_band) if prev is not None else None
         per = _by_movement(plans, lambda used: _segment_cost(segs, model, robots, used, s), kept).per_segment
     return _segment_targets(segs, model, robots, per, mine, s) + (segs.best, segs.vertices, complete)
 

@@ -106,8 +106,8 @@ def exact(signatures: np.ndarray, capacity: np.ndarray, n: int, lo: np.ndarray, 
     if n <= 0 or cap.sum() < n:
         return [], True
     target = np.clip(np.floor(values + 0.5), lo, hi).astype(np.int16)
-    ideal = float(np.abs(target - values).sum())
-    found, complete = _branch(sig, cap, n, lo, hi, values, R, ideal, max_states)
+    # the ideal: every count exactly the target, i.e. every requirement read as "= target"
+    found, complete = _branch(sig, cap, n, target, target, values, R, np.inf, max_states)
     inc = None
     if not len(found[0]):
         if callable(incumbent):
@@ -138,29 +138,45 @@ def _branch(sig, cap, n, lo, hi, values, best_met, best_dist, max_states):
     (one robot per level), keeping the partial placements whose bounds can still reach
     (best_met, best_dist): at most the requirements whose counts can still end in range, at
     least the distance of the nearest integers in reach. Returns ((K, R) counts, (K, n) segment
-    paths) of the complete placements that reach the bound, and whether no level was cut."""
+    paths) of the complete placements that reach the bound, and whether no level was cut.
+
+    When every requirement must hold, a segment that breaks one by itself (a robot in a region
+    that must stay empty, or outside one that must hold every robot) is left out at once."""
     S, R = sig.shape
+    index = np.arange(S)
+    if best_met >= R:
+        ok = ((sig <= np.minimum(hi, 1)) & (sig >= (lo >= n))).all(axis=1) & (cap > 0)
+        index = index[ok]
+        sig, cap = sig[ok], cap[ok]
+        S = len(index)
+    counts = np.zeros((1, R), dtype=np.int16)
+    path = np.zeros((1, 0), dtype=np.int64)
+    if S == 0:
+        return (counts[:0], path[:0]), True
     nearest = np.floor(values + 0.5)
+    use_dist = np.isfinite(best_dist)
     # what any / every segment from s onwards adds: the reach of the robots still to place
     any_after = np.maximum.accumulate(sig[::-1], axis=0)[::-1]
     all_after = np.minimum.accumulate(sig[::-1], axis=0)[::-1]
-    later = np.arange(S)[None, :] >= np.arange(S)[:, None]  # (last, next) allowed
-    counts = np.zeros((1, R), dtype=np.int16)
+    later = np.arange(S)[None, :] >= np.arange(S)[:, None]
     last = np.zeros(1, dtype=np.int64)
     run = np.zeros(1, dtype=np.int64)
-    path = np.zeros((1, 0), dtype=np.int64)
     complete = True
     for depth in range(n):
         k, s = np.nonzero(later[last])
-        fits = ((s != last[k]) | (run[k] < cap[s])) & (cap[s] > 0)
+        fits = (s != last[k]) | (run[k] < cap[s])
         k, s = k[fits], s[fits]
         c = counts[k] + sig[s]
         r = n - depth - 1
         low = c + r * all_after[s]
         high = c + r * any_after[s]
         met_ub = ((low <= hi) & (high >= lo)).sum(axis=1)
-        dist_lb = np.abs(np.clip(nearest, low, high) - values).sum(axis=1)  # the best integer count in reach
-        keep = (met_ub > best_met) | ((met_ub == best_met) & (dist_lb <= best_dist + _TIE))
+        if use_dist:
+            dist_lb = np.abs(np.clip(nearest, low, high) - values).sum(axis=1)  # the best integer count in reach
+            keep = (met_ub > best_met) | ((met_ub == best_met) & (dist_lb <= best_dist + _TIE))
+        else:
+            dist_lb = np.zeros(len(k))
+            keep = met_ub >= best_met
         k, s, c = k[keep], s[keep], c[keep]
         if len(k) > max_states:
             order = np.lexsort((dist_lb[keep], -met_ub[keep]))[:max_states]
@@ -170,7 +186,7 @@ def _branch(sig, cap, n, lo, hi, values, best_met, best_dist, max_states):
         counts, last, path = c, s, np.concatenate([path[k], s[:, None]], axis=1)
         if not len(k):
             break
-    return (counts, path), complete
+    return (counts, index[path]), complete
 
 
 _TIE = 1e-9

@@ -20,8 +20,6 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-from matchlab.concepts.catalogue.geometry import point_segment_distance
-
 QUAD_SEGS = 32  # disc resolution of the shapely geometry: 128 segments per circle
 
 
@@ -72,24 +70,38 @@ class ConvexPolygon:
     def array(self) -> np.ndarray:
         return np.asarray(self.vertices, dtype=np.float64)
 
-    def edges(self, dtype=np.float64) -> tuple[np.ndarray, np.ndarray]:
+    def edges(self) -> tuple[np.ndarray, np.ndarray]:
         """(k, 2) start and (k, 2) end points of the sides."""
-        v = self.array.astype(dtype, copy=False)
+        v = self.array
         return v, np.roll(v, -1, axis=0)
 
     def contains(self, xy: np.ndarray) -> np.ndarray:
         """(...,) bool: inside or on the polygon (a degenerate one holds its segment)."""
         xy = np.asarray(xy)
-        a, b = self.edges(xy.dtype if xy.dtype.kind == "f" else np.float64)
-        cross = ((b[:, 0] - a[:, 0]) * (xy[..., None, 1] - a[:, 1])
-                 - (b[:, 1] - a[:, 1]) * (xy[..., None, 0] - a[:, 0]))  # (..., k)
-        inside = ~((cross < 0).any(axis=-1) & (cross > 0).any(axis=-1))
-        return inside & np.isfinite(xy).all(axis=-1)
+        x, y = xy[..., 0], xy[..., 1]
+        neg = np.zeros(x.shape, dtype=bool)
+        pos = np.zeros(x.shape, dtype=bool)
+        for (ax, ay), (bx, by) in zip(*self._edge_tuples()):  # one side at a time: no (..., k) temporaries
+            cross = (bx - ax) * (y - ay) - (by - ay) * (x - ax)
+            neg |= cross < 0
+            pos |= cross > 0
+        return ~(neg & pos) & np.isfinite(x) & np.isfinite(y)
 
     def boundary_distance(self, xy: np.ndarray) -> np.ndarray:
+        """(...,) m from points to the nearest side."""
         xy = np.asarray(xy)
-        a, b = self.edges(xy.dtype if xy.dtype.kind == "f" else np.float64)
-        return point_segment_distance(xy[..., None, :], a, b).min(axis=-1)
+        x, y = xy[..., 0], xy[..., 1]
+        out = np.full(x.shape, np.inf)
+        for (ax, ay), (bx, by) in zip(*self._edge_tuples()):
+            dx, dy = bx - ax, by - ay
+            L2 = dx * dx + dy * dy
+            u = np.clip(((x - ax) * dx + (y - ay) * dy) / L2, 0.0, 1.0) if L2 > 0 else 0.0
+            np.minimum(out, np.sqrt((x - ax - u * dx) ** 2 + (y - ay - u * dy) ** 2), out=out)
+        return out
+
+    def _edge_tuples(self):
+        v = [(float(a), float(b)) for a, b in self.vertices]
+        return v, v[1:] + v[:1]
 
     def geometry(self, field: shapely.Polygon) -> shapely.Geometry:
         poly = shapely.Polygon(self.vertices)
