@@ -31,6 +31,7 @@ _COMMAND_MODULES: tuple[str, ...] = (
     "matchlab.cli.events",
     "matchlab.cli.abstract",
     "matchlab.cli.sim",
+    "matchlab.cli.control",
 )
 
 

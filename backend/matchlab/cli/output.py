@@ -7,6 +7,7 @@ import functools
 import json
 import sys
 from collections.abc import Callable, Iterable, Iterator
+from contextlib import contextmanager
 from typing import NoReturn, TypeVar
 
 import numpy as np
@@ -81,3 +82,17 @@ def progress(items: Iterable[T], label: str, *, enabled: bool = True, total: int
         for item in items:
             yield item
             bar.advance(task)
+
+
+@contextmanager
+def progress_bar(label: str, *, enabled: bool = True) -> Iterator[Callable[[float], None]]:
+    """A rich progress bar on stderr for work that reports the share done (0..1) through the
+    function it yields (which does nothing when disabled or when stderr is not a terminal)."""
+    if not enabled or not sys.stderr.isatty():
+        yield lambda _share: None
+        return
+    from rich.progress import Progress
+
+    with Progress(transient=True) as bar:
+        task = bar.add_task(label, total=1.0)
+        yield lambda share: bar.update(task, completed=min(max(float(share), 0.0), 1.0))

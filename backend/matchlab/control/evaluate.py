@@ -170,3 +170,28 @@ def controller_alone(strategy: Strategy, frames: FrameSet, settings: ControllerS
         d, _ = decide(strategy, frames.pitch, frames.ball[i], frames.home[i], frames.away[i], settings=settings)
         targets[i] = d.targets
     return reproduction(strategy, frames.players(targets), frames.ball, frames.pitch, 0), targets
+
+
+# Table 5.6 as published: (play, strategy) -> % frames (controller, Simurosot, Mirosot) and
+# % variables (controller, Simurosot, Mirosot). The first five rows are IN HOME (the lower ones:
+# "the representatives for the IN AWAY are generated with a much higher success rate").
+THESIS_TABLE_5_6 = {
+    ("IN HOME", 1): ((70.9, 28.4, 22.8), (94.4, 75.6, 80.2)),
+    ("IN HOME", 2): ((87.0, 21.3, 20.7), (97.1, 75.7, 73.2)),
+    ("IN HOME", 3): ((75.2, 28.7, 12.8), (95.8, 77.7, 73.3)),
+    ("IN HOME", 4): ((87.8, 41.7, 20.2), (97.8, 83.7, 81.5)),
+    ("IN HOME", 5): ((83.4, 19.8, 7.7), (97.1, 74.5, 70.6)),
+    ("IN AWAY", 1): ((99.0, 80.2, 71.4), (99.8, 94.1, 89.2)),
+    ("IN AWAY", 2): ((100.0, 92.9, 41.8), (100.0, 98.4, 76.6)),
+    ("IN AWAY", 3): ((100.0, 96.4, 71.3), (100.0, 99.3, 93.4)),
+    ("IN AWAY", 4): ((100.0, 83.6, 84.7), (100.0, 97.3, 94.9)),
+    ("IN AWAY", 5): ((100.0, 41.4, 23.6), (100.0, 89.4, 79.8)),
+}
+
+
+def join_frames(sets: Sequence[FrameSet], source: str = "") -> FrameSet:
+    """Several frame sets (same pitch, same team size) as one."""
+    if not sets:
+        raise AnalysisError("no frames")
+    return FrameSet(np.concatenate([s.ball for s in sets]), np.concatenate([s.home for s in sets]),
+                    np.concatenate([s.away for s in sets]), sets[0].pitch, source or "; ".join(s.source for s in sets))

@@ -61,6 +61,11 @@ class Requirement:
         return {"label": self.label, "name": self.name, "relation": self.relation, "value": self.value,
                 "robots": self.robots, "kind": self.variable.kind}
 
+    @classmethod
+    def from_dict(cls, d: dict) -> "Requirement":
+        return cls(play_variable(str(d["name"])), str(d["label"]), str(d["relation"]), float(d["value"]),
+                   int(d["robots"]))
+
 
 @dataclass(frozen=True)
 class PlayRepresentative:
@@ -108,6 +113,11 @@ class PlayRepresentative:
         return {"play": self.play, "source": self.source, "rectangle_number": self.rectangle_number,
                 "requirements": [r.to_dict() for r in self.requirements], "notes": list(self.notes)}
 
+    @classmethod
+    def from_dict(cls, d: dict) -> "PlayRepresentative":
+        return cls(str(d["play"]), tuple(Requirement.from_dict(r) for r in d["requirements"]), str(d.get("source", "")),
+                   d.get("rectangle_number"), tuple(d.get("notes", ())))
+
 
 @lru_cache(maxsize=256)
 def _bounds(rep: PlayRepresentative, n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -144,6 +154,15 @@ class Strategy:
     def to_dict(self) -> dict:
         return {"name": self.name, "description": self.description, "team_size": self.team_size,
                 "plays": [p.to_dict() for p in self.plays]}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "Strategy":
+        """The inverse of :meth:`to_dict`; :class:`AnalysisError` for a malformed one."""
+        try:
+            plays = tuple(PlayRepresentative.from_dict(p) for p in d["plays"])
+            return cls(str(d["name"]), plays, str(d.get("description", "")), int(d.get("team_size", 5)))
+        except (KeyError, TypeError, ValueError) as exc:
+            raise AnalysisError(f"malformed strategy: {type(exc).__name__}: {exc}") from None
 
 
 def requirement(name: str, relation: str, value: float, *, label: str | None = None, team_size: int = 5) -> Requirement:

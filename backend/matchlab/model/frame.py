@@ -12,6 +12,7 @@ left, NaN where a player is absent. JSON uses ``null`` for absent players and an
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass, replace
 from typing import Any
@@ -22,6 +23,7 @@ from matchlab.errors import MatchlabError
 from matchlab.model.match import Match
 
 MAX_SLOTS = 32  # per team; a published frame with more is refused (bounds the geometry per frame)
+MAX_CONTROL_BYTES = 64_000  # a controller overlay larger than this is refused
 
 
 class FrameFormatError(MatchlabError):
@@ -34,6 +36,8 @@ class Frame:
 
     ``t`` s on the source's clock; ``ball`` (2,) m (NaN when unseen); ``players`` (2, N, 2) m;
     ``targets`` (2, N, 2) m or None (where a controller wants each player, thesis §5.3);
+    ``control`` None or the controller's overlay of this frame, a JSON-safe dict (active
+    representative, regions, candidate targets: :mod:`matchlab.control.overlay`);
     ``cycle`` the source's frame number; ``seq`` is assigned by the channel on publishing.
     """
 
@@ -45,6 +49,7 @@ class Frame:
     score: tuple[int, int] = (0, 0)
     targets: np.ndarray | None = None
     seq: int = 0
+    control: dict | None = None
 
     @property
     def n_slots(self) -> int:
@@ -66,6 +71,8 @@ class Frame:
         }
         if self.targets is not None:
             out["targets"] = _slots_to_json(self.targets)
+        if self.control is not None:
+            out["control"] = self.control
         return out
 
     @classmethod
@@ -91,8 +98,11 @@ class Frame:
         playmode = d.get("playmode", "")
         if not isinstance(playmode, str):
             raise FrameFormatError("playmode must be a string")
+        control = d.get("control")
+        if control is not None and (not isinstance(control, dict) or len(json.dumps(control)) > MAX_CONTROL_BYTES):
+            raise FrameFormatError(f"control: expected a JSON object of at most {MAX_CONTROL_BYTES} bytes")
         return cls(t=t, ball=_point(d.get("ball"), "ball"), players=players, cycle=cycle,
-                   playmode=playmode[:64], score=score, targets=targets)
+                   playmode=playmode[:64], score=score, targets=targets, control=control)
 
 
 # -- frames of a stored match ---------------------------------------------------------------

@@ -38,17 +38,20 @@ def log_name(cfg: MatchConfig) -> str:
 
 
 def simulate(cfg: MatchConfig, *, progress: Callable[[float], None] | None = None,
-             live: Callable[[Frame], None] | None = None, home=None, away=None, clock=None) -> SimulatedMatch:
-    """Play ``cfg`` and return the match as its log reads back. ``live(frame)`` sees every frame."""
+             live: Callable[[Frame], None] | None = None, home=None, away=None, clock=None,
+             name: str | None = None, extra_meta: dict | None = None) -> SimulatedMatch:
+    """Play ``cfg`` and return the match as its log reads back. ``live(frame)`` sees every frame;
+    ``name`` and ``extra_meta`` (more metadata for the log's header) serve matches played by
+    team objects (a controller's) rather than by name."""
     hook = None
     if live is not None:
         def hook(i, st, mode, score):
             live(Frame(t=st.t, ball=st.ball, players=st.robots[..., :2], cycle=i, playmode=mode, score=score))
     m = run_match(cfg, progress=progress, on_frame=hook, home=home, away=away, clock=clock)
     buf = io.StringIO()
-    write_tracking_jsonl(m, buf, {"sim": cfg.to_dict()})
+    write_tracking_jsonl(m, buf, {"sim": cfg.to_dict(), **(extra_meta or {})})
     data = buf.getvalue().encode()
-    name = log_name(cfg)
+    name = name or log_name(cfg)
     return SimulatedMatch(read_match(data, name=name), data, name)
 
 

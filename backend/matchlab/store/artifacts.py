@@ -10,6 +10,7 @@ from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
 from matchlab.store.models import ArtifactRow
+from matchlab.store.rows import get_row
 
 
 def artifact_key(*parts: object) -> str:
@@ -42,3 +43,14 @@ def put_artifact(
             raise
         return existing
     return row
+
+
+def list_artifacts(session: Session, kind: str, *, offset: int = 0, limit: int = 100) -> list[ArtifactRow]:
+    """Artifacts of one kind, newest first."""
+    q = select(ArtifactRow).where(ArtifactRow.kind == kind).order_by(ArtifactRow.id.desc())
+    return list(session.scalars(q.offset(offset).limit(limit)))
+
+
+def get_artifact_by_id(session: Session, kind: str, artifact_id: int) -> ArtifactRow | None:
+    row = get_row(session, ArtifactRow, artifact_id)
+    return row if row is not None and row.kind == kind else None
