@@ -50,8 +50,18 @@ class SegmentSettings:
     boundary: float = 0.001  # points nearer a region boundary than this are not searched
 
     def scaled(self, length: float) -> "SegmentSettings":
-        f = length / MIROSOT_LENGTH
-        return SegmentSettings(*(getattr(self, k) * f for k in self.__dataclass_fields__))
+        return _scaled(self, float(length))
+
+
+@lru_cache(maxsize=32)
+def _scaled(s: SegmentSettings, length: float) -> SegmentSettings:
+    f = length / MIROSOT_LENGTH
+    return SegmentSettings(*(getattr(s, k) * f for k in s.__dataclass_fields__))
+
+
+@lru_cache(maxsize=64)
+def _pairs(n: int) -> tuple[np.ndarray, np.ndarray]:
+    return np.triu_indices(n, k=1)
 
 
 @dataclass(frozen=True, eq=False)
@@ -83,7 +93,7 @@ def effect_matrix(model: PitchModel, points: np.ndarray) -> np.ndarray:
 
 
 def _circle_circle(c: np.ndarray, r: np.ndarray) -> np.ndarray:
-    i, j = np.triu_indices(len(r), k=1)
+    i, j = _pairs(len(r))
     if i.size == 0:
         return np.zeros((0, 2))
     d_vec = c[j] - c[i]
@@ -119,7 +129,7 @@ def _circle_segments(c: np.ndarray, r: np.ndarray, a: np.ndarray, b: np.ndarray)
 
 
 def _segment_segments(a: np.ndarray, b: np.ndarray, owner: np.ndarray) -> np.ndarray:
-    i, j = np.triu_indices(len(a), k=1)
+    i, j = _pairs(len(a))
     keep = owner[i] != owner[j]  # sides of one polygon meet only at its vertices
     i, j = i[keep], j[keep]
     if i.size == 0:
@@ -201,10 +211,9 @@ def probe_points(model: PitchModel, distance: float) -> tuple[np.ndarray, np.nda
     discs about the home goal). Returns ((P, 2) probes, (K, 2) crossings)."""
     c, r = circles(model.shapes)
     crossings = _circle_circle(c, r)
-    parts = [(crossings[:, None, :] + distance * _DIRS8[None, :, :]).reshape(-1, 2), c]
-    for sign in (-1.0, 1.0):
-        rad = np.maximum(r + sign * distance, 0.0)
-        parts.append((c[:, None, :] + rad[:, None, None] * _DIRS16[None, :, :]).reshape(-1, 2))
+    rad = np.maximum(r[:, None] + np.array([-distance, distance]), 0.0)  # (C, 2): just inside, just outside
+    rings = c[:, None, None, :] + rad[:, :, None, None] * _DIRS16[None, None, :, :]
+    parts = [(crossings[:, None, :] + distance * _DIRS8[None, :, :]).reshape(-1, 2), c, rings.reshape(-1, 2)]
     for poly in polygons(model.shapes):
         v = poly.array
         mid = v.mean(axis=0)
@@ -345,15 +354,14 @@ def segment_actions(model: PitchModel, settings: SegmentSettings = SegmentSettin
     if ball not in known:
         known[ball] = _dist(pts, *ball)
     sig, rm = model.evaluate(pts, known)
+    keys = pack(sig)
     # a point on a boundary (a probe at the ball, which is a corner of the goal triangle) has a
     # signature no robot could hold; such degenerate "segments" are not offered
     solid = rm > s.boundary
     tail = len(pts) - int(extra_ok.sum())
     extra_solid = solid[tail:]
-    pts, sig, rm = pts[solid], sig[solid], rm[solid]
-    ball_d = known[ball][solid]
-    keys = pack(sig)
-    margin = clearance(model, pts, rm, s, ball_d)
+    pts, keys, rm = pts[solid], keys[solid], rm[solid]
+    margin = clearance(model, pts, rm, s, known[ball][solid])
     if sig.shape[1] <= 41:
         order = np.argsort(_sort_key(keys, margin, pitch.length))
     else:
@@ -370,5 +378,6 @@ def segment_actions(model: PitchModel, settings: SegmentSettings = SegmentSettin
     if n_kept:
         extra_segment[kept] = np.searchsorted(seg_keys, keys[len(keys) - n_kept:])
         extra_margin[kept] = margin[len(keys) - n_kept:]
-    return Segments(seg_keys, sig[heads], pts[heads].astype(np.float64), margin[heads], pts[order], margin[order],
+    effect = ((seg_keys[:, None] >> np.arange(sig.shape[1], dtype=np.int64)) & 1).astype(bool)
+    return Segments(seg_keys, effect, pts[heads].astype(np.float64), margin[heads], pts[order], margin[order],
                     starts, vertices, s, extra_segment, extra_margin)

@@ -32,10 +32,12 @@ from dataclasses import asdict, dataclass, replace
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from matchlab.control.actions import Actions, Segments, SegmentSettings, delaunay_actions, segment_actions
+from matchlab.control.actions import (
+    Actions, Segments, SegmentSettings, clearance, delaunay_actions, segment_actions,
+)
 from matchlab.control.assignment import assign, assign_grouped, distances, movement
 from matchlab.control.inputs import BallTrack, Observation, observe, track
-from matchlab.control.segmentation import PitchModel, pitch_model
+from matchlab.control.segmentation import PitchModel, pack, pitch_model
 from matchlab.control.selection import Plan, exact, greedy
 from matchlab.control.strategy import PlayRepresentative, Strategy
 from matchlab.errors import AnalysisError
@@ -74,6 +76,7 @@ class ControllerSettings:
     keep_band: float = 0.5  # robots of closeness a new plan must gain to replace the kept one
     keep_margin: float = 0.03  # m a kept target must lie inside its segment (half as deep as its deepest point if less)
     keep_bonus: float = 0.15  # m a robot travels further to keep its previous target
+    research: int = 10  # frames at most between two full searches while the kept targets meet everything
     aim: str = "slack"  # what the exact selection stays close to: "values" or "slack" (see aim())
     greedy_full: bool = False  # Listing 5.4 with "at its maximum" counted as overvalued (see selection.greedy)
     top: int = 8  # plans compared by movement
@@ -108,13 +111,16 @@ class ControllerSettings:
 @dataclass(frozen=True, eq=False)
 class ControlState:
     """What one frame leaves for the next: the frame count, the play, each robot's target
-    (N, 2), the plan's segment signatures (one per placed robot) and the ball filter."""
+    (N, 2), the plan's segment signatures (one per placed robot), the ball filter, and when the
+    segments were last searched and the best closeness found then."""
 
     frame: int = 0
     play: str | None = None
     targets: np.ndarray | None = None
     plan: tuple[int, ...] = ()
     ball: BallTrack | None = None
+    searched: int = -1  # the frame of the last full search
+    best: float = np.inf  # the closeness of the best plan that search found
 
 
 @dataclass(frozen=True, eq=False)
@@ -189,7 +195,14 @@ def decide(strategy: Strategy, pitch: Pitch, ball, home, away, *, t: float | Non
     model = pitch_model(rep, pitch, settings.team, used, robots, obs.opponents)
     prev = state if (settings.hysteresis and state.play == rep.play) else None
     step = _delaunay if settings.targets == "delaunay" else _segments
-    points, keys, candidates, vertices, complete = step(model, robots, obs, settings, prev)
+    kept = _still_good(model, robots, obs, settings, prev) if settings.targets == "segments" else None
+    searched, best = state.searched, state.best
+    if kept is not None:
+        points, keys = kept
+        candidates, vertices, complete = points, np.zeros((0, 2)), True
+    else:
+        points, keys, candidates, vertices, complete, best = step(model, robots, obs, settings, prev)
+        searched = state.frame
     targets = hold.copy()
     placed = np.zeros(len(hold), dtype=bool)
     slots = np.flatnonzero(obs.usable)[: len(points)]
@@ -200,7 +213,7 @@ def decide(strategy: Strategy, pitch: Pitch, ball, home, away, *, t: float | Non
     met = rep.met(counts, len(points))
     decision = Decision(rep.play, rep, targets, placed, counts, met, candidates, vertices, model, used,
                         settings.method, None, obs.problems, complete)
-    return decision, ControlState(state.frame + 1, rep.play, targets, tuple(sorted(keys)), ball_track)
+    return decision, ControlState(state.frame + 1, rep.play, targets, tuple(sorted(keys)), ball_track, searched, best)
 
 
 def _hold(hold: np.ndarray, obs: Observation, settings: ControllerSettings, why: str) -> Decision:
@@ -227,8 +240,8 @@ def _delaunay(model: PitchModel, robots: np.ndarray, obs: Observation, s: Contro
             plan = _by_movement(plans, lambda used: _reach_cost(robots, acts.points, inverse, used))
             take = np.flatnonzero(plan.per_segment[inverse] > 0)
             cols = assign_grouped(robots, acts.points[take], inverse[take], plan.per_segment)
-            return acts.points[take][cols], acts.keys[take][cols], acts.points, acts.vertices, complete
-    return _plain(robots, acts, chosen) + (acts.points, acts.vertices, complete)
+            return acts.points[take][cols], acts.keys[take][cols], acts.points, acts.vertices, complete, plan.distance
+    return _plain(robots, acts, chosen) + (acts.points, acts.vertices, complete, np.inf)
 
 
 def _plain(robots: np.ndarray, acts: Actions, chosen: np.ndarray):
@@ -279,7 +292,7 @@ def _segments(model: PitchModel, robots: np.ndarray, obs: Observation, s: Contro
         acts, seg = segs.as_actions(n)
         return seg[greedy(acts.effect, lo, hi, n, s.greedy_full)]
 
-    complete = True
+    complete, best = True, np.inf
     if s.selection == "greedy":
         per = np.bincount(by_greedy(), minlength=len(segs))
     else:
@@ -288,7 +301,33 @@ def _segments(model: PitchModel, robots: np.ndarray, obs: Observation, s: Contro
                                 incumbent=by_greedy, max_states=s.max_states)
         kept = _kept_plan(segs, prev, plans, n, lo, hi, goal, s.keep_band) if prev is not None else None
         per = _by_movement(plans, lambda used: _segment_cost(segs, model, robots, used, s), kept).per_segment
-    return _segment_targets(segs, model, robots, per, mine, s) + (segs.best, segs.vertices, complete)
+        best = plans[0].distance if plans else np.inf
+    return _segment_targets(segs, model, robots, per, mine, s) + (segs.best, segs.vertices, complete, best)
+
+
+def _still_good(model: PitchModel, robots: np.ndarray, obs: Observation, s: ControllerSettings, prev):
+    """(targets, keys) when last frame's targets can stand without a search: hysteresis on, the
+    same play, a full search less than ``research`` frames ago, every robot keeping a target that
+    still lies ``keep_margin`` inside its segment, and together they still meet every requirement
+    within ``keep_band`` of the best closeness found. Else None (search)."""
+    if prev is None or prev.targets is None or s.selection != "exact" or len(prev.targets) != len(obs.usable):
+        return None
+    if prev.frame - prev.searched >= s.research:
+        return None
+    mine = prev.targets[obs.usable]
+    if len(mine) != len(robots) or not np.isfinite(mine).all():
+        return None
+    sig, rm = model.evaluate(mine)
+    scale = model.pitch.length / 2.2
+    if (clearance(model, mine, rm, s.segments.scaled(model.pitch.length)) < s.keep_margin * scale).any():
+        return None
+    counts = sig.sum(axis=0)
+    n = len(robots)
+    if not model.representative.met(counts, n).all():
+        return None
+    if float(np.abs(counts - aim(model.representative, n, s.aim)).sum()) > prev.best + s.keep_band:
+        return None
+    return mine, pack(sig)
 
 
 def _segment_cost(segs: Segments, model: PitchModel, robots: np.ndarray, used: np.ndarray,

@@ -51,7 +51,7 @@ class FrameState:
     opponents: np.ndarray
     passer: np.ndarray | None = None
     receiver: np.ndarray | None = None
-    _sorted: dict = dataclasses.field(default_factory=dict, init=False, repr=False, compare=False)
+    _memo: dict = dataclasses.field(default_factory=dict, init=False, repr=False, compare=False)
 
     @classmethod
     def from_match(cls, match: Match, frame: int, team: int, *, passer: tuple[int, int] | None = None,
@@ -72,10 +72,10 @@ class FrameState:
     def opponent_distances(self, target: str) -> np.ndarray:
         """(m,) sorted distances from ``target`` ("ball", "home_goal", "away_goal") to the
         opponents, computed once per frame state (several variables ask for one target)."""
-        d = self._sorted.get(target)
+        d = self._memo.get(target)
         if d is None:
             q = _target(self, target)
-            d = self._sorted[target] = np.sort(np.sqrt(((self.opponents - q) ** 2).sum(axis=1)))
+            d = self._memo[target] = np.sort(np.sqrt(((self.opponents - q) ** 2).sum(axis=1)))
         return d
 
     def count_inside(self, geometry, who: str = "home", *, exclude: np.ndarray | None = None) -> int:
@@ -137,10 +137,11 @@ def closer_than_kth_opponent(target: str, k: int) -> Region:
 def _target(s: FrameState, target: str) -> np.ndarray:
     if target == "ball":
         return s.ball
-    if target == "home_goal":
-        return home_goal(s.pitch, s.team)
-    if target == "away_goal":
-        return away_goal(s.pitch, s.team)
+    if target in ("home_goal", "away_goal"):
+        g = s._memo.get(target + ":at")  # the goals of a frame state, computed once
+        if g is None:
+            g = s._memo[target + ":at"] = (home_goal if target == "home_goal" else away_goal)(s.pitch, s.team)
+        return g
     if target == "receiver" and s.receiver is not None:
         return s.receiver
     if target == "passer" and s.passer is not None:
@@ -148,23 +149,23 @@ def _target(s: FrameState, target: str) -> np.ndarray:
     raise ValueError(f"the frame state has no {target}")
 
 
-def _ball_disc(goal: Callable, outside: bool = False) -> Callable[[FrameState], Disc]:
+def _ball_disc(goal: str, outside: bool = False) -> Callable[[FrameState], Disc]:
     def shape(s: FrameState) -> Disc:
-        g = goal(s.pitch, s.team)
-        return Disc(_xy(g), float(np.linalg.norm(s.ball - g)), outside)
+        g = _target(s, goal)
+        return Disc(_xy(g), float(np.hypot(*(s.ball - g))), outside)
 
     return shape
 
 
-goal_side_of_ball = Region("goal_side_of_ball", _ball_disc(home_goal))
+goal_side_of_ball = Region("goal_side_of_ball", _ball_disc("home_goal"))
 """x7: where a player is closer to the home goal than the ball is."""
 
-behind_ball = Region("behind_ball", _ball_disc(away_goal, outside=True))
+behind_ball = Region("behind_ball", _ball_disc("away_goal", outside=True))
 """x8: where a player is further from the away goal than the ball is."""
 
 # §5.2: "we are using the inverse of the x9 variable used in section 4.5, as this is an easier
 # structure to construct" -- the players closer to the away goal than the ball (Table 5.2 x9).
-ahead_of_ball = Region("ahead_of_ball", _ball_disc(away_goal))
+ahead_of_ball = Region("ahead_of_ball", _ball_disc("away_goal"))
 """Thesis ch. 5 x9: where a player is closer to the away goal than the ball is."""
 
 
