@@ -175,6 +175,21 @@ async function loadSpace() {
   await Plotly.newPlot("hist-plot", hist, histLayout, cfg);
 }
 
+// Controlled matches (a control-match job or `matchlab control match --store`): Table 5.6's figures.
+async function loadControl() {
+  let c;
+  try { c = await api(`/api/control/matches/${id}`); } catch { return; }  // 404: no controller played it
+  const s = c.summary, lat = s.latency || {};
+  $("#control").hidden = false;
+  $("#control-facts").innerHTML = [["Strategy", esc(s.strategy)], ["Method", `<code>${esc(s.method)}</code>`],
+    ["Targets met the representative", `${s.targets_met_pct} % of the frames in play`],
+    ["Controller latency", `p50 ${lat.p50_ms} ms, p99 ${lat.p99_ms} ms over ${lat.frames} frames`]]
+    .map(([k, v]) => `<dt>${k}</dt><dd>${v}</dd>`).join("");
+  $("#control-table tbody").innerHTML = s.reproduction.map(r => `<tr><td>${esc(r.play)}</td><td class="num">${r.frames}</td>
+    <td class="num">${r.frames_reproduced.toFixed(1)} %</td><td class="num">${r.variables_met.toFixed(1)} %</td>
+    <td><code>${r.variables.map(v => `${esc(v.label)}${esc(v.relation)}${v.robots}: ${v.mean.toFixed(2)}`).join("  ")}</code></td></tr>`).join("");
+}
+
 async function main() {
   if (typeof Plotly === "undefined") {
     showMessage($("#page-msg"), "plotly.js did not load (/vendor/plotly.min.js); plots are unavailable.");
@@ -187,7 +202,7 @@ async function main() {
   $("#clip-stop").addEventListener("input", clipLinks);
   $("#watch-live").addEventListener("click", watchLive);
   if (typeof Plotly === "undefined") return;
-  await Promise.all([loadEvents(), loadSpace()]);
+  await Promise.all([loadEvents(), loadSpace(), loadControl()]);
 }
 
 main();

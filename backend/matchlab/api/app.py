@@ -32,6 +32,7 @@ _ROUTERS: tuple[str, ...] = (
     "matchlab.api.routes.export",
     "matchlab.api.routes.live",
     "matchlab.api.routes.sim",
+    "matchlab.api.routes.control",
 )
 
 

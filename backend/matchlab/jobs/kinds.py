@@ -42,7 +42,8 @@ class UnknownJobKind(MatchlabError):
 
 
 _REGISTRY: dict[str, JobKind] = {}
-_BUILTIN_MODULES = ("matchlab.jobs.builtin", "matchlab.jobs.games", "matchlab.jobs.analysis", "matchlab.jobs.sim")
+_BUILTIN_MODULES = ("matchlab.jobs.builtin", "matchlab.jobs.games", "matchlab.jobs.analysis", "matchlab.jobs.sim",
+                    "matchlab.jobs.control")
 _loaded: set[str] = set()
 
 

@@ -6,7 +6,7 @@ frames of a live channel)."""
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from urllib.parse import parse_qs, unquote, urlsplit
 
 import numpy as np
@@ -49,7 +49,18 @@ class ReplayFeed:
         self.playback = pb.Playback(m.n_frames, m.meta.frame_rate_hz, stops=data.stops)
 
     def frame(self) -> Frame:
-        return frame_at(self.data.match, self.playback.position)
+        frame = frame_at(self.data.match, self.playback.position)
+        if self.data.control is None:
+            return frame
+        from matchlab.control.overlay import replayed
+
+        strategy, track = self.data.control
+        i = min(self.playback.frame, len(track.targets) - 1)
+        targets = np.full(frame.players.shape, np.nan)
+        targets[0, : track.targets.shape[1]] = track.targets[i]
+        overlay = replayed(strategy, self.data.match.pitch, frame.ball, frame.players[0], frame.players[1],
+                           track.targets[i])
+        return replace(frame, targets=targets, control=overlay)
 
     def history(self, seconds: float) -> tuple[np.ndarray, np.ndarray]:
         m = self.data.match

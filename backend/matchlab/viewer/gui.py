@@ -46,6 +46,8 @@ class ViewerGui:
             self.gui_trail_s = g.add_slider("  trail seconds", 0.5, 10.0, 0.5, o.trail_seconds)
             self.gui_owner = g.add_checkbox("Ball owner", o.owner)
             self.gui_numbers = g.add_checkbox("Numbers", o.numbers)
+            self.gui_control = g.add_checkbox("Controller", o.control,
+                                              hint="regions, candidate and chosen targets of a controlled match (thesis §5.3)")
         with g.add_folder("Export clip", expand_by_default=False, visible=False) as self.gui_export:
             self.gui_clip = g.add_multi_slider("Frames", 0, 1, 1, (0, 1), hint="the segment to export")
             self.gui_clip_here = g.add_button("Clip around current frame")
@@ -89,7 +91,7 @@ class ViewerGui:
 
         toggles = ((self.gui_cells, "cells"), (self.gui_per_player, "per_player"), (self.gui_delaunay, "delaunay"),
                    (self.gui_trees, "trees"), (self.gui_trails, "trails"), (self.gui_owner, "owner"),
-                   (self.gui_numbers, "numbers"))
+                   (self.gui_numbers, "numbers"), (self.gui_control, "control"))
         for handle, name in toggles:
             handle.on_update(lambda event, name=name: s.set_overlays(**{name: bool(event.target.value)}))
         self.gui_trail_s.on_update(lambda e: s.set_overlays(trail_seconds=float(e.target.value)))

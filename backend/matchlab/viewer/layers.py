@@ -345,3 +345,102 @@ class TargetLayer(Layer):
         side = np.repeat([0, 1], frame.n_slots)[ok]
         cols = np.asarray([lighten(c, 0.5) for c in sc.TEAM_RGB], dtype=np.uint8)[side]
         self._lines.set(np.stack([a[ok], b[ok]], axis=1), np.repeat(cols[:, None, :], 2, axis=1))
+
+
+MET_RGB, UNMET_RGB = (90, 225, 120), (240, 80, 80)
+_CIRCLE = np.linspace(0.0, 2 * np.pi, 97)
+
+
+def region_segments(region: dict, pitch: Pitch) -> np.ndarray:
+    """(S, 2, 2) the outline of one region of a controller overlay (a disc's circle, a polygon's
+    sides), the parts off the pitch dropped."""
+    if region.get("kind") == "disc" and region.get("radius") is not None:
+        c, r = np.asarray(region["centre"], dtype=np.float64), float(region["radius"])
+        pts = c + r * np.stack([np.cos(_CIRCLE), np.sin(_CIRCLE)], axis=1)
+    elif region.get("kind") == "polygon":
+        v = np.asarray(region["vertices"], dtype=np.float64).reshape(-1, 2)
+        pts = np.vstack([v, v[:1]])
+    else:
+        return np.zeros((0, 2, 2))
+    segs = np.stack([pts[:-1], pts[1:]], axis=1)
+    mid = segs.mean(axis=1)
+    on = (np.abs(mid[:, 0]) <= pitch.half_length + 1e-9) & (np.abs(mid[:, 1]) <= pitch.half_width + 1e-9)
+    return segs[on]
+
+
+class ControlLayer(Layer):
+    """A controller's overlay (thesis §5.3): each variable's region outlined, green where the
+    team meets it and red where not, with its label and count; the candidate targets as small
+    dots, the chosen targets as crosses. Frames without a ``control`` overlay hide it."""
+
+    MAX_LABELS = 12
+
+    def __init__(self, scene, root: str, pitch: Pitch, thickness: float):
+        super().__init__(scene, root)
+        self.pitch = pitch
+        self._regions = SegmentsNode(scene, f"{root}/regions", Z["targets"], MET_RGB, thickness)
+        self._candidates = SegmentsNode(scene, f"{root}/candidates", Z["targets"], (200, 200, 200), 0.6 * thickness)
+        self._chosen = SegmentsNode(scene, f"{root}/chosen", Z["targets"], (255, 235, 80), 1.6 * thickness)
+        self._mark = pitch.length / 160
+        size = pitch.length / 70
+        self._labels = [scene.add_label(f"{root}/labels/{k}", "", position=(0.0, 0.0, Z["numbers"]),
+                                        anchor="bottom-center", font_size_mode="scene", font_scene_height=size,
+                                        visible=False) for k in range(self.MAX_LABELS)]
+        self._label_text = [""] * self.MAX_LABELS
+
+    def _cross(self, pts: list, size: float) -> np.ndarray:
+        p = np.asarray(pts, dtype=np.float64).reshape(-1, 2)
+        if not len(p):
+            return np.zeros((0, 2, 2))
+        d1, d2 = np.array([size, size]), np.array([size, -size])
+        return np.concatenate([np.stack([p - d1, p + d1], axis=1), np.stack([p - d2, p + d2], axis=1)])
+
+    def update(self, frame: Frame) -> None:
+        c = frame.control if self.visible else None
+        regions = [] if c is None else list(c.get("regions") or [])
+        segs, cols = [], []
+        for r in regions:
+            s = region_segments(r, self.pitch)
+            segs.append(s)
+            cols.append(np.tile(np.asarray(MET_RGB if r.get("met") else UNMET_RGB, dtype=np.uint8), (len(s), 2, 1)))
+        if segs and sum(len(s) for s in segs):
+            self._regions.set(np.concatenate(segs), np.concatenate(cols))
+        else:
+            self._regions.set(np.zeros((0, 2, 2)))
+        self._candidates.set(self._cross([] if c is None else c.get("candidates") or [], 0.5 * self._mark))
+        self._chosen.set(self._cross([] if c is None else c.get("targets") or [], self._mark))
+        for k, label in enumerate(self._labels):
+            r = regions[k] if k < len(regions) else None
+            text = "" if r is None else (f"{r['label']} {r['relation']}{r['robots']}: {r['count']}"
+                                         f" {'ok' if r.get('met') else 'NOT MET'}")
+            if not text:
+                if label.visible:
+                    label.visible = False
+                continue
+            at = _label_point(r, self.pitch, k)
+            label.position = (float(at[0]), float(at[1]), Z["numbers"])
+            if text != self._label_text[k]:
+                label.text = text
+                self._label_text[k] = text
+            if not label.visible:
+                label.visible = True
+
+
+def _label_point(region: dict, pitch: Pitch, k: int) -> np.ndarray:
+    """Where a region's label goes: on its outline, inside the pitch, spread by region index."""
+    segs = region_segments(region, pitch)
+    if not len(segs):
+        return np.zeros(2)
+    return segs[(k * 7) % len(segs)].mean(axis=0)
+
+
+def control_hud(control: dict | None) -> str:
+    """One line for the HUD: the active representative and how much of it the team meets."""
+    if not control:
+        return ""
+    regions = control.get("regions") or []
+    if control.get("play") is None:
+        return f"controller: holding ({control.get('fallback') or 'no decision'})"
+    met = sum(1 for r in regions if r.get("met"))
+    return (f"controller **{control.get('strategy', '')}** · {control['play']} · {met}/{len(regions)} variables met"
+            f" · `{control.get('method', '')}`")

@@ -25,22 +25,25 @@ class MatchChoice:
 @dataclass(frozen=True, eq=False)
 class ReplayData:
     """A match ready to replay: ``stops`` (K,) goal and kick-off frames; ``owner_team`` and
-    ``owner_slot`` (T,) the player in possession (thesis §4.2; -1 when nobody is)."""
+    ``owner_slot`` (T,) the player in possession (thesis §4.2; -1 when nobody is); ``control``
+    the strategy and decisions of the controller that played it, if one did."""
 
     match_id: int
     match: Match
     stops: np.ndarray
     owner_team: np.ndarray
     owner_slot: np.ndarray
+    control: tuple | None = None  # (Strategy, ControlTrack) of a match a controller played (left team)
 
     def owner(self, frame: int) -> tuple[int, int] | None:
         team = int(self.owner_team[frame])
         return None if team < 0 else (team, int(self.owner_slot[frame]))
 
 
-def prepare(match_id: int, match: Match) -> ReplayData:
+def prepare(match_id: int, match: Match, control: tuple | None = None) -> ReplayData:
     pos = possession(match)
-    return ReplayData(match_id, match, timeline.jump_frames(match), np.asarray(pos.team), np.asarray(pos.player))
+    return ReplayData(match_id, match, timeline.jump_frames(match), np.asarray(pos.team), np.asarray(pos.player),
+                      control)
 
 
 class MatchLibrary:
@@ -67,7 +70,11 @@ class MatchLibrary:
                 return match_store.load_match(s, match_id)
 
         def build() -> ReplayData:
-            return prepare(match_id, self.match_cache.get(match_id, load_match))
+            from matchlab.services.control import load_track
+
+            with session_scope(self.database_url) as s:
+                found = load_track(s, match_id)
+            return prepare(match_id, self.match_cache.get(match_id, load_match), None if found is None else found[:2])
 
         # keyed by content too: a deleted match's id can be given to a new one
         return self._prepared.get((match_id, sha), build)

@@ -45,6 +45,7 @@ class Overlays:
     trails: bool = False
     owner: bool = True
     numbers: bool = True
+    control: bool = True  # the controller's regions and targets, when a frame carries them (thesis §5.3)
     trail_seconds: float = 3.0
 
     @classmethod

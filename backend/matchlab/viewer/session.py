@@ -199,6 +199,7 @@ class ViewerSession:
             "trees": ly.TeamTreeLayer(s, "/overlays/trees", 2.2 * lw),
             "trails": ly.TrailLayer(s, "/overlays/trails", 1.2 * lw, pitch.length / 10),
             "targets": ly.TargetLayer(s, "/overlays/targets", lw),
+            "control": ly.ControlLayer(s, "/overlays/control", pitch, 1.2 * lw),
             "owner": ly.OwnerLayer(s, "/overlays/owner", radius * 1.6, 1.8 * lw),
             "left": ly.TeamLayer(s, "/players/left", 0, ids[0], n_slots, radius),
             "right": ly.TeamLayer(s, "/players/right", 1, ids[1], n_slots, radius),
@@ -215,6 +216,7 @@ class ViewerSession:
         L["trees"].visible = o.trees
         L["trails"].visible = o.trails
         L["owner"].visible = o.owner
+        L["control"].visible = o.control
         L["left"].numbers_visible = o.numbers
         L["right"].numbers_visible = o.numbers
 
@@ -229,9 +231,12 @@ class ViewerSession:
                 L[name].update(fs)
             L["trails"].update(*history)
             L["targets"].update(frame)
+            L["control"].update(frame)
             L["left"].update(frame)
             L["right"].update(frame)
             L["ball"].update(frame)
+            if o.control and frame.control:
+                hud = hud + "  \n" + ly.control_hud(frame.control)
             if hud != self._last_hud:
                 self.gui.set_hud(hud)
                 self._last_hud = hud

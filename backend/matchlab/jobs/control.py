@@ -1,0 +1,95 @@
+"""Job kind of the representative controller (issue 13): one controlled simulated match, stored
+with the controller's track and scored as Table 5.6 scores it."""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, Field, field_validator
+
+from matchlab.jobs.kinds import JobKind, JobOutput, register
+
+
+class ControlMatchParams(BaseModel):
+    strategy: str = Field("1", description="1-5 (thesis Table 5.1) or stored:ID (made from stored hubs)")
+    method: str = Field("ours", description="ours (exact + segments + hysteresis) or thesis (greedy + Delaunay)")
+    selection: str | None = Field(None, description="greedy or exact (overrides the method's)")
+    targets: str | None = Field(None, description="delaunay or segments (overrides the method's)")
+    hysteresis: bool | None = None
+    predict: float | None = Field(None, ge=0, le=1, description="s of ball prediction")
+    opponent: str = Field("role", description="role, random or stationary")
+    seed: int = 0
+    minutes: float = Field(10.0, gt=0, le=60, description="whole match, two halves")
+    live: str | None = Field(None, description="live channel name: the viewer shows the match and the overlay")
+
+    @field_validator("method")
+    @classmethod
+    def _method(cls, v: str) -> str:
+        from matchlab.services.control import METHODS
+
+        if v not in METHODS:
+            raise ValueError(f"unknown method {v!r}; expected one of {sorted(METHODS)}")
+        return v
+
+    @field_validator("opponent")
+    @classmethod
+    def _opponent(cls, v: str) -> str:
+        from matchlab.sim.teams import TEAMS
+
+        if v.lower() not in TEAMS:
+            raise ValueError(f"unknown team {v!r}; expected one of {sorted(TEAMS)}")
+        return v.lower()
+
+    @field_validator("strategy")
+    @classmethod
+    def _strategy(cls, v: str) -> str:
+        text = str(v).strip()
+        if not (text in {"1", "2", "3", "4", "5"} or (text.startswith("stored:") and text[7:].isdigit())):
+            raise ValueError(f"unknown strategy {v!r}: 1-5 (thesis Table 5.1) or stored:ID")
+        return text
+
+    def settings(self):
+        from dataclasses import replace
+
+        from matchlab.errors import MatchlabError
+        from matchlab.services.control import METHODS
+
+        changes = {k: getattr(self, k) for k in ("selection", "targets", "hysteresis", "predict")
+                   if getattr(self, k) is not None}
+        try:
+            return replace(METHODS[self.method], **changes)
+        except MatchlabError as exc:
+            raise ValueError(str(exc)) from None
+
+
+def _run(ctx, p: ControlMatchParams) -> JobOutput:
+    from matchlab.live.publisher import service_publisher
+    from matchlab.services import control, simulation
+    from matchlab.sim.match import MatchConfig
+
+    settings = p.settings()
+    if p.strategy.startswith("stored:"):
+        with ctx.session() as s:
+            strategy = control.resolve_strategy(p.strategy, s)
+    else:
+        strategy = control.resolve_strategy(p.strategy)
+    cfg = MatchConfig(home="role", away=p.opponent, minutes=p.minutes, seed=p.seed)
+    pub = service_publisher(p.live, simulation.channel_meta(cfg)) if p.live else None
+    if pub is not None and pub.error:
+        ctx.progress(0.0, pub.error)
+    try:
+        cm = control.play(strategy, settings, cfg, progress=lambda f: ctx.progress(0.95 * f, "simulating"),
+                          live=pub.send if pub is not None and pub.connected else None)
+    finally:
+        if pub is not None:
+            pub.close()
+    summary = cm.summary()
+
+    def write(session) -> dict:
+        match_id, created = control.store(session, cm)
+        return {"match_id": match_id, "created": created}
+
+    return JobOutput(summary=summary, write=write)
+
+
+register(JobKind(name="control-match", params=ControlMatchParams, run=_run, time_limit_s=3600,
+                 description="the representative controller (thesis ch. 5) drives one simulated Mirosot team "
+                             "against another; stored with its track and scored as Table 5.6"))
