@@ -3,7 +3,7 @@ with the controller's track and scored as Table 5.6 scores it."""
 
 from __future__ import annotations
 
-from pydantic import BaseModel, Field, field_validator
+from pydantic import BaseModel, Field, field_validator, model_validator
 
 from matchlab.jobs.kinds import JobKind, JobOutput, register
 
@@ -45,6 +45,11 @@ class ControlMatchParams(BaseModel):
         if not (text in {"1", "2", "3", "4", "5"} or (text.startswith("stored:") and text[7:].isdigit())):
             raise ValueError(f"unknown strategy {v!r}: 1-5 (thesis Table 5.1) or stored:ID")
         return text
+
+    @model_validator(mode="after")
+    def _settings(self):
+        self.settings()  # an impossible override (an unknown selection, say) is a 422 now, not a failed job
+        return self
 
     def settings(self):
         from dataclasses import replace
