@@ -46,7 +46,10 @@ class HubVariable:
 
 def _rescaled(name: str, value: float, sizes: tuple[int, int]) -> tuple[str, float]:
     """The variable and value a team of ``sizes[1]`` shows for one measured with ``sizes[0]``."""
-    var = strategy_catalogue().get(name)
+    try:
+        var = strategy_catalogue().get(name)
+    except KeyError:  # ch. 5's inverse of x8: a percentage, the same at any team size
+        return name, float(value)
     if sizes[0] == sizes[1]:
         return var.name, float(value)
     out = float(scale_value(var, value, home=sizes))
@@ -109,3 +112,21 @@ def check_play(play: str) -> str:
     if play not in PLAYS:
         raise AnalysisError(f"play must be one of {PLAYS}, got {play!r}")
     return play
+
+
+def rescaled(strategy, team_size: int):
+    """A strategy written for ``strategy.team_size`` robots rewritten for ``team_size``: counts
+    scaled by the team-size ratio and ranks moved (the inverse of §4.10's 11 -> 5 when going up;
+    used to run Table 5.1's strategies 11 a side)."""
+    from matchlab.control.strategy import Strategy
+
+    sizes = (strategy.team_size, int(team_size))
+    plays = []
+    for rep in strategy.plays:
+        raw = [HubVariable(r.name, r.relation, r.value * 100.0 / sizes[0] if r.variable.kind == "percent" else r.value)
+               for r in rep.requirements]
+        hub = [v for v in raw if v.relation != "="]
+        common = [v for v in raw if v.relation == "="]
+        plays.append(representative_from_hub(rep.play, hub, common, sizes=sizes, source=f"{rep.source}, {sizes[0]} -> "
+                                             f"{sizes[1]} a side"))
+    return Strategy(f"{strategy.name} ({sizes[1]} a side)", tuple(plays), strategy.description, sizes[1])

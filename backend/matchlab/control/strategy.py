@@ -20,11 +20,10 @@ against the table.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import cached_property, lru_cache
+from functools import cached_property
 
 import numpy as np
 
-from matchlab.concepts.catalogue.geometry import in_home_half
 from matchlab.concepts.mining.representative import robot_count
 from matchlab.control.variables import CHAPTER5, PlayVariable, play_variable
 from matchlab.errors import AnalysisError
@@ -88,8 +87,20 @@ class PlayRepresentative:
         return tuple(r.label for r in self.requirements)
 
     def bounds(self, n: int) -> tuple[np.ndarray, np.ndarray]:
-        """(R,) lowest and (R,) highest counts of ``n`` robots that meet each requirement."""
-        return _bounds(self, n)
+        """(R,) lowest and (R,) highest counts of ``n`` robots that meet each requirement
+        (read-only; kept per team size, since every frame asks)."""
+        got = self._bounds.get(n)
+        if got is None:
+            b = np.array([r.bounds(n) for r in self.requirements], dtype=np.int64).reshape(-1, 2)
+            lo, hi = b[:, 0].copy(), b[:, 1].copy()
+            lo.setflags(write=False)
+            hi.setflags(write=False)
+            got = self._bounds[n] = (lo, hi)
+        return got
+
+    @cached_property
+    def _bounds(self) -> dict:
+        return {}
 
     @cached_property
     def values(self) -> np.ndarray:
@@ -105,8 +116,9 @@ class PlayRepresentative:
         return (c >= lo) & (c <= hi)
 
     def valid(self, ball_x: float, team: int) -> bool:
-        """Listing 5.1's validity criterion: the ball in the half this play belongs to."""
-        home = bool(in_home_half(ball_x, team))
+        """Listing 5.1's validity criterion: the ball in the half this play belongs to (the
+        halfway line is home, as :func:`~matchlab.concepts.catalogue.geometry.in_home_half`)."""
+        home = ball_x <= 0.0 if team == 0 else ball_x >= 0.0
         return home if self.play == "IN HOME" else not home
 
     def to_dict(self) -> dict:
@@ -117,15 +129,6 @@ class PlayRepresentative:
     def from_dict(cls, d: dict) -> "PlayRepresentative":
         return cls(str(d["play"]), tuple(Requirement.from_dict(r) for r in d["requirements"]), str(d.get("source", "")),
                    d.get("rectangle_number"), tuple(d.get("notes", ())))
-
-
-@lru_cache(maxsize=256)
-def _bounds(rep: PlayRepresentative, n: int) -> tuple[np.ndarray, np.ndarray]:
-    b = np.array([r.bounds(n) for r in rep.requirements], dtype=np.int64).reshape(-1, 2)
-    lo, hi = b[:, 0].copy(), b[:, 1].copy()
-    lo.setflags(write=False)
-    hi.setflags(write=False)
-    return lo, hi
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,132 @@
+"""Per-frame latency of the representative controller (thesis ch. 5): one camera frame in, a
+target per robot out. The thesis's budget is one 33 ms camera frame; our goal is p99 < 2 ms for
+5 v 5.
+
+    python benchmarks/controller.py [--frames 1000] [--seed 0]
+
+5 v 5: the frames of simulated Mirosot matches of two role-based teams, in their order (so the
+controller's memory works as in a match), the strategy of each frame cycling through Table 5.1's
+five; each method is timed on the same frames. 11 v 11: frames of a real RoboCup log (105 x 68
+m, 11 a side) with Table 5.1's strategies rewritten for 11 robots (control.hubs.rescaled).
+
+The anchor, measured in the same run, is the time of one small numpy call (an add of two
+8-element arrays): the controller is a few hundred of them per frame, so ``p99_in_numpy_calls``
+says how it would fare on a quieter or faster machine. Times are wall clock and thread CPU.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+RCG = REPO.parent / "shared" / "data" / "rcg"
+
+METHODS = {
+    "thesis (greedy + delaunay)": dict(selection="greedy", targets="delaunay", hysteresis=False),
+    "ours (exact + segments + hysteresis)": dict(),
+    "exact + segments, no memory": dict(hysteresis=False),
+    "greedy + segments": dict(selection="greedy", hysteresis=False),
+    "exact + delaunay": dict(targets="delaunay", hysteresis=False),
+}
+
+
+def anchor_us(repeats: int = 20000) -> float:
+    """Median over 20 batches of one small numpy call (µs)."""
+    a, b = np.arange(8.0), np.arange(8.0)
+    out = []
+    for _ in range(20):
+        t0 = time.perf_counter()
+        for _ in range(repeats // 20):
+            np.add(a, b)
+        out.append((time.perf_counter() - t0) / (repeats // 20))
+    return float(np.median(out)) * 1e6
+
+
+def timed(strategies, frames, pitch, settings) -> tuple[np.ndarray, np.ndarray, float]:
+    """(wall s, thread CPU s) per frame, and the share of frames whose targets met everything."""
+    from matchlab.control import Controller
+
+    ctls = [Controller(s, pitch, settings) for s in strategies]
+    block = max(1, len(frames) // len(ctls))  # each strategy on a run of consecutive frames
+    wall, cpu, ok = np.zeros(len(frames)), np.zeros(len(frames)), 0
+    for i, (ball, home, away) in enumerate(frames):
+        c = ctls[min(i // block, len(ctls) - 1)]
+        t0, c0 = time.perf_counter(), time.thread_time()
+        d = c(ball, home, away)
+        wall[i], cpu[i] = time.perf_counter() - t0, time.thread_time() - c0
+        ok += d.reproduced
+    return wall, cpu, ok / len(frames)
+
+
+def report(label: str, wall: np.ndarray, cpu: np.ndarray, ok: float, anchor: float) -> None:
+    p50, p99 = np.percentile(wall, 50) * 1e3, np.percentile(wall, 99) * 1e3
+    c50, c99 = np.percentile(cpu, 50) * 1e3, np.percentile(cpu, 99) * 1e3
+    print(f"  {label:<38} p50_ms {p50:6.2f}  p99_ms {p99:6.2f}  cpu_p50_ms {c50:6.2f}  cpu_p99_ms {c99:6.2f}  "
+          f"p99_in_numpy_calls {p99 * 1e3 / anchor:6.0f}  targets_met {100 * ok:5.1f} %")
+
+
+def mirosot_frames(n: int, seed: int):
+    """Consecutive frames in play of simulated role-vs-role matches, our view (team 0)."""
+    from matchlab.services.control import play_on
+    from matchlab.sim.match import MatchConfig, run_match
+
+    out, k = [], 0
+    while len(out) < n:
+        m = run_match(MatchConfig(home="role", away="role", minutes=max(1.0, n * 0.032 / 60 * 1.3), seed=seed + k))
+        for i in np.flatnonzero(play_on(m)):
+            out.append((m.ball[i], m.players[i, 0], m.players[i, 1]))
+        k += 1
+    return out[:n], m.pitch
+
+
+def robocup_frames(n: int):
+    from matchlab.io import read_match
+
+    path = next(iter(sorted(RCG.glob("m04_*.rcg.gz"))), None)
+    if path is None:
+        return None, None, "no RoboCup log in ../shared/data/rcg"
+    m = read_match(path)
+    ok = np.flatnonzero(np.isfinite(m.ball).all(axis=1) & (~np.isnan(m.players[..., 0])).all(axis=(1, 2)))
+    pick = ok[: n * 3 : 3]
+    return [(m.ball[i], m.players[i, 0], m.players[i, 1]) for i in pick], m.pitch, path.name
+
+
+def main(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--frames", type=int, default=1000)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--no-11", action="store_true", help="skip the 11 v 11 part")
+    a = ap.parse_args(argv[1:])
+
+    from matchlab.control import ControllerSettings, builtin_strategies
+    from matchlab.control.hubs import rescaled
+
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    anchor = anchor_us()
+    print(f"anchor: one small numpy call {anchor:.2f} us  (load average {load:.1f} on {os.cpu_count()} cores)")
+    frames, pitch = mirosot_frames(a.frames, a.seed)
+    strategies = builtin_strategies()
+    print(f"5 v 5: {len(frames)} consecutive frames in play of simulated Mirosot matches, strategies 1-5 "
+          f"({len(frames) // 5} frames each in turn)")
+    for label, kw in METHODS.items():
+        report(label, *timed(strategies, frames, pitch, ControllerSettings(**kw)), anchor)
+    if not a.no_11:
+        frames, pitch, source = robocup_frames(max(50, a.frames // 5))
+        if frames is None:
+            print(f"11 v 11: skipped ({source})")
+        else:
+            big = [rescaled(s, 11) for s in strategies]
+            print(f"11 v 11: {len(frames)} frames of {source} (105 x 68 m), strategies 1-5 rewritten for 11 robots")
+            for label in ("thesis (greedy + delaunay)", "exact + segments, no memory", "greedy + segments"):
+                report(label, *timed(big, frames, pitch, ControllerSettings(**METHODS[label])), anchor)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
