@@ -25,7 +25,8 @@ from matchlab.errors import AnalysisError, LogFormatError
 
 Json = Annotated[bool, typer.Option("--json", help="print JSON")]
 StrategyOpt = Annotated[str, typer.Option("--strategy", help="1-5 (thesis Table 5.1) or stored:ID")]
-Method = Annotated[str, typer.Option(help="ours (exact + segments + hysteresis) or thesis (greedy + Delaunay)")]
+Method = Annotated[str, typer.Option(help="ours (exact + segments + hysteresis), thesis (greedy + Delaunay, "
+                                           "Listing 5.4 as worded) or thesis-full (overvalued at the maximum)")]
 Selection = Annotated[Optional[str], typer.Option(help="greedy (Listing 5.4) or exact")]
 Targets = Annotated[Optional[str], typer.Option(help="delaunay (Listing 5.2) or segments")]
 Hysteresis = Annotated[Optional[bool], typer.Option("--hysteresis/--no-hysteresis", help="keep plans and targets")]
@@ -37,7 +38,7 @@ def _settings(method: str, selection, targets, hysteresis, predict, aim, team: i
     from matchlab.services.control import METHODS
 
     if method not in METHODS:
-        raise AnalysisError(f"unknown method {method!r} (ours, thesis)")
+        raise AnalysisError(f"unknown method {method!r} ({', '.join(METHODS)})")
     changes = {k: v for k, v in (("selection", selection), ("targets", targets), ("hysteresis", hysteresis),
                                  ("predict", predict), ("aim", aim)) if v is not None}
     return replace(METHODS[method], team=team, **changes)
@@ -158,9 +159,8 @@ def match(
     pub = None
     if live:
         from matchlab.live.publisher import service_publisher
-        from matchlab.services.simulation import channel_meta
 
-        pub = service_publisher(live, channel_meta(cfg))
+        pub = service_publisher(live, control.live_meta(st, cfg))
         if pub.error:
             typer.echo(f"warning: {pub.error} (no live view)", err=True)
     try:
@@ -197,7 +197,7 @@ def evaluate(
     strategy: Annotated[str, typer.Option("--strategy", help="all, or built-in numbers: 1,3")] = "all",
     frames: Annotated[int, typer.Option(min=10, help="frames for the controller alone")] = 1000,
     seed: int = 0,
-    methods: Annotated[str, typer.Option(help="comma-separated: thesis, ours")] = "thesis,ours",
+    methods: Annotated[str, typer.Option(help="comma-separated: thesis, thesis-full, ours")] = "thesis,ours",
     simulate: Annotated[bool, typer.Option("--simulate", help="also one match per strategy and method")] = False,
     minutes: Annotated[float, typer.Option(help="length of each simulated match")] = 10.0,
     as_json: Json = False,
@@ -211,7 +211,7 @@ def evaluate(
     names = [m.strip() for m in methods.split(",") if m.strip()]
     unknown = [m for m in names if m not in control.METHODS]
     if unknown:
-        raise AnalysisError(f"unknown method {', '.join(unknown)} (thesis, ours)")
+        raise AnalysisError(f"unknown method {', '.join(unknown)} ({', '.join(control.METHODS)})")
     with progress_bar("Table 5.6", enabled=not as_json) as update:
         table = control.table_5_6(numbers, {m: control.METHODS[m] for m in names}, frames=frames, seed=seed,
                                   simulate=simulate, minutes=minutes, progress=lambda f, _m: update(f))

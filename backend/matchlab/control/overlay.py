@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from matchlab.concepts.catalogue.shapes import ConvexPolygon, Disc
+from matchlab.control.actions import segment_actions
 from matchlab.control.controller import Decision
 from matchlab.control.evaluate import frame_plays
 from matchlab.control.segmentation import PitchModel, pitch_model
@@ -60,9 +61,11 @@ def describe(decision: Decision, strategy: str = "") -> dict | None:
 
 
 def replayed(strategy: Strategy, pitch: Pitch, ball: np.ndarray, home: np.ndarray, away: np.ndarray,
-             targets: np.ndarray | None, team: int = 0) -> dict | None:
+             targets: np.ndarray | None, team: int = 0, candidates: bool = True) -> dict | None:
     """The overlay of a recorded frame: our ``home`` (N, 2) robots, ``away`` (M, 2), ``targets``
-    (N, 2) what the controller asked for then; counts and met on the robots' positions."""
+    (N, 2) what the controller asked for then; counts and met on the robots' positions;
+    ``candidates``: the deepest point of every segment of the frame, as the segment generator
+    finds them (what the controller chose from)."""
     ball = np.asarray(ball, dtype=np.float64)
     if not np.isfinite(ball).all():
         return None
@@ -75,6 +78,7 @@ def replayed(strategy: Strategy, pitch: Pitch, ball: np.ndarray, home: np.ndarra
     sig = model.signatures(on)
     counts = sig.sum(axis=0).astype(np.int64)
     met = rep.met(counts, len(on))
+    found = segment_actions(model).best if candidates else np.zeros((0, 2))
     return {"play": play, "strategy": strategy.name, "method": "recorded", "fallback": None,
-            "reproduced": bool(met.all()), "regions": _regions(model, counts, met), "candidates": [],
+            "reproduced": bool(met.all()), "regions": _regions(model, counts, met), "candidates": _points(found),
             "targets": [] if targets is None else _points(targets)}

@@ -67,7 +67,7 @@ class ControlMatchParams(BaseModel):
 
 def _run(ctx, p: ControlMatchParams) -> JobOutput:
     from matchlab.live.publisher import service_publisher
-    from matchlab.services import control, simulation
+    from matchlab.services import control
     from matchlab.sim.match import MatchConfig
 
     settings = p.settings()
@@ -77,7 +77,7 @@ def _run(ctx, p: ControlMatchParams) -> JobOutput:
     else:
         strategy = control.resolve_strategy(p.strategy)
     cfg = MatchConfig(home="role", away=p.opponent, minutes=p.minutes, seed=p.seed)
-    pub = service_publisher(p.live, simulation.channel_meta(cfg)) if p.live else None
+    pub = service_publisher(p.live, control.live_meta(strategy, cfg)) if p.live else None
     if pub is not None and pub.error:
         ctx.progress(0.0, pub.error)
     try:

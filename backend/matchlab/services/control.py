@@ -29,7 +29,10 @@ from matchlab.services import simulation
 from matchlab.sim.match import MatchConfig
 
 TRACK_KIND = "control-track"
-METHODS = {"ours": ControllerSettings(), "thesis": ControllerSettings.thesis()}
+# "thesis": Listing 5.4 as worded (a variable counts as overvalued once over its maximum);
+# "thesis-full": counted as overvalued at its maximum, the reading the thesis's own Table 5.6 implies
+METHODS = {"ours": ControllerSettings(), "thesis": ControllerSettings.thesis(),
+           "thesis-full": ControllerSettings.thesis(greedy_full=True)}
 
 
 @dataclass(frozen=True, eq=False)
@@ -103,6 +106,16 @@ def evaluate(strategy: Strategy, match: Match, team: int = 0) -> tuple[Reproduct
     return tuple(reproduction(strategy, match.players[live], match.ball[live], match.pitch, team))
 
 
+def team_name(strategy: Strategy) -> str:
+    return strategy.name.replace(" ", "-")
+
+
+def live_meta(strategy: Strategy, cfg: MatchConfig):
+    """The live channel's description of a controlled match (our team named by its strategy)."""
+    meta = simulation.channel_meta(cfg)
+    return replace(meta, team_names=(team_name(strategy), cfg.away))
+
+
 def play(strategy: Strategy, settings: ControllerSettings, cfg: MatchConfig, *,
          progress: Callable[[float], None] | None = None, live: Callable[[Frame], None] | None = None) -> ControlledMatch:
     """Our team (left, defending x < 0) driven by ``strategy`` against ``cfg.away``."""
@@ -129,7 +142,7 @@ def play(strategy: Strategy, settings: ControllerSettings, cfg: MatchConfig, *,
 
     from matchlab.sim.teams import TargetTeam
 
-    team = TargetTeam(decide, name=strategy.name.replace(" ", "-"), on_reset=lambda _setup: controller.reset())
+    team = TargetTeam(decide, name=team_name(strategy), on_reset=lambda _setup: controller.reset())
     hook = None
     if live is not None:
         def hook(frame: Frame) -> None:

@@ -347,7 +347,7 @@ class TargetLayer(Layer):
         self._lines.set(np.stack([a[ok], b[ok]], axis=1), np.repeat(cols[:, None, :], 2, axis=1))
 
 
-MET_RGB, UNMET_RGB = (90, 225, 120), (240, 80, 80)
+MET_RGB, UNMET_RGB = (70, 215, 255), (255, 85, 55)  # cyan and orange read on the grass
 _CIRCLE = np.linspace(0.0, 2 * np.pi, 97)
 
 
@@ -369,16 +369,16 @@ def region_segments(region: dict, pitch: Pitch) -> np.ndarray:
 
 
 class ControlLayer(Layer):
-    """A controller's overlay (thesis §5.3): each variable's region outlined, green where the
-    team meets it and red where not, with its label and count; the candidate targets as small
-    dots, the chosen targets as crosses. Frames without a ``control`` overlay hide it."""
+    """A controller's overlay (thesis §5.3): each variable's region outlined, cyan where the
+    team meets it and orange where not, with its label and count; the candidate targets as small
+    crosses, the chosen targets as large ones. Frames without a ``control`` overlay hide it."""
 
     MAX_LABELS = 12
 
     def __init__(self, scene, root: str, pitch: Pitch, thickness: float):
         super().__init__(scene, root)
         self.pitch = pitch
-        self._regions = SegmentsNode(scene, f"{root}/regions", Z["targets"], MET_RGB, thickness)
+        self._regions = SegmentsNode(scene, f"{root}/regions", Z["targets"], MET_RGB, 1.6 * thickness)
         self._candidates = SegmentsNode(scene, f"{root}/candidates", Z["targets"], (200, 200, 200), 0.6 * thickness)
         self._chosen = SegmentsNode(scene, f"{root}/chosen", Z["targets"], (255, 235, 80), 1.6 * thickness)
         self._mark = pitch.length / 160
