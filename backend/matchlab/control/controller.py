@@ -121,6 +121,7 @@ class ControlState:
     ball: BallTrack | None = None
     searched: int = -1  # the frame of the last full search
     best: float = np.inf  # the closeness of the best plan that search found
+    depth: np.ndarray | None = None  # (N,) m how deep each target lay when it was chosen
 
 
 @dataclass(frozen=True, eq=False)
@@ -208,12 +209,18 @@ def decide(strategy: Strategy, pitch: Pitch, ball, home, away, *, t: float | Non
     slots = np.flatnonzero(obs.usable)[: len(points)]
     targets[slots] = points
     placed[slots] = True
-    sig, _ = model.evaluate(points)
+    sig, rm = model.evaluate(points)
     counts = sig.sum(axis=0).astype(np.int64)
     met = rep.met(counts, len(points))
     decision = Decision(rep.play, rep, targets, placed, counts, met, candidates, vertices, model, used,
                         settings.method, None, obs.problems, complete)
-    return decision, ControlState(state.frame + 1, rep.play, targets, tuple(sorted(keys)), ball_track, searched, best)
+    depth = np.full(len(hold), np.nan)
+    if kept is not None and state.depth is not None:
+        depth = state.depth  # a kept target keeps the depth it was chosen with
+    elif settings.hysteresis:
+        depth[slots] = clearance(model, points, rm, settings.segments.scaled(pitch.length))
+    return decision, ControlState(state.frame + 1, rep.play, targets, tuple(sorted(keys)), ball_track, searched, best,
+                                  depth)
 
 
 def _hold(hold: np.ndarray, obs: Observation, settings: ControllerSettings, why: str) -> Decision:
@@ -319,7 +326,10 @@ def _still_good(model: PitchModel, robots: np.ndarray, obs: Observation, s: Cont
         return None
     sig, rm = model.evaluate(mine)
     scale = model.pitch.length / 2.2
-    if (clearance(model, mine, rm, s.segments.scaled(model.pitch.length)) < s.keep_margin * scale).any():
+    # deep enough: keep_margin, or half as deep as when it was chosen if that was less
+    chosen = prev.depth[obs.usable] if prev.depth is not None else np.full(len(mine), np.inf)
+    floor = np.minimum(s.keep_margin * scale, 0.5 * np.nan_to_num(chosen, nan=np.inf))
+    if (clearance(model, mine, rm, s.segments.scaled(model.pitch.length)) < floor).any():
         return None
     counts = sig.sum(axis=0)
     n = len(robots)
