@@ -302,13 +302,14 @@ class Segments:
         seg = np.where(self.keys[i] == keys, i, -1)
         return seg, clearance(model, xy, rm, self.settings)
 
-    def distances(self, xy: np.ndarray, segments: np.ndarray) -> np.ndarray:
-        """(k, len(segments)) m from each point to the nearest point searched in each of the
-        given segments."""
+    def distances(self, xy: np.ndarray, segments: np.ndarray, deepest: int = 64) -> np.ndarray:
+        """(k, len(segments)) m from each point to the nearest of the ``deepest`` points of each
+        of the given segments (where a robot would be sent in it)."""
         xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
         out = np.empty((len(xy), len(segments)))
         for j, s in enumerate(segments):
-            p = self.points[self.members(int(s))]
+            sl = self.members(int(s))
+            p = self.points[sl.start : min(sl.stop, sl.start + deepest)]
             d2 = (xy[:, None, 0] - p[None, :, 0]) ** 2 + (xy[:, None, 1] - p[None, :, 1]) ** 2
             out[:, j] = np.sqrt(d2.min(axis=1))
         return out
