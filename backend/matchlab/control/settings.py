@@ -1,0 +1,78 @@
+"""How the controller works (:class:`ControllerSettings`) and what one frame leaves for the next
+(:class:`ControlState`); see :mod:`matchlab.control.controller`."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from matchlab.control.actions import SegmentSettings
+from matchlab.control.inputs import BallTrack
+from matchlab.errors import AnalysisError
+
+SELECTIONS = ("greedy", "exact")
+TARGETS = ("delaunay", "segments")
+AIMS = ("values", "slack")
+
+
+@dataclass(frozen=True)
+class ControllerSettings:
+    """How the controller works (see :mod:`matchlab.control.controller`). Lengths are for the
+    2.2 m Mirosot pitch and scale with the pitch length."""
+
+    selection: str = "exact"
+    targets: str = "segments"
+    hysteresis: bool = True
+    predict: float = 0.0  # s of ball prediction; 0: the ball where it is seen
+    team: int = 0  # 0 defends the goal at x = -length/2
+    segments: SegmentSettings = SegmentSettings()
+    keep_band: float = 0.5  # robots of closeness a new plan must gain to replace the kept one
+    keep_margin: float = 0.03  # m a kept target must lie inside its segment (half as deep as its deepest point if less)
+    keep_bonus: float = 0.15  # m a robot travels further to keep its previous target
+    research: int = 10  # frames at most between two full searches while the kept targets meet everything
+    aim: str = "slack"  # what the exact selection stays close to: "values" or "slack" (see aim())
+    greedy_full: bool = False  # Listing 5.4 with "at its maximum" counted as overvalued (see selection.greedy)
+    top: int = 8  # plans compared by movement
+    max_states: int = 200_000
+    frame_period: float = 1 / 30  # s between frames that carry no time
+
+    def __post_init__(self):
+        if self.selection not in SELECTIONS:
+            raise AnalysisError(f"unknown selection {self.selection!r} (expected one of {', '.join(SELECTIONS)})")
+        if self.aim not in AIMS:
+            raise AnalysisError(f"unknown aim {self.aim!r} (expected one of {', '.join(AIMS)})")
+        if self.targets not in TARGETS:
+            raise AnalysisError(f"unknown target generator {self.targets!r} (expected one of {', '.join(TARGETS)})")
+        if self.team not in (0, 1):
+            raise AnalysisError(f"team must be 0 or 1, got {self.team!r}")
+        if not (self.predict >= 0 and self.frame_period > 0 and self.top >= 1):
+            raise AnalysisError("predict must be >= 0, frame_period > 0 and top >= 1")
+
+    @classmethod
+    def thesis(cls, **kw) -> "ControllerSettings":
+        """The thesis's controller as written: greedy on Delaunay targets, no memory."""
+        return cls(selection="greedy", targets="delaunay", hysteresis=False, predict=0.0, **kw)
+
+    @property
+    def method(self) -> str:
+        return f"{self.selection}+{self.targets}" + ("+hysteresis" if self.hysteresis else "")
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+@dataclass(frozen=True, eq=False)
+class ControlState:
+    """What one frame leaves for the next: the frame count, the play, each robot's target
+    (N, 2), the plan's segment signatures (one per placed robot), the ball filter, and when the
+    segments were last searched and the best closeness found then."""
+
+    frame: int = 0
+    play: str | None = None
+    targets: np.ndarray | None = None
+    plan: tuple[int, ...] = ()
+    ball: BallTrack | None = None
+    searched: int = -1  # the frame of the last full search
+    best: float = np.inf  # the closeness of the best plan that search found
+    depth: np.ndarray | None = None  # (N,) m how deep each target lay when it was chosen
