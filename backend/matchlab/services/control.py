@@ -351,14 +351,18 @@ def table_5_6(numbers, methods: dict[str, ControllerSettings], *, frames: int = 
             (tf, tv) = THESIS_TABLE_5_6[(p, number)]
             row = {"play": p, "strategy": number, "published": {"controller": [tf[0], tv[0]],
                                                                 "simurosot": [tf[1], tv[1]], "mirosot": [tf[2], tv[2]]}}
+            rep = strategy.play(p)
+            row["variables"] = [f"{q.label}{q.relation}{q.robots}" for q in rep.requirements]
             for name in methods:
                 r = alone[name][p]
+                # Tables 5.7 / 5.8: each variable's mean over the frames, beside the representative
                 row[name] = {"controller": [round(r.frames_reproduced, 1), round(r.variables_met, 1)],
-                             "frames": r.frames}
+                             "frames": r.frames, "controller_means": [round(x, 2) for x in r.means]}
                 if simulate:
                     s = sim[name][p]
                     row[name]["simulation"] = [round(s.frames_reproduced, 1), round(s.variables_met, 1)]
                     row[name]["simulation_frames"] = s.frames
+                    row[name]["simulation_means"] = [round(x, 2) for x in s.means]
             rows.append(row)
     return {"frames": len(fs), "source": fs.source, "seed": seed, "minutes": minutes if simulate else None,
             "methods": {k: v.method for k, v in methods.items()}, "rows": rows}
