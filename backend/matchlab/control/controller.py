@@ -53,7 +53,8 @@ class Decision:
     (N,) the robots the plan placed (the others hold); ``counts`` (R,) the variable values the
     targets give and ``met`` (R,) bool which requirements they meet; ``candidates`` (A, 2) the
     targets generated; ``model`` the regions (for overlays); ``fallback`` why the team holds,
-    if it does; ``complete`` False when the exact search stopped at ``max_states``.
+    if it does; ``complete`` False when the exact search stopped at ``max_states``; ``kept``
+    when last frame's targets stood without a search.
     """
 
     play: str | None
@@ -70,6 +71,7 @@ class Decision:
     fallback: str | None = None
     problems: tuple[str, ...] = ()
     complete: bool = True
+    kept: bool = False  # last frame's targets stood: no search ran (no candidates)
 
     @property
     def labels(self) -> tuple[str, ...]:
@@ -121,7 +123,7 @@ def decide(strategy: Strategy, pitch: Pitch, ball, home, away, *, t: float | Non
     searched, best = state.searched, state.best
     if kept is not None:
         points, keys = kept
-        candidates, vertices, complete = points, np.zeros((0, 2)), True
+        candidates, vertices, complete = np.zeros((0, 2)), np.zeros((0, 2)), True
     else:
         points, keys, candidates, vertices, complete, best = step(model, robots, obs, settings, prev)
         searched = state.frame
@@ -134,7 +136,7 @@ def decide(strategy: Strategy, pitch: Pitch, ball, home, away, *, t: float | Non
     counts = sig.sum(axis=0).astype(np.int64)
     met = rep.met(counts, len(points))
     decision = Decision(rep.play, rep, targets, placed, counts, met, candidates, vertices, model, used,
-                        settings.method, None, obs.problems, complete)
+                        settings.method, None, obs.problems, complete, kept is not None)
     depth = np.full(len(hold), np.nan)
     if kept is not None and state.depth is not None:
         depth = state.depth  # a kept target keeps the depth it was chosen with

@@ -56,7 +56,8 @@ def describe(decision: Decision, strategy: str = "") -> dict | None:
         return {"play": None, "strategy": strategy, "method": decision.method, "fallback": decision.fallback,
                 "regions": [], "candidates": [], "targets": []}
     return {"play": decision.play, "strategy": strategy, "method": decision.method, "fallback": decision.fallback,
-            "reproduced": decision.reproduced, "regions": _regions(decision.model, decision.counts, decision.met),
+            "kept": decision.kept, "reproduced": decision.reproduced,
+            "regions": _regions(decision.model, decision.counts, decision.met),
             "candidates": _points(decision.candidates), "targets": _points(decision.targets[decision.placed])}
 
 
