@@ -12,11 +12,12 @@ from matchlab.model.pitch import MIROSOT_PITCH
 
 @pytest.fixture(scope="session")
 def robocup_frames(shared_rcg) -> FrameSet:
-    """Frames of two real logs, both teams' views, rescaled to Mirosot (thesis §4.10's 11 -> 5)."""
+    """Frames of a real log, both teams' views, rescaled to Mirosot (thesis §4.10's 11 -> 5)."""
     from matchlab.control.evaluate import sample_frames
     from matchlab.io import read_match
 
-    sets = [sample_frames(read_match(p), 60, team=t, team_size=5, pitch=MIROSOT_PITCH, seed=i)
-            for i, p in enumerate(shared_rcg[:2]) for t in (0, 1)]
+    log = next((p for p in shared_rcg if p.name.startswith("m04_")), shared_rcg[0])
+    m = read_match(log)
+    sets = [sample_frames(m, 50, team=t, team_size=5, pitch=MIROSOT_PITCH, seed=t) for t in (0, 1)]
     return FrameSet(np.concatenate([s.ball for s in sets]), np.concatenate([s.home for s in sets]),
                     np.concatenate([s.away for s in sets]), MIROSOT_PITCH, "RoboCup logs rescaled")

@@ -130,3 +130,39 @@ def test_ball_prediction_builds_the_regions_ahead_of_the_ball():
     for k in range(10):  # 1 m/s along x, frames 1/30 s apart
         d = c([-0.8 + k / 30, 0.0], f.home[0], f.away[0], t=k / 30)
     assert d.ball[0] == pytest.approx(-0.8 + 9 / 30 + 0.2, abs=0.02)
+
+
+def test_on_real_frames_ours_reproduces_every_frame_that_can_be(robocup_frames):
+    """RoboCup frames rescaled to Mirosot: wherever some placement of the five robots meets the
+    whole representative (found on a 1 cm grid of robot positions), ours finds one, measured by
+    the measurement's own counts; the thesis's method reproduces fewer."""
+    from matchlab.control.evaluate import controller_alone
+    from matchlab.control.segmentation import pack, pitch_model
+    from matchlab.control.selection import exact
+
+    f = robocup_frames
+    xs, ys = np.arange(-1.06, 1.06, 0.01), np.arange(-0.86, 0.86, 0.01)
+    gx, gy = np.meshgrid(xs, ys)
+    grid = np.stack([gx.ravel(), gy.ravel()], axis=1)
+    strategy = builtin(2)
+    possible = np.zeros(len(f), dtype=bool)
+    for t in range(len(f)):
+        rep = strategy.select(float(f.ball[t, 0]), 0)
+        sig, _ = pitch_model(rep, f.pitch, 0, f.ball[t], f.home[t], f.away[t]).evaluate(grid)
+        _, first = np.unique(pack(sig), return_index=True)
+        lo, hi = rep.bounds(5)
+        plans, _ = exact(sig[first], np.full(len(first), 5), 5, lo, hi, rep.values)
+        possible[t] = plans[0].met == len(lo)
+    reps, targets = controller_alone(strategy, f)
+    from matchlab.control.evaluate import counts, frame_plays
+
+    plays = frame_plays(strategy, f.ball, 0)
+    players = f.players(targets)
+    for rep in strategy.plays:
+        sel = plays == rep.play
+        met = rep.met(counts(rep, players[sel], f.ball[sel], f.pitch, 0), 5).all(axis=1)
+        assert met[possible[sel]].all(), rep.play
+    ours = {r.play: r.frames_reproduced for r in reps}
+    thesis = {r.play: r.frames_reproduced for r in controller_alone(strategy, f, ControllerSettings.thesis())[0]}
+    assert all(ours[p] > thesis[p] for p in ours)
+    assert possible.mean() > 0.8  # most real frames can be reproduced at all
