@@ -80,14 +80,6 @@ class Actions:
     def __len__(self) -> int:
         return len(self.points)
 
-    def take(self, idx: np.ndarray) -> "Actions":
-        return Actions(self.points[idx], self.effect[idx], self.keys[idx], self.margin[idx], self.vertices)
-
-
-def effect_matrix(model: PitchModel, points: np.ndarray) -> np.ndarray:
-    """Listing 5.3: (A, R) 0/1, whether a robot at each target adds to each variable."""
-    return model.signatures(points).astype(np.int8)
-
 
 # -- Listing 5.2, lines 10-35: the point features -------------------------------------------------
 

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 from matchlab.concepts.catalogue import strategy_catalogue
 from matchlab.concepts.catalogue.scaling import equivalent_rank, scale_value
-from matchlab.control.strategy import PLAYS, PlayRepresentative, requirement
+from matchlab.control.strategy import PlayRepresentative, requirement
 from matchlab.control.variables import CHAPTER5, rebuildable
 from matchlab.errors import AnalysisError
 
@@ -106,12 +106,6 @@ def representative_from_hub(concept: str, variables: Sequence[HubVariable], comm
     reqs = tuple(requirement(name, rel, value, label=labels.get(name, name), team_size=sizes[1])
                  for (name, rel), value in merged.items())
     return PlayRepresentative(play, reqs, source, None, tuple(notes))
-
-
-def check_play(play: str) -> str:
-    if play not in PLAYS:
-        raise AnalysisError(f"play must be one of {PLAYS}, got {play!r}")
-    return play
 
 
 def rescaled(strategy, team_size: int):
