@@ -7,9 +7,8 @@ from collections.abc import Iterable
 from sqlalchemy import asc, desc, func, select
 from sqlalchemy.orm import Session
 
-from matchlab.errors import NotFoundError
 from matchlab.store.models import AnalysisRunRow, HubRow, RepresentativeRow
-from matchlab.store.rows import get_row
+from matchlab.store.rows import require_row
 
 # The orders a page of hubs can be sorted by (ties: more support first, then storage order).
 HUB_SORTS = {"rectangle": HubRow.rectangle_number, "specificity": HubRow.specificity, "broadness": HubRow.broadness,
@@ -31,10 +30,7 @@ def add_run(session: Session, run: dict, hubs: Iterable[dict], representatives: 
 
 
 def get_run(session: Session, run_id: int) -> AnalysisRunRow:
-    run = get_row(session, AnalysisRunRow, run_id)
-    if run is None:
-        raise NotFoundError(f"analysis run {run_id} not found")
-    return run
+    return require_row(session, AnalysisRunRow, run_id, "analysis run")
 
 
 def list_runs(session: Session, *, concept: str | None = None, offset: int = 0, limit: int = 50) -> list[AnalysisRunRow]:

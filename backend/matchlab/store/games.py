@@ -5,9 +5,8 @@ from __future__ import annotations
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
-from matchlab.errors import NotFoundError
 from matchlab.store.models import GameRunRow
-from matchlab.store.rows import get_row
+from matchlab.store.rows import require_row
 
 
 def add_game_run(session: Session, *, game: str, params_json: str, input_hash: str, results_json: str,
@@ -20,10 +19,7 @@ def add_game_run(session: Session, *, game: str, params_json: str, input_hash: s
 
 
 def get_game_run(session: Session, run_id: int) -> GameRunRow:
-    run = get_row(session, GameRunRow, run_id)
-    if run is None:
-        raise NotFoundError(f"game run {run_id} not found")
-    return run
+    return require_row(session, GameRunRow, run_id, "game run")
 
 
 def list_game_runs(session: Session, *, game: str | None = None, offset: int = 0, limit: int = 50) -> list[GameRunRow]:

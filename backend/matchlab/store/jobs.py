@@ -5,9 +5,8 @@ from __future__ import annotations
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
-from matchlab.errors import NotFoundError
 from matchlab.store.models import JobRow
-from matchlab.store.rows import get_row
+from matchlab.store.rows import get_row, require_row
 
 
 def find_job(session: Session, job_id: int, *, for_update: bool = False) -> JobRow | None:
@@ -20,10 +19,7 @@ def find_job(session: Session, job_id: int, *, for_update: bool = False) -> JobR
 
 def get_job(session: Session, job_id: int) -> JobRow:
     """The job; NotFoundError when there is none."""
-    job = get_row(session, JobRow, job_id)
-    if job is None:
-        raise NotFoundError(f"job {job_id} not found")
-    return job
+    return require_row(session, JobRow, job_id, "job")
 
 
 def add_job(session: Session, **columns) -> JobRow:

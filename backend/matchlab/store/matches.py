@@ -12,7 +12,7 @@ from sqlalchemy.orm import Session
 from matchlab.errors import NotFoundError
 from matchlab.model.match import Match
 from matchlab.store.models import MatchFramesRow, MatchRow
-from matchlab.store.rows import get_row
+from matchlab.store.rows import get_row, require_row
 
 
 @dataclass(frozen=True)
@@ -68,10 +68,7 @@ def add_match(session: Session, match: Match, *, name: str | None = None) -> tup
 
 
 def get_match_row(session: Session, match_id: int) -> MatchRow:
-    row = get_row(session, MatchRow, match_id)
-    if row is None:
-        raise NotFoundError(f"match {match_id} not found")
-    return row
+    return require_row(session, MatchRow, match_id, "match")
 
 
 def load_match(session: Session, match_id: int) -> Match:

@@ -6,6 +6,8 @@ from typing import TypeVar
 
 from sqlalchemy.orm import Session
 
+from matchlab.errors import NotFoundError
+
 T = TypeVar("T")
 
 # No row id exceeds a 64-bit signed integer (SQLite's INTEGER; PostgreSQL's are smaller still), and
@@ -19,3 +21,11 @@ def get_row(session: Session, model: type[T], row_id: int) -> T | None:
     if not isinstance(row_id, int) or not -MAX_ROW_ID <= row_id <= MAX_ROW_ID:
         return None
     return session.get(model, row_id)
+
+
+def require_row(session: Session, model: type[T], row_id: int, what: str) -> T:
+    """:func:`get_row`, or NotFoundError "<what> <id> not found" (a 404 through the API)."""
+    row = get_row(session, model, row_id)
+    if row is None:
+        raise NotFoundError(f"{what} {row_id} not found")
+    return row
