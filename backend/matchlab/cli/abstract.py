@@ -86,6 +86,7 @@ def abstract(
     for note in rep["notes"]:
         typer.echo(f"note: {note}", err=True)
 
+
 def validation_lines(v: dict) -> list[str]:
     """The held-out accuracies, nested first (the headline), then the thesis's protocol."""
     names = ("best_single", "best_pair", "best_triple")

@@ -36,6 +36,7 @@ def events(
         typer.echo(f"  {t['name']:20s} goals {t['goals']:3d}  passes {t['passes']:4d} ({rate:5.1f} % "
                    f"successful)  shots {t['shots']:3d}  possession {t['possession_pct']:5.1f} %")
 
+
 def primitives(
     files: Annotated[list[Path], typer.Argument(help="log files")],
     concept: Annotated[str, typer.Option(help="WINNING STRATEGY, IN HOME, IN AWAY, IN POSSESSION, OUT OF "

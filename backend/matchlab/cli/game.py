@@ -51,7 +51,6 @@ def _table(title: str, names: list[str], rows: np.ndarray, extra: list, fmt: str
         typer.echo(f"{name[:14]:>14}{cells}{extra[i]:>9{fmt}}")
 
 
-
 def stpg(
     home: Annotated[str, typer.Option(help="home strategy (left team)")] = "Cooperative",
     away: Annotated[str, typer.Option(help="away strategy (right team)")] = "Team Grow",
@@ -105,6 +104,7 @@ def stpg(
            [round(v, 2) for v in r.mean_areas], ".2f", "average")
     typer.echo("ranking: " + ", ".join(r.ranking()))
 
+
 def voronoi(
     strategy: Annotated[str, typer.Option(help="a Table 3.5 strategy, Mix or 'all'")] = "all",
     games: Annotated[int, typer.Option(min=1)] = 100,
@@ -135,6 +135,7 @@ def voronoi(
         hist = " ".join(str(c) for c in d["histogram"]["counts"])
         typer.echo(f"{d['strategy']:<18}{d['wins']:>6}{d['mean_pct']:>9.1f}"
                    f"{d['median_pct']:>10.1f}  {hist}")
+
 
 def voronoi_rounds(
     home: Annotated[str, typer.Option(help="home placement strategy")] = "Mix",

@@ -11,6 +11,7 @@ import typer
 
 from matchlab.cli.output import command, echo_json, fail
 
+
 def _settings():
     from matchlab.settings import get_settings
     from matchlab.store.db import upgrade

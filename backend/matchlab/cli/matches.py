@@ -68,6 +68,7 @@ def serve(
     uvicorn.run(create_app(settings, migrate=False, worker_pool=True), host=settings.host,
                 port=settings.port, log_level="info")
 
+
 def migrate(as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False):
     """Create or upgrade the database schema (Alembic)."""
     from sqlalchemy.engine import make_url
@@ -87,12 +88,14 @@ def migrate(as_json: Annotated[bool, typer.Option("--json", help="print one JSON
     else:
         typer.echo(f"database at {shown} is up to date (revision {after})", err=True)
 
+
 def import_(
     paths: Annotated[list[Path], typer.Argument(help="log files or folders of logs")],
     as_json: Annotated[bool, typer.Option("--json", help="print a JSON report")] = False,
 ):
     """Read logs and store them (a file already stored, by sha256, is not stored twice)."""
     _import_paths(paths, as_json=as_json, quiet=False)
+
 
 def info(
     file: Annotated[Path, typer.Argument(help="a log file (.rcg, .rcg.gz, tracking .csv/.jsonl)")],
@@ -109,6 +112,7 @@ def info(
                f"{d['format']} v{d['format_version']})")
     typer.echo(f"{d['frames']} frames ({d['running_frames']} with the clock running) at "
                f"{d['frame_rate_hz']:g} Hz; pitch {d['pitch']['length']:g} x {d['pitch']['width']:g} m")
+
 
 def export(
     file: Annotated[Path, typer.Argument(help="a log file")],
