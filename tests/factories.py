@@ -59,4 +59,4 @@ def rcg_bytes(**kw) -> bytes:
 
 
 def rcg_gz(**kw) -> bytes:
-    return gzip.compress(rcg_bytes(**kw))
+    return gzip.compress(rcg_bytes(**kw), mtime=0)  # same bytes every call: uploads dedupe by sha256
