@@ -55,3 +55,23 @@ def test_tracking_logs_measure_like_robocup_logs():
     s = measure([m], "WINNING STRATEGY")
     assert s.shape == (2, 66) and not np.isnan(s.matrix).all(axis=0).any()
     assert s.column("x15")[0] == 1.0 and s.column("x3")[0] == 100.0
+
+
+def test_a_still_ball_and_a_goal_nobody_touched_are_events_too():
+    # issue 15, case 7: a small valid tracking CSV made /timeline, /events and analyse-match
+    # fail (ValueError in touches.py: no frame with a velocity jump; IndexError in shots.py: a
+    # goal with no touch to credit).
+    from matchlab.services.match_analysis import COMPUTE
+
+    rows = ["# matchlab-tracking: 1", "# league: mirosot", "# teams: Blue, Yellow", "# frame_rate_hz: 30",
+            "frame,t,team,id,x,y,theta,vx,vy,playmode,score_left,score_right"]
+    for f in range(4):
+        rows.append(f"{f},{f / 30:.4f},ball,0,0.0,0.0,,,,play_on,{int(f >= 2)},0")
+        rows.append(f"{f},{f / 30:.4f},left,1,-0.9,0.0,0.0,,,,,")
+        rows.append(f"{f},{f / 30:.4f},right,1,0.9,0.0,3.14,,,,,")
+    m = read_match(("\n".join(rows) + "\n").encode(), name="still.csv")
+    ev = detect_events(m)
+    assert len(ev.touches) == 0 and ev.team_summary(0)["goals"] == 1
+    assert ev.goals.scorer.tolist() == [-1]  # nobody to credit
+    for kind, compute in COMPUTE.items():
+        assert compute(m), kind

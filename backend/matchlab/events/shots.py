@@ -101,6 +101,12 @@ def find_shots_and_goals(match: Match, touches: Touches, seg: np.ndarray) -> tup
     is_shot = np.full(len(touches), -1, dtype=np.int64)
     is_shot[rows] = np.arange(rows.size)
     gf, gt = goal_frames(match)
+    if not len(touches):  # goals no touch can be credited with (a tracking log whose score just changes)
+        none = np.full(gf.size, -1, dtype=np.int64)
+        shots = Shots(touches.frame[rows], touches.team[rows], touches.slot[rows], rows.astype(np.int64),
+                      cross_y[rows], np.zeros(0, dtype=bool))
+        return shots, Goals(gf.astype(np.int64), gt.astype(np.int8), none.astype(np.int8), none.astype(np.int16),
+                            np.zeros(gf.size, dtype=bool), none)
     before = np.maximum(gf - 1, 0)
     last = np.searchsorted(touches.frame, gf, side="left") - 1
     has = last >= 0

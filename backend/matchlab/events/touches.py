@@ -195,7 +195,8 @@ def infer_touches(match: Match, reach: np.ndarray, *, min_dv: float | None = Non
     c = f - 1
     d = np.linalg.norm(match.players[c] - match.ball[c][:, None, None, :], axis=-1)
     near = d <= reach_factor * reach[c]
-    d = np.where(near, d, np.inf).reshape(c.size, -1)
+    # an explicit width: reshape(0, -1) cannot infer it when no frame has a velocity jump
+    d = np.where(near, d, np.inf).reshape(c.size, 2 * match.n_slots)
     best = np.argmin(d, axis=1) if c.size else np.zeros(0, np.int64)
     ok = np.isfinite(d[np.arange(c.size), best]) if c.size else np.zeros(0, bool)
     N = match.n_slots
