@@ -37,3 +37,20 @@ class NotFoundError(MatchlabError):
 
 class ConflictError(MatchlabError):
     """The request conflicts with the stored state."""
+
+
+class LimitExceeded(LogFormatError):
+    """An input is over one of the configured limits (frames, players, inflated size, ...).
+
+    ``setting`` is the environment variable that raises the limit, and the message names it, so
+    the person who sees the refusal knows what to change. ``too_large`` marks limits on size
+    (HTTP 413); the others are limits on content (422).
+    """
+
+    def __init__(self, message: str, *, setting: str, limit: float, source: str | None = None,
+                 line: int | None = None, too_large: bool = False):
+        self.detail = message
+        self.setting = setting
+        self.limit = limit
+        self.too_large = too_large
+        super().__init__(f"{message} (limit {limit:g}, {setting})", source=source, line=line)

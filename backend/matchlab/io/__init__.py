@@ -9,10 +9,11 @@ from __future__ import annotations
 from pathlib import Path
 
 from matchlab.errors import LogFormatError
+from matchlab.io.limits import ReadLimits, check_meta
 from matchlab.io.source import LogSource, open_source
 from matchlab.model.match import Match
 
-__all__ = ["read_match", "open_source", "LogSource", "detect_format"]
+__all__ = ["read_match", "open_source", "LogSource", "ReadLimits", "detect_format"]
 
 
 def detect_format(src: LogSource) -> str:
@@ -35,14 +36,21 @@ def detect_format(src: LogSource) -> str:
     )
 
 
-def read_match(src: str | Path | bytes | LogSource, *, name: str | None = None) -> Match:
-    """Read any supported log into a :class:`Match`."""
-    source = open_source(src, name=name)
+def read_match(src: str | Path | bytes | LogSource, *, name: str | None = None,
+               limits: ReadLimits | None = None) -> Match:
+    """Read any supported log into a :class:`Match`, within ``limits`` (the defaults when None).
+
+    Raises :class:`LogFormatError` (:class:`~matchlab.errors.LimitExceeded` for a limit) naming
+    the file and, where known, the line."""
+    source = open_source(src, name=name, limits=limits)
     fmt = detect_format(source)
     if fmt == "rcg":
         from matchlab.io.rcg import read_rcg
 
-        return read_rcg(source)
-    from matchlab.io.tracking import read_tracking
+        match = read_rcg(source)
+    else:
+        from matchlab.io.tracking import read_tracking
 
-    return read_tracking(source, fmt)
+        match = read_tracking(source, fmt)
+    check_meta(match.meta, source.limits, source.name)
+    return match

@@ -19,12 +19,15 @@ metres per cycle to m/s and angles from degrees to radians.
 
 from __future__ import annotations
 
+import math
 import re
 from datetime import datetime
+from itertools import compress
 
 import numpy as np
 
 from matchlab.errors import LogFormatError
+from matchlab.io.limits import exceeded
 from matchlab.io.scan import BAD, NEWLINE, scan
 from matchlab.io.source import LogSource
 from matchlab.model.match import Match, MatchMeta, TeamInfo
@@ -92,7 +95,7 @@ def read_rcg(src: LogSource) -> Match:
     chunk is being inflated (see :meth:`LogSource.chunks`).
     """
     body = _Body(src)
-    for first_lineno, lines in _chunked_lines(src):
+    for first_lineno, lines in src.line_batches():
         body.feed(first_lineno, lines)
     if body.version is None:
         raise _fail(src, "empty file")
@@ -102,27 +105,6 @@ def read_rcg(src: LogSource) -> Match:
     kinds = np.concatenate(body.kinds) if len(body.kinds) > 1 else body.kinds[0]
     frames = _parse_shows(src, values, kinds, body.show_lineno)
     return _build_match(src, body.version, body.header, frames, body.events, body.show_lineno)
-
-
-def _chunked_lines(src: LogSource):
-    """(line number of the first line, complete lines) per decompressed chunk."""
-    pending = b""
-    lineno = 1
-    for chunk in src.chunks():
-        buf = pending + chunk if pending else chunk
-        cut = buf.rfind(b"\n")
-        if cut < 0:
-            pending = buf
-            continue
-        pending = buf[cut + 1:]
-        head = buf[:cut]
-        if b"\r" in head:
-            head = head.replace(b"\r\n", b"\n")
-        lines = head.split(b"\n")
-        yield lineno, lines
-        lineno += len(lines)
-    if pending:
-        yield lineno, [pending.rstrip(b"\r")]
 
 
 class _Body:
@@ -137,6 +119,7 @@ class _Body:
         self.events: list[tuple[int, str, tuple]] = []  # (show index it precedes, kind, payload)
         self.values: list[np.ndarray] = []
         self.kinds: list[np.ndarray] = []
+        self.meta_bytes = 0  # header lines and msg texts, kept as the match's metadata
 
     def feed(self, first_lineno: int, lines: list[bytes]) -> None:
         i = 0
@@ -158,15 +141,20 @@ class _Body:
         h = self.header
         while i < len(lines):
             line = lines[i]
+            if line.startswith((b"(server_param ", b"(player_param ", b"(player_type ")):
+                self._count_meta(len(line), first_lineno + i)
             if line.startswith(b"(server_param "):
                 h["server_param"] = _parse_params(line[len(b"(server_param "):])
             elif line.startswith(b"(player_param "):
                 h["player_param"] = _parse_params(line[len(b"(player_param "):])
             elif line.startswith(b"(player_type "):
                 params = _parse_params(line[len(b"(player_type "):])
-                if "id" not in params:
-                    raise _fail(self.src, "player_type line without an id", first_lineno + i)
-                h["player_types"][int(params["id"])] = params
+                if not isinstance(params.get("id"), int):
+                    raise _fail(self.src, "player_type line without an integer id", first_lineno + i)
+                bad = next((k for k, v in params.items() if not isinstance(v, (int, float)) or not math.isfinite(v)), None)
+                if bad is not None:  # rcssserver writes only numbers here, and the events use them
+                    raise _fail(self.src, f"player_type parameter {bad} is not a finite number", first_lineno + i)
+                h["player_types"][params["id"]] = params
             else:
                 self.in_header = False
                 break
@@ -176,11 +164,15 @@ class _Body:
     def _classify(self, first_lineno: int, lines: list[bytes], start: int) -> list[bytes]:
         src, events, show_lineno = self.src, self.events, self.show_lineno
         shows: list[bytes] = []
-        for i in range(start, len(lines)):
+        # compress() skips the empty lines in C: a file of blank lines costs no Python loop
+        for i in compress(range(start, len(lines)), lines[start:]):
             line = lines[i]
             if line.startswith(b"(show "):
                 shows.append(line)
                 show_lineno.append(first_lineno + i)
+                if len(show_lineno) > self.src.limits.max_frames:
+                    raise exceeded("more show lines (frames) than the limit", "max_frames",
+                                   self.src.limits.max_frames, source=src.name, line=first_lineno + i)
                 continue
             if not line.strip():
                 continue
@@ -202,6 +194,7 @@ class _Body:
                 m = _MSG.match(line)
                 if m is None:
                     raise _fail(src, "malformed msg line", lineno)
+                self._count_meta(len(m.group(3)), lineno)
                 events.append((n, "msg", (int(m.group(1)), int(m.group(2)), m.group(3).decode("utf-8", "replace"))))
             elif line.startswith(_IGNORED):
                 continue
@@ -211,6 +204,13 @@ class _Body:
                 preview = line[:40].decode("latin-1").encode("unicode_escape").decode()
                 raise _fail(src, f"unrecognised line '{preview}'", lineno)
         return shows
+
+    def _count_meta(self, size: int, lineno: int) -> None:
+        self.meta_bytes += size
+        limit = self.src.limits.max_meta_bytes
+        if self.meta_bytes > limit:
+            raise exceeded("header and message lines hold more metadata than the limit", "max_meta_bytes", limit,
+                           source=self.src.name, line=lineno)
 
 
 def _header_version(src: LogSource, first: bytes) -> int:
@@ -258,6 +258,10 @@ def _parse_shows(src: LogSource, values: np.ndarray, kinds: np.ndarray, show_lin
 
     if (word_kind == BAD).any():
         raise bad_tokens(words[word_kind == BAD], "show line holds a malformed number")
+    # numbers beyond what a float or the int32 fields hold (1e309, 99999999999) are not a log's
+    huge = (kinds == 0) & ~(np.abs(values) < 2.0**31)
+    if huge.any():
+        raise bad_tokens(np.flatnonzero(huge), "show line holds a number out of range")
 
     # (show CYCLE ((b) X Y VX VY) ...)
     ok = (kinds[line_start] == ord("s")) & (kinds[np.minimum(line_start + 1, kinds.size - 1)] == 0)
@@ -279,6 +283,10 @@ def _parse_shows(src: LogSource, values: np.ndarray, kinds: np.ndarray, show_lin
     if P == 0 or (per_line != P).any():
         i = int(np.flatnonzero(per_line != P)[0]) if P else 0
         raise _fail(src, f"show line has {per_line[i]} players, the first show line has {P}", show_lineno[i])
+    per_team = max(int((kinds[starts[:P]] == _K_L).sum()), int((kinds[starts[:P]] == _K_R).sum()))
+    if per_team > src.limits.max_players_per_team:
+        raise exceeded(f"a team of {per_team} players", "max_players_per_team", src.limits.max_players_per_team,
+                       source=src.name, line=show_lineno[0])
     nxt = _next_word_finder(words, kinds.size)
     size = kinds.size
     def at(idx: np.ndarray) -> np.ndarray:
@@ -357,8 +365,10 @@ def _build_match(src: LogSource, version: int, header: dict, fr: dict, events, s
     T, P = fr["cycle"].size, fr["P"]
     teams, slot, N, ids = _slot_layout(fr["side"], fr["unum"])
     sp = header["server_param"]
-    step_ms = float(sp.get("simulator_step", 100) or 100)
-    rate = 1000.0 / step_ms
+    step = sp.get("simulator_step", 100) or 100
+    if isinstance(step, bool) or not isinstance(step, (int, float)) or not (math.isfinite(step) and step > 0):
+        raise _fail(src, f"server_param parameter simulator_step is not a positive number: {str(step)[:40]!r}")
+    rate = 1000.0 / float(step)
 
     # rcssserver lists l1..lN then r1..rN: then the team layout is a plain reshape.
     plain = P == 2 * N and (teams == np.repeat([0, 1], N)).all() and (slot == np.tile(np.arange(N), 2)).all()
@@ -393,22 +403,33 @@ def _build_match(src: LogSource, version: int, header: dict, fr: dict, events, s
 
     types = header["player_types"]
     default_type = types.get(0, {})
-    player_size = float(default_type.get("player_size", sp.get("player_size", 0.3)))
-    ball_size = float(sp.get("ball_size", 0.085))
-    margin = float(default_type.get("kickable_margin", sp.get("kickable_margin", 0.7)))
-    speed_max = float(default_type.get("player_speed_max", sp.get("player_speed_max", 1.05)))
-    accel = float(sp.get("dash_power_rate", default_type.get("dash_power_rate", 0.006))) * float(sp.get("maxpower", 100))
+
+    def num(key: str, default: float, *, first: dict | None = None) -> float:
+        # a parameter line's value, as a finite number (the log's own, else rcssserver's default)
+        where, v = ("player_type 0", first[key]) if first is not None and key in first else ("server_param", sp.get(key, default))
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise _fail(src, f"{where} parameter {key} is not a finite number: {str(v)[:40]!r}")
+        return float(v)
+
+    player_size = num("player_size", 0.3, first=default_type)
+    ball_size = num("ball_size", 0.085)
+    margin = num("kickable_margin", 0.7, first=default_type)
+    speed_max = num("player_speed_max", 1.05, first=default_type)
+    # here the server's own dash_power_rate comes first, the default type's after it
+    rate_of_dash = num("dash_power_rate", 0.0) if "dash_power_rate" in sp else \
+        num("dash_power_rate", 0.006, first=default_type)
+    accel = rate_of_dash * num("maxpower", 100)
     constants = LeagueConstants(
         player_radius=player_size,
         ball_radius=ball_size,
         kickable_distance=player_size + ball_size + margin,
         player_max_speed=speed_max * rate,
         player_max_accel=accel * rate * rate,
-        ball_max_speed=float(sp.get("ball_speed_max", 3.0)) * rate,
-        extra={"catchable_area_l": sp.get("catchable_area_l"), "catchable_area_w": sp.get("catchable_area_w"),
-               "tackle_dist": sp.get("tackle_dist"), "control_radius": sp.get("control_radius")},
+        ball_max_speed=num("ball_speed_max", 3.0) * rate,
+        extra={k: num(k, 0.0) if k in sp else None
+               for k in ("catchable_area_l", "catchable_area_w", "tackle_dist", "control_radius")},
     )
-    goal_width = float(sp.get("goal_width", ROBOCUP_2D_PITCH.goal_width))
+    goal_width = num("goal_width", ROBOCUP_2D_PITCH.goal_width)
     pitch = Pitch(**{**ROBOCUP_2D_PITCH.to_dict(), "goal_width": goal_width})
     meta = MatchMeta(
         league="robocup2d",

@@ -20,11 +20,9 @@ from functools import cached_property
 from pathlib import Path
 
 from matchlab.errors import LogFormatError
+from matchlab.io.limits import ReadLimits, exceeded
 
 GZIP_MAGIC = b"\x1f\x8b"
-# Decompressed logs larger than this are refused (a full rcg is ~25 MB); protects against
-# gzip bombs arriving through the upload endpoint.
-DEFAULT_MAX_DECOMPRESSED = 1 << 30
 CHUNK = 4 << 20
 
 
@@ -34,7 +32,9 @@ class LogSource:
     raw: bytes = field(repr=False)
     sha256: str
     compressed: bool = False
-    max_decompressed: int = DEFAULT_MAX_DECOMPRESSED
+    # What the readers accept (frames, players, line length, ...); gzip bombs are refused while
+    # inflating, at max_inflate_ratio x the compressed size (see ReadLimits.inflated_allowance).
+    limits: ReadLimits = field(default_factory=ReadLimits)
 
     @cached_property
     def data(self) -> bytes:
@@ -59,8 +59,52 @@ class LogSource:
             return
         yield from _threaded(self._inflate(size))
 
+    def line_batches(self) -> Iterator[tuple[int, list[bytes]]]:
+        """(number of the first line, complete lines without their ends) per inflated chunk.
+
+        A line longer than ``limits.max_line_bytes`` is refused as soon as it is seen, so a file
+        of one endless line costs no more than the limit."""
+        pending = b""
+        lineno = 1
+        longest = self.limits.max_line_bytes
+        for chunk in self.chunks():
+            buf = pending + chunk if pending else chunk
+            cut = buf.rfind(b"\n")
+            if cut < 0:
+                pending = buf
+                if len(pending) > longest:
+                    raise self._long_line(lineno)
+                continue
+            pending = buf[cut + 1:]
+            head = buf[:cut]
+            if b"\r" in head:
+                head = head.replace(b"\r\n", b"\n")
+            if len(head) > longest:
+                self._check_lengths(head, lineno, longest)
+            lines = head.split(b"\n")
+            yield lineno, lines
+            lineno += len(lines)
+            if len(pending) > longest:
+                raise self._long_line(lineno)
+        if pending:
+            yield lineno, [pending.rstrip(b"\r")]
+
+    def _check_lengths(self, text: bytes, lineno: int, longest: int) -> None:
+        import numpy as np
+
+        ends = np.flatnonzero(np.frombuffer(text, dtype=np.uint8) == 10)
+        lengths = np.diff(ends, prepend=-1, append=len(text)) - 1
+        over = np.flatnonzero(lengths > longest)
+        if over.size:
+            raise self._long_line(lineno + int(over[0]))
+
+    def _long_line(self, lineno: int) -> LogFormatError:
+        return exceeded("line longer than the limit", "max_line_bytes", self.limits.max_line_bytes,
+                        source=self.name, line=lineno)
+
     def _inflate(self, size: int) -> Iterator[bytes]:
         total = 0
+        allowance = self.limits.inflated_allowance(len(self.raw))
         rest = self.raw
         # A gzip file may hold several members (e.g. `cat a.gz b.gz`); rcssserver writes one.
         while rest:
@@ -73,8 +117,8 @@ class LogSource:
                     raise LogFormatError(f"corrupt gzip data ({exc})", source=self.name) from None
                 pending = d.unconsumed_tail
                 total += len(out)
-                if total > self.max_decompressed:
-                    raise LogFormatError(f"decompressed log exceeds {self.max_decompressed} bytes", source=self.name)
+                if total > allowance:
+                    raise self._bomb(allowance)
                 if out:
                     yield out
                 if d.eof or not pending and not out:
@@ -87,6 +131,15 @@ class LogSource:
                 break  # trailing garbage after the last member; gzip(1) ignores it too
         if total == 0:
             raise LogFormatError("empty file (inside gzip)", source=self.name)
+
+    def _bomb(self, allowance: int) -> LogFormatError:
+        lim = self.limits
+        if allowance >= lim.max_inflated_bytes:
+            return exceeded(f"inflates to more than {allowance} bytes", "max_inflated_bytes",
+                            lim.max_inflated_bytes, source=self.name, too_large=True)
+        return exceeded(f"inflates to more than {allowance} bytes, over {lim.max_inflate_ratio:g} times its "
+                        f"{len(self.raw)} gzip bytes", "max_inflate_ratio", lim.max_inflate_ratio,
+                        source=self.name, too_large=True)
 
 
 _DONE = object()
@@ -130,7 +183,7 @@ def open_source(
     src: str | Path | bytes | LogSource,
     *,
     name: str | None = None,
-    max_decompressed: int = DEFAULT_MAX_DECOMPRESSED,
+    limits: ReadLimits | None = None,
 ) -> LogSource:
     """Read ``src`` (a path or raw bytes); gzip is detected by its magic bytes."""
     if isinstance(src, LogSource):
@@ -149,6 +202,10 @@ def open_source(
         name = name or "<bytes>"
     if not raw:
         raise LogFormatError("empty file", source=name)
+    limits = limits or ReadLimits()
+    if len(raw) > limits.max_inflated_bytes and not raw.startswith(GZIP_MAGIC):
+        raise exceeded(f"{len(raw)} bytes of text", "max_inflated_bytes", limits.max_inflated_bytes,
+                       source=name, too_large=True)
     digest = hashlib.sha256(raw).hexdigest()
     return LogSource(name=name, raw=raw, sha256=digest, compressed=raw.startswith(GZIP_MAGIC),
-                     max_decompressed=max_decompressed)
+                     limits=limits)

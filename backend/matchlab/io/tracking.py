@@ -39,11 +39,14 @@ import csv
 import io
 import json
 import math
+from array import array
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import numpy as np
 
 from matchlab.errors import LogFormatError
+from matchlab.io.limits import exceeded
 from matchlab.io.source import LogSource
 from matchlab.model.match import Match, MatchMeta, TeamInfo
 from matchlab.model.pitch import LEAGUE_CONSTANTS, LEAGUE_PITCHES, MIROSOT_CONSTANTS, LeagueConstants, Pitch
@@ -51,6 +54,12 @@ from matchlab.model.pitch import LEAGUE_CONSTANTS, LEAGUE_PITCHES, MIROSOT_CONST
 REQUIRED = ("frame", "t", "team", "id", "x", "y", "theta")
 OPTIONAL = ("vx", "vy", "playmode", "score_left", "score_right")
 _TEAMS = {"left": 0, "right": 1, "l": 0, "r": 1, "0": 0, "1": 1}
+BALL = 2
+# Format constraints (not settings): play modes are stored as int16 codes; scores as int16.
+MAX_PLAYMODES = 1000
+MAX_PLAYMODE_CHARS = 64
+MAX_SCORE = 32767
+MAX_INTEGER = 2**53  # frame numbers and ids are read through float: exact up to here
 
 
 def sniff(head: bytes, name: str = "") -> str | None:
@@ -67,189 +76,374 @@ def _fail(src: LogSource, msg: str, line: int | None = None) -> LogFormatError:
     return LogFormatError(msg, source=src.name, line=line)
 
 
-def _rows_csv(src: LogSource) -> tuple[dict, list[tuple[int, dict]]]:
-    try:
-        text = src.data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise _fail(src, f"not UTF-8 text ({exc.reason} at byte {exc.start})") from None
-    lines = text.splitlines()
-    meta: dict = {}
-    i = 0
-    while i < len(lines) and (lines[i].startswith("#") or not lines[i].strip()):
-        body = lines[i].lstrip("#").strip()
-        if ":" in body:
-            key, value = body.split(":", 1)
-            meta[key.strip()] = value.strip()
-        i += 1
-    if i >= len(lines):
+def _shown(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+class _Rows:
+    """The rows of a tracking log as compact columns (8 bytes a value, not a dict a row), with
+    the limits on frames, rows and players checked as each row arrives."""
+
+    def __init__(self, src: LogSource):
+        self.src = src
+        lim = src.limits
+        self.max_frames = lim.max_frames
+        self.max_players = lim.max_players_per_team
+        self.max_rows = lim.max_frames * (2 * lim.max_players_per_team + 1)
+        self.frame, self.id, self.line = array("q"), array("q"), array("q")
+        self.team = array("b")
+        self.t, self.x, self.y, self.theta, self.vx, self.vy = (array("d") for _ in range(6))
+        self.mode = array("i")  # index into self.modes, -1 where the row gives none
+        self.modes: dict[str, int] = {}
+        self.score_l, self.score_r = array("i"), array("i")  # -1 where the row gives none
+        self.ids: tuple[set[int], set[int]] = (set(), set())
+        self.frames = 0
+        self.frame_t: dict[int, float] = {}
+        self._last: int | None = None
+
+    def __len__(self) -> int:
+        return len(self.frame)
+
+    def number(self, value, key: str, line: int, *, optional: bool = False) -> float:
+        if value is None or value == "":
+            if optional:
+                return math.nan
+            raise _fail(self.src, f"field '{key}' is empty", line)
+        try:
+            v = float(value)
+        except (TypeError, ValueError, OverflowError):
+            raise _fail(self.src, f"field '{key}' is not a number: {_shown(value)}", line) from None
+        if not math.isfinite(v) and not (optional and math.isnan(v)):
+            raise _fail(self.src, f"field '{key}' is not a finite number: {_shown(value)}", line)
+        return v
+
+    def integer(self, value, key: str, line: int) -> int:
+        try:
+            v = float(value)
+        except (TypeError, ValueError, OverflowError):
+            v = math.nan
+        if not (math.isfinite(v) and abs(v) <= MAX_INTEGER):
+            raise _fail(self.src, f"field '{key}' is not an integer: {_shown(value)}", line)
+        return int(v)
+
+    def add(self, line: int, get: Callable[[str], object]) -> None:
+        src = self.src
+        frame = self.integer(get("frame"), "frame", line)
+        if frame != self._last:
+            if self._last is not None and frame < self._last:
+                raise _fail(src, f"frame {frame} comes after frame {self._last} (frames must ascend)", line)
+            self.frames += 1
+            if self.frames > self.max_frames:
+                raise exceeded("more frames than the limit", "max_frames", self.max_frames, source=src.name, line=line)
+            self._last = frame
+            self.t.append(self.number(get("t"), "t", line))
+        else:
+            self.t.append(self.t[-1])  # a frame's time is its first row's
+        raw_team = get("team")
+        name = str(raw_team).strip().lower()
+        team = BALL if name == "ball" else _TEAMS.get(name, -1)
+        if team < 0:
+            raise _fail(src, f"field 'team' must be left, right or ball, not {_shown(raw_team)}", line)
+        x, y = self.number(get("x"), "x", line), self.number(get("y"), "y", line)
+        theta = self.number(get("theta"), "theta", line, optional=True)
+        vx, vy = self.number(get("vx"), "vx", line, optional=True), self.number(get("vy"), "vy", line, optional=True)
+        rid = 0
+        if team != BALL:
+            rid = self.integer(get("id"), "id", line)
+            ids = self.ids[team]
+            if rid not in ids:
+                ids.add(rid)
+                if len(ids) > self.max_players:
+                    raise exceeded(f"more than {self.max_players} player ids for the {('left', 'right')[team]} team",
+                                   "max_players_per_team", self.max_players, source=src.name, line=line)
+        mode = get("playmode")
+        code = -1
+        if mode not in (None, ""):
+            mode = str(mode)
+            if len(mode) > MAX_PLAYMODE_CHARS:
+                raise _fail(src, f"field 'playmode' is longer than {MAX_PLAYMODE_CHARS} characters", line)
+            code = self.modes.setdefault(mode, len(self.modes))
+            if len(self.modes) > MAX_PLAYMODES:
+                raise _fail(src, f"more than {MAX_PLAYMODES} different play modes", line)
+        sl, sr = get("score_left"), get("score_right")
+        if sl not in (None, "") and sr not in (None, ""):
+            sl, sr = self.score(sl, "score_left", line), self.score(sr, "score_right", line)
+        else:
+            sl = sr = -1
+        if len(self.frame) >= self.max_rows:
+            raise exceeded(f"more rows than {self.max_frames} frames of 2 x {self.max_players} players and a ball",
+                           "max_frames", self.max_frames, source=src.name, line=line)
+        self.frame.append(frame)
+        self.team.append(team)
+        self.id.append(rid)
+        self.line.append(line)
+        for col, v in ((self.x, x), (self.y, y), (self.theta, theta), (self.vx, vx), (self.vy, vy)):
+            col.append(v)
+        self.mode.append(code)
+        self.score_l.append(sl)
+        self.score_r.append(sr)
+
+    def score(self, value, key: str, line: int) -> int:
+        v = self.number(value, key, line)
+        if not 0 <= v <= MAX_SCORE:
+            raise _fail(self.src, f"field '{key}' must be a score from 0 to {MAX_SCORE}, not {_shown(value)}", line)
+        return int(v)
+
+
+class _Meta(dict):
+    """Metadata as read, with its size counted against ``max_meta_bytes`` as it grows."""
+
+    def __init__(self, src: LogSource):
+        super().__init__()
+        self.src = src
+        self.size = 0
+
+    def count(self, size: int, line: int) -> None:
+        self.size += size
+        limit = self.src.limits.max_meta_bytes
+        if self.size > limit:
+            raise exceeded("metadata larger than the limit", "max_meta_bytes", limit, source=self.src.name, line=line)
+
+
+def _text_lines(src: LogSource) -> Iterator[tuple[int, str]]:
+    for first, lines in src.line_batches():
+        for k, raw in enumerate(lines):
+            try:
+                yield first + k, raw.decode("utf-8")
+            except UnicodeDecodeError as exc:
+                raise _fail(src, f"not UTF-8 text ({exc.reason} at byte {exc.start} of the line)", first + k) from None
+
+
+def _rows_csv(src: LogSource) -> tuple[_Meta, _Rows]:
+    meta = _Meta(src)
+    lines = _text_lines(src)
+    header_line = None
+    for n, text in lines:
+        if text.startswith("#") or not text.strip():
+            meta.count(len(text), n)
+            body = text.lstrip("#").strip()
+            if ":" in body:
+                key, value = body.split(":", 1)
+                meta[key.strip()] = value.strip()
+            continue
+        header_line = n
+        header = next(csv.reader([text]), [])
+        break
+    if header_line is None:
         raise _fail(src, "no header row (expected 'frame,t,team,id,x,y,theta')")
-    reader = csv.DictReader(lines[i:])
-    header = reader.fieldnames or []
     missing = [c for c in REQUIRED if c not in header]
     if missing:
-        raise _fail(src, f"header lacks column(s) {', '.join(missing)}", i + 1)
-    rows = [(i + reader.line_num, row) for row in reader]  # line_num counts the header too
+        raise _fail(src, f"header lacks column(s) {', '.join(missing)}", header_line)
+    index = {c: header.index(c) for c in REQUIRED + OPTIONAL if c in header}
+    rows = _Rows(src)
+    reader = csv.reader(text for _, text in lines)
+    for values in reader:
+        if not values:
+            continue
+        line = header_line + reader.line_num  # line_num counts the lines the reader consumed
+        rows.add(line, lambda key: values[index[key]] if key in index and index[key] < len(values) else None)
     if "teams" in meta:
         meta["teams"] = [t.strip() for t in str(meta["teams"]).split(",")]
     return meta, rows
 
 
-def _rows_jsonl(src: LogSource) -> tuple[dict, list[tuple[int, dict]]]:
-    rows = []
-    meta: dict = {}
-    for n, raw in enumerate(src.data.split(b"\n"), start=1):
+def _rows_jsonl(src: LogSource) -> tuple[_Meta, _Rows]:
+    meta = _Meta(src)
+    rows = _Rows(src)
+    for n, raw in _text_lines(src):
         if not raw.strip():
             continue
         try:
             obj = json.loads(raw)
         except ValueError as exc:
-            raise _fail(src, f"invalid JSON ({exc.msg})", n) from None
+            raise _fail(src, f"invalid JSON ({getattr(exc, 'msg', exc)})", n) from None
         if not isinstance(obj, dict):
             raise _fail(src, "each line must be a JSON object", n)
         if "matchlab_tracking" in obj:
-            meta = dict(obj.get("meta") or {})
+            given = obj.get("meta") or {}
+            if not isinstance(given, dict):
+                raise _fail(src, "'meta' must be a JSON object", n)
+            meta.count(len(raw), n)
+            meta.update(given)
             continue
         missing = [c for c in REQUIRED if c not in obj]
         if missing:
             raise _fail(src, f"row lacks key(s) {', '.join(missing)}", n)
-        rows.append((n, obj))
+        rows.add(n, obj.get)
     return meta, rows
-
-
-def _float(src: LogSource, row: dict, key: str, line: int, *, allow_empty: bool = False) -> float:
-    value = row.get(key)
-    if value is None or value == "":
-        if allow_empty:
-            return math.nan
-        raise _fail(src, f"field '{key}' is empty", line)
-    try:
-        return float(value)
-    except (TypeError, ValueError):
-        raise _fail(src, f"field '{key}' is not a number: {value!r}", line) from None
 
 
 def read_tracking(src: LogSource, fmt: str) -> Match:
     meta, rows = (_rows_jsonl if fmt == "tracking-jsonl" else _rows_csv)(src)
-    if not rows:
+    if not len(rows):
         raise _fail(src, "the log has no frames (no data rows)")
-    frames: dict[int, dict] = {}
-    ids: list[set[int]] = [set(), set()]
-    order: list[int] = []
-    for line, row in rows:
-        try:
-            frame = int(float(row["frame"]))
-        except (TypeError, ValueError):
-            raise _fail(src, f"field 'frame' is not an integer: {row['frame']!r}", line) from None
-        team = str(row["team"]).strip().lower()
-        if frame not in frames:
-            if order and frame < order[-1]:
-                raise _fail(src, f"frame {frame} comes after frame {order[-1]} (frames must ascend)", line)
-            order.append(frame)
-            frames[frame] = {"t": _float(src, row, "t", line), "objects": {}, "line": line}
-        entry = frames[frame]
-        values = (_float(src, row, "x", line), _float(src, row, "y", line),
-                  _float(src, row, "theta", line, allow_empty=True),
-                  _float(src, row, "vx", line, allow_empty=True), _float(src, row, "vy", line, allow_empty=True))
-        if team == "ball":
-            entry["ball"] = values
-        elif team in _TEAMS:
-            try:
-                rid = int(float(row["id"]))
-            except (TypeError, ValueError):
-                raise _fail(src, f"field 'id' is not an integer: {row['id']!r}", line) from None
-            side = _TEAMS[team]
-            ids[side].add(rid)
-            entry["objects"][(side, rid)] = values
-        else:
-            raise _fail(src, f"field 'team' must be left, right or ball, not {row['team']!r}", line)
-        if row.get("playmode"):
-            entry["playmode"] = str(row["playmode"])
-        if row.get("score_left") not in (None, "") and row.get("score_right") not in (None, ""):
-            entry["score"] = (int(_float(src, row, "score_left", line)), int(_float(src, row, "score_right", line)))
-    return _assemble(src, fmt, meta, frames, order, ids)
+    return _assemble(src, fmt, meta, rows)
 
 
-def _assemble(src, fmt, meta, frames, order, ids) -> Match:
-    T = len(order)
-    slots = [sorted(s) for s in ids]
+def _last_per_key(key: np.ndarray) -> np.ndarray:
+    """Indices of the last row of each distinct key (a later row of the same object wins)."""
+    rev = key[::-1]
+    _, first = np.unique(rev, return_index=True)
+    return key.size - 1 - first
+
+
+def _filled(codes: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """Per frame (last row ``ends``): the row index of the latest code >= 0 so far, or -1."""
+    idx = np.where(codes >= 0, np.arange(codes.size), -1)
+    np.maximum.accumulate(idx, out=idx)
+    return idx[ends]
+
+
+def _assemble(src: LogSource, fmt: str, meta: _Meta, rows: _Rows) -> Match:
+    frame = np.frombuffer(rows.frame, dtype=np.int64)
+    team = np.frombuffer(rows.team, dtype=np.int8)
+    rid = np.frombuffer(rows.id, dtype=np.int64)
+    new = np.ones(frame.size, dtype=bool)
+    new[1:] = frame[1:] != frame[:-1]
+    starts = np.flatnonzero(new)
+    ends = np.append(starts[1:], frame.size) - 1
+    fi = np.cumsum(new) - 1  # frame index of every row
+    T = starts.size
+    t = np.frombuffer(rows.t, dtype=np.float64)[starts].copy()
+    cols = {k: np.frombuffer(getattr(rows, k), dtype=np.float64) for k in ("x", "y", "theta", "vx", "vy")}
+
+    is_ball = team == BALL
+    if not is_ball.any():
+        raise _fail(src, "no ball rows (team 'ball')")
+    slots = [sorted(s) for s in rows.ids]
     N = max(1, len(slots[0]), len(slots[1]))
-    index = {(side, rid): k for side in (0, 1) for k, rid in enumerate(slots[side])}
     players = np.full((T, 2, N, 2), np.nan)
     vel = np.full((T, 2, N, 2), np.nan)
     body = np.full((T, 2, N), np.nan)
     ball = np.full((T, 2), np.nan)
     ball_vel = np.full((T, 2), np.nan)
-    t = np.zeros(T)
+    for side in (0, 1):
+        sel = np.flatnonzero(team == side)
+        if not sel.size:
+            continue
+        slot = np.searchsorted(np.asarray(slots[side], dtype=np.int64), rid[sel])
+        last = _last_per_key(fi[sel] * N + slot)
+        keep, f, k = sel[last], fi[sel[last]], slot[last]
+        players[f, side, k] = np.stack([cols["x"][keep], cols["y"][keep]], axis=1)
+        vel[f, side, k] = np.stack([cols["vx"][keep], cols["vy"][keep]], axis=1)
+        body[f, side, k] = cols["theta"][keep]
+    sel = np.flatnonzero(is_ball)
+    keep = sel[_last_per_key(fi[sel])]
+    ball[fi[keep]] = np.stack([cols["x"][keep], cols["y"][keep]], axis=1)
+    ball_vel[fi[keep]] = np.stack([cols["vx"][keep], cols["vy"][keep]], axis=1)
+
+    # Play mode and score hold from the row that last gave them (the metadata's mode before).
+    mode_codes = np.frombuffer(rows.mode, dtype=np.int32)
+    at = _filled(mode_codes, ends)
+    given_names = list(rows.modes)
+    initial = str(meta.get("playmode", "play_on"))
+    labels = [given_names[mode_codes[i]] if i >= 0 else initial for i in at.tolist()]
     names: list[str] = []
     code: dict[str, int] = {}
-    playmode = np.zeros(T, dtype=np.int16)
-    score = np.zeros((T, 2), dtype=np.int16)
-    mode = meta.get("playmode", "play_on")
-    current = (0, 0)
-    for i, f in enumerate(order):
-        entry = frames[f]
-        t[i] = entry["t"]
-        if "ball" in entry:
-            bx, by, _, bvx, bvy = entry["ball"]
-            ball[i] = (bx, by)
-            ball_vel[i] = (bvx, bvy)
-        for (side, rid), (x, y, th, vx, vy) in entry["objects"].items():
-            k = index[(side, rid)]
-            players[i, side, k] = (x, y)
-            body[i, side, k] = th
-            vel[i, side, k] = (vx, vy)
-        mode = entry.get("playmode", mode)
-        if mode not in code:
-            code[mode] = len(names)
-            names.append(mode)
-        playmode[i] = code[mode]
-        current = entry.get("score", current)
-        score[i] = current
-    if np.isnan(ball).all():
-        raise _fail(src, "no ball rows (team 'ball')")
+    for label in labels:
+        if label not in code:
+            code[label] = len(names)
+            names.append(label)
+    playmode = np.fromiter((code[label] for label in labels), dtype=np.int16, count=T)
+    sl = np.frombuffer(rows.score_l, dtype=np.int32)
+    sr = np.frombuffer(rows.score_r, dtype=np.int32)
+    at = _filled(sl, ends)
+    score = np.where(at[:, None] >= 0, np.stack([sl[at], sr[at]], axis=1), 0).astype(np.int16)
+
     league = str(meta.get("league", "mirosot")).lower()
-    base = LEAGUE_PITCHES.get(league, LEAGUE_PITCHES["mirosot"])
-    try:
-        pitch = Pitch(**{**base.to_dict(),
-                         **{k2: float(meta[k1]) for k1, k2 in (("pitch_length", "length"), ("pitch_width", "width"),
-                                                               ("goal_width", "goal_width")) if k1 in meta}})
-        rate = float(meta.get("frame_rate_hz") or (1.0 / np.median(np.diff(t)) if T > 1 else 30.0))
-    except (TypeError, ValueError) as exc:
-        raise _fail(src, f"bad metadata value ({exc})", 1) from None
-    teams = meta.get("teams") or ["left", "right"]
-    if len(teams) != 2:
-        raise _fail(src, "metadata 'teams' must name two teams, left first", 1)
-    final = tuple(score[-1].tolist())
-    if meta.get("final_score"):
-        try:
-            final = tuple(int(x) for x in str(meta["final_score"]).replace(":", "-").split("-"))
-        except ValueError:
-            raise _fail(src, f"bad final_score {meta['final_score']!r}", 1) from None
-    constants = LEAGUE_CONSTANTS.get(league, MIROSOT_CONSTANTS)
-    if meta.get("constants"):
-        given = meta["constants"]
-        try:
-            given = json.loads(given) if isinstance(given, str) else dict(given)
-            constants = LeagueConstants.from_dict({**constants.to_dict(), **given})
-        except (ValueError, TypeError) as exc:
-            raise _fail(src, f"metadata 'constants' must be a JSON object ({exc})", 1) from None
-    frame = np.asarray(order, dtype=np.int64)
+    pitch, rate = _pitch_and_rate(src, meta, league, t)
+    teams = _teams(src, meta.get("teams"))
+    final = tuple(int(x) for x in score[-1])
+    if meta.get("final_score") not in (None, ""):
+        final = _final_score(src, meta["final_score"])
+    constants = _constants(src, meta.get("constants"), LEAGUE_CONSTANTS.get(league, MIROSOT_CONSTANTS))
     stopped = np.zeros(T, dtype=bool)
     stopped[1:] = t[1:] == t[:-1]
+    played_at = meta.get("played_at")
     m = Match(
         meta=MatchMeta(
             league=league, format=fmt, format_version="1",
-            teams=(TeamInfo(str(teams[0]), tuple(slots[0])), TeamInfo(str(teams[1]), tuple(slots[1]))),
+            teams=(TeamInfo(teams[0], tuple(slots[0])), TeamInfo(teams[1], tuple(slots[1]))),
             final_score=final, pitch=pitch, constants=constants, frame_rate_hz=rate,
-            source_sha256=src.sha256, source_name=src.name, played_at=meta.get("played_at"),
+            source_sha256=src.sha256, source_name=src.name, played_at=None if played_at is None else str(played_at),
             params={k: v for k, v in meta.items() if k not in ("teams", "constants")},
         ),
-        frame=frame, t=t, ball=ball, players=players, playmode=playmode, score=score, stopped=stopped,
-        playmode_names=tuple(names), ball_vel=None if np.isnan(ball_vel).all() else ball_vel,
+        frame=frame[starts].copy(), t=t, ball=ball, players=players, playmode=playmode, score=score,
+        stopped=stopped, playmode_names=tuple(names),
+        ball_vel=None if np.isnan(ball_vel).all() else ball_vel,
         player_vel=None if np.isnan(vel).all() else vel, body=None if np.isnan(body).all() else body,
     )
     m.validate()
     return m
+
+
+# Lengths beyond these are not a pitch (m) or a camera (Hz); they would only break the geometry.
+MAX_PITCH_M = 1000.0
+MAX_RATE_HZ = 10_000.0
+
+
+def _pitch_and_rate(src: LogSource, meta: dict, league: str, t: np.ndarray) -> tuple[Pitch, float]:
+    def value(key: str, lo: float, hi: float) -> float:
+        try:
+            v = float(meta[key])
+        except (TypeError, ValueError, OverflowError):
+            raise _fail(src, f"bad metadata value {key}: {_shown(meta[key])} is not a number", 1) from None
+        if not (math.isfinite(v) and lo < v <= hi):
+            raise _fail(src, f"bad metadata value {key}: {_shown(meta[key])} is not in ({lo:g}, {hi:g}]", 1)
+        return v
+
+    base = LEAGUE_PITCHES.get(league, LEAGUE_PITCHES["mirosot"])
+    dims = {k2: value(k1, 0.0, MAX_PITCH_M) for k1, k2 in (("pitch_length", "length"), ("pitch_width", "width"),
+                                                          ("goal_width", "goal_width")) if k1 in meta}
+    pitch = Pitch(**{**base.to_dict(), **dims})
+    if meta.get("frame_rate_hz") not in (None, ""):
+        return pitch, value("frame_rate_hz", 0.0, MAX_RATE_HZ)
+    if t.size < 2:
+        return pitch, 30.0
+    step = float(np.median(np.diff(t)))
+    if not (step > 0 and 1.0 / step <= MAX_RATE_HZ):
+        raise _fail(src, "cannot tell the frame rate from 't' (it does not advance); give it as frame_rate_hz", 1)
+    return pitch, 1.0 / step
+
+
+def _teams(src: LogSource, given) -> tuple[str, str]:
+    if given in (None, "", []):
+        return ("left", "right")
+    if not isinstance(given, (list, tuple)) or len(given) != 2:
+        raise _fail(src, "metadata 'teams' must name two teams, left first", 1)
+    return (str(given[0]), str(given[1]))
+
+
+def _final_score(src: LogSource, given) -> tuple[int, int]:
+    parts = given if isinstance(given, (list, tuple)) else str(given).replace(":", "-").split("-")
+    try:
+        score = tuple(int(str(x).strip()) for x in parts)
+    except ValueError:
+        score = ()
+    if len(score) != 2 or not all(0 <= s <= MAX_SCORE for s in score):
+        raise _fail(src, f"bad final_score {_shown(given)} (expected two scores like 2-1)", 1)
+    return score  # type: ignore[return-value]
+
+
+def _constants(src: LogSource, given, default: LeagueConstants) -> LeagueConstants:
+    if not given:
+        return default
+    try:
+        given = json.loads(given) if isinstance(given, str) else dict(given)
+        if not isinstance(given, dict):
+            raise TypeError("not an object")
+        merged = {**default.to_dict(), **given}
+        numbers = {k: float(merged[k]) for k in LeagueConstants.__dataclass_fields__ if k != "extra"}
+        extra = merged.get("extra") or {}
+        if not isinstance(extra, dict):
+            raise TypeError("'extra' is not an object")
+        json.dumps(extra, allow_nan=False)
+    except (ValueError, TypeError, OverflowError) as exc:
+        raise _fail(src, f"metadata 'constants' must be a JSON object of numbers ({exc})", 1) from None
+    if not all(math.isfinite(v) and v >= 0 for v in numbers.values()):
+        raise _fail(src, "metadata 'constants' must hold finite, non-negative numbers", 1)
+    return LeagueConstants(**numbers, extra=extra)
 
 
 def write_tracking_csv(match: Match, out: str | Path | io.TextIOBase) -> None:
