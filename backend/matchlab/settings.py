@@ -14,6 +14,8 @@ from pathlib import Path
 from pydantic import AliasChoices, Field, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
+from matchlab.io.limits import ReadLimits
+
 
 class Settings(BaseSettings):
     model_config = SettingsConfigDict(env_prefix="MATCHLAB_", extra="ignore")
@@ -29,6 +31,18 @@ class Settings(BaseSettings):
     # Token for endpoints that delete data or move robots; generated into data_dir/token if unset.
     token: str = ""
     max_upload_bytes: int = 64 * 1024 * 1024
+    # What an uploaded or imported log may hold (matchlab.io.limits; README "Settings").
+    max_inflate_ratio: float = ReadLimits.max_inflate_ratio
+    max_inflated_bytes: int = ReadLimits.max_inflated_bytes
+    max_frames: int = ReadLimits.max_frames
+    max_players_per_team: int = ReadLimits.max_players_per_team
+    max_line_bytes: int = ReadLimits.max_line_bytes
+    max_meta_bytes: int = ReadLimits.max_meta_bytes
+    # Uploads are read in child processes (matchlab.io.isolated): how many at once, and each
+    # one's address-space cap and wall-clock limit.
+    parse_workers: int = 2
+    parse_memory_bytes: int = 3 << 30
+    parse_time_limit_s: float = 60.0
     workers: int = Field(default_factory=lambda: max(1, (os.cpu_count() or 2) - 1))
     dask_address: str = ""
     # Job queue: empty = huey on a SQLite file in data_dir (one machine); redis://... for many.

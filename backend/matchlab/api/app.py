@@ -11,7 +11,10 @@ from fastapi.staticfiles import StaticFiles
 
 from matchlab import __version__
 from matchlab.api.limits import BodySizeLimit
-from matchlab.errors import AnalysisError, ConflictError, LogFormatError, MatchlabError, ModelError, NotFoundError
+from matchlab.errors import (
+    AnalysisError, ConflictError, LimitExceeded, LogFormatError, MatchlabError, ModelError, NotFoundError,
+)
+from matchlab.io.isolated import IsolatedReader
 from matchlab.settings import Settings, get_settings
 from matchlab.store.cache import LRU
 from matchlab.store.db import REPO_ROOT, upgrade
@@ -37,6 +40,8 @@ _ROUTERS: tuple[str, ...] = (
 
 
 def _status_for(exc: MatchlabError) -> int:
+    if isinstance(exc, LimitExceeded):
+        return 413 if exc.too_large else 422
     for cls, code in _STATUS:
         if isinstance(exc, cls):
             return code
@@ -60,6 +65,7 @@ def create_app(settings: Settings | None = None, *, migrate: bool = True, worker
         try:
             yield
         finally:
+            app.state.log_reader.close()
             stop_live_services(app)
             if pool is not None:
                 stop_pool(pool)
@@ -73,7 +79,10 @@ def create_app(settings: Settings | None = None, *, migrate: bool = True, worker
     app.state.settings = settings
     app.state.token = settings.resolved_token()
     app.state.match_cache = LRU(size=4)
-    app.add_middleware(BodySizeLimit, limit=settings.max_upload_bytes + 64 * 1024, paths=("/api/matches",))
+    app.state.log_reader = IsolatedReader.from_settings(settings)  # uploads are read in capped children
+    # 64 KiB on top of the file for the multipart envelope
+    app.add_middleware(BodySizeLimit, limit=settings.max_upload_bytes + 64 * 1024, paths=("/api/matches",),
+                       shown_limit=settings.max_upload_bytes)
 
     @app.exception_handler(MatchlabError)
     async def _domain_error(_request: Request, exc: MatchlabError):

@@ -8,13 +8,17 @@ import json
 class BodySizeLimit:
     """ASGI middleware: requests to ``paths`` whose body exceeds ``limit`` bytes get a 413.
 
-    Checks Content-Length up front and counts streamed bytes too (chunked uploads).
+    Checks Content-Length up front and counts streamed bytes too (chunked uploads). When the
+    stream goes over, the body parser sees an error and the app would answer 400 ("error parsing
+    the body"): that answer is replaced by the 413, which names the setting ``shown_limit``.
     """
 
-    def __init__(self, app, *, limit: int, paths: tuple[str, ...]):
+    def __init__(self, app, *, limit: int, paths: tuple[str, ...], shown_limit: int | None = None,
+                 setting: str = "MATCHLAB_MAX_UPLOAD_BYTES"):
         self.app = app
         self.limit = limit
         self.paths = paths
+        self.message = f"upload larger than the limit of {shown_limit or limit} bytes ({setting})"
 
     async def __call__(self, scope, receive, send):
         if scope["type"] != "http" or scope["method"] not in ("POST", "PUT") or not scope["path"].startswith(self.paths):
@@ -23,19 +27,26 @@ class BodySizeLimit:
             if name == b"content-length" and value.isdigit() and int(value) > self.limit:
                 return await self._reject(send)
         seen = 0
+        over = False
         started = False
 
         async def limited_receive():
-            nonlocal seen
+            nonlocal seen, over
             message = await receive()
             if message["type"] == "http.request":
                 seen += len(message.get("body", b""))
                 if seen > self.limit:
+                    over = True
                     raise _TooLarge()
             return message
 
         async def tracking_send(message):
             nonlocal started
+            if over:  # whatever the app answers to a body cut short, the answer is 413
+                if message["type"] == "http.response.start" and not started:
+                    started = True
+                    await self._reject(send)
+                return
             if message["type"] == "http.response.start":
                 started = True
             await send(message)
@@ -47,7 +58,7 @@ class BodySizeLimit:
                 await self._reject(send)
 
     async def _reject(self, send):
-        body = json.dumps({"detail": f"upload larger than the limit of {self.limit} bytes"}).encode()
+        body = json.dumps({"detail": self.message}).encode()
         await send({"type": "http.response.start", "status": 413,
                     "headers": [(b"content-type", b"application/json"), (b"content-length", str(len(body)).encode())]})
         await send({"type": "http.response.body", "body": body})

@@ -7,12 +7,13 @@ from typing import Annotated
 
 import numpy as np
 from fastapi import APIRouter, File, HTTPException, Query, Request, UploadFile, status
-from fastapi.responses import JSONResponse
+from fastapi.responses import JSONResponse, Response
+from starlette.concurrency import run_in_threadpool
 
 from matchlab.api.deps import Offset, SessionDep, SettingsDep, TokenDep
 from matchlab.api.schemas import FramesOut, MatchDetail, MatchPage, MatchSummary, UploadResult
-from matchlab.io import read_match
 from matchlab.store import matches as match_store
+from matchlab.store.db import session_scope
 
 router = APIRouter(prefix="/api/matches", tags=["matches"])
 
@@ -26,18 +27,31 @@ def cached_match(request: Request, session, match_id: int):
 
 @router.post("", response_model=UploadResult, status_code=status.HTTP_201_CREATED,
              responses={200: {"model": UploadResult, "description": "the same file was already stored"},
-                        413: {"description": "upload larger than the configured limit"},
-                        422: {"description": "the file is not a readable log; detail names file and line"}})
-async def upload_match(session: SessionDep, settings: SettingsDep, file: Annotated[UploadFile, File()]):
+                        413: {"description": "upload (or its inflated size, or the memory to read it) over a "
+                                             "limit; detail names the setting"},
+                        422: {"description": "the file is not a readable log, or over a content limit (frames, "
+                                             "players, line length, metadata); detail names file, line, setting"}})
+async def upload_match(request: Request, settings: SettingsDep, file: Annotated[UploadFile, File()]):
     data = await file.read(settings.max_upload_bytes + 1)
     if len(data) > settings.max_upload_bytes:
-        raise HTTPException(413,
-                            f"upload larger than the limit of {settings.max_upload_bytes} bytes")
+        raise HTTPException(413, f"upload larger than the limit of {settings.max_upload_bytes} bytes "
+                                 "(MATCHLAB_MAX_UPLOAD_BYTES)")
     name = file.filename or "upload"
-    match = read_match(data, name=name)  # LogFormatError -> 422 (see app.py)
-    row, created = match_store.add_match(session, match, name=name)
-    body = UploadResult(match=MatchSummary.from_row(row), created=created)
-    return JSONResponse(body.model_dump(mode="json"), status_code=201 if created else 200)
+    # Read in a capped child process, off the event loop (LogFormatError -> 422/413, see app.py).
+    parsed = await request.app.state.log_reader.read_async(data, name)
+    del data
+    if await request.is_disconnected():
+        # the client gave up while its file was read: store nothing it will never hear about
+        return Response(status_code=499)
+    body, created = await run_in_threadpool(_store_upload, settings, parsed, name)
+    return JSONResponse(body, status_code=201 if created else 200)
+
+
+def _store_upload(settings, parsed, name: str) -> tuple[dict, bool]:
+    """One short write transaction: nothing is computed while it holds the database."""
+    with session_scope(settings.resolved_database_url) as session:
+        row, created = match_store.add_match(session, parsed, name=name)
+        return UploadResult(match=MatchSummary.from_row(row), created=created).model_dump(mode="json"), created
 
 
 @router.get("", response_model=MatchPage)

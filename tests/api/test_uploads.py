@@ -1,0 +1,122 @@
+"""Uploads are read in capped child processes, off the event loop (issue 15, cases 2 and 7):
+limits are refused with 413/422 naming the setting, nothing is stored, and the API keeps
+answering while a file is being read or refused."""
+
+from __future__ import annotations
+
+import gzip
+import threading
+
+import httpx
+import pytest
+from fastapi.testclient import TestClient
+
+from factories import rcg_bytes, rcg_text
+from matchlab.api.app import create_app
+
+MB = 1 << 20
+
+
+def upload(client, data: bytes, name: str):
+    return client.post("/api/matches", files={"file": (name, data, "application/octet-stream")})
+
+
+def test_a_gzip_bomb_is_413_naming_the_ratio_and_stores_nothing(client):
+    bomb = gzip.compress(b"ULG5\n", mtime=0) + gzip.compress(b"\n" * (8 * MB), mtime=0) * 128  # 1 GiB inflated
+    r = upload(client, bomb, "bomb.rcg.gz")
+    assert r.status_code == 413
+    assert "bomb.rcg.gz" in r.json()["detail"] and "MATCHLAB_MAX_INFLATE_RATIO" in r.json()["detail"]
+    assert client.get("/api/matches").json()["total"] == 0
+
+
+def test_content_limits_are_settings_and_422(settings):
+    settings.max_frames = 3
+    with TestClient(create_app(settings)) as c:
+        r = upload(c, rcg_bytes(frames=5, score_at=None), "five.rcg")
+        assert r.status_code == 422 and "MATCHLAB_MAX_FRAMES" in r.json()["detail"]
+        assert "five.rcg, line " in r.json()["detail"]
+        assert upload(c, rcg_bytes(frames=3, score_at=None), "three.rcg").status_code == 201
+
+
+def test_memory_and_time_caps_of_the_reading_child(settings, shared_rcg):
+    data = shared_rcg[0].read_bytes()
+    settings.parse_memory_bytes = 150 * MB
+    with TestClient(create_app(settings)) as c:
+        r = upload(c, data, shared_rcg[0].name)
+        assert r.status_code == 413 and "MATCHLAB_PARSE_MEMORY_BYTES" in r.json()["detail"]
+        # the server is unharmed and the next child reads a small file
+        assert upload(c, rcg_bytes(), "tiny.rcg").status_code == 201
+    settings.parse_memory_bytes = 3 << 30
+    settings.parse_time_limit_s = 0.3
+    with TestClient(create_app(settings)) as c:
+        r = upload(c, data, shared_rcg[0].name)
+        assert r.status_code == 422 and "MATCHLAB_PARSE_TIME_LIMIT_S" in r.json()["detail"]
+        assert c.get("/api/matches").json()["total"] == 1  # the tiny one stored before
+
+
+def test_the_api_answers_while_a_big_log_is_read(live, shared_rcg):
+    # issue 15, case 2: parsing ran on the event loop and stalled every other request
+    data = shared_rcg[0].read_bytes()
+    result = {}
+
+    def send() -> None:
+        with httpx.Client(timeout=120) as h:
+            result["upload"] = h.post(live.url + "/api/matches", files={"file": (shared_rcg[0].name, data)})
+
+    t = threading.Thread(target=send)
+    t.start()
+    answered = 0
+    with httpx.Client(timeout=30) as h:
+        while t.is_alive():
+            assert h.get(live.url + "/api/health").json()["status"] == "ok"
+            if t.is_alive():
+                answered += 1
+    t.join()
+    assert result["upload"].status_code == 201
+    assert answered >= 5, answered  # many health checks were answered while the log was read
+
+
+def test_a_chunked_upload_over_the_limit_is_413(settings):
+    # issue 15, case 7: a body without Content-Length over the limit got 400
+    settings.max_upload_bytes = 100_000
+    from conftest import LiveServer
+
+    boundary = "matchlabboundary"
+    head = (f"--{boundary}\r\nContent-Disposition: form-data; name=\"file\"; filename=\"big.rcg\"\r\n"
+            "Content-Type: application/octet-stream\r\n\r\n").encode()
+
+    def body():
+        yield head
+        for _ in range(40):
+            yield b"x" * 8192
+        yield f"\r\n--{boundary}--\r\n".encode()
+
+    with LiveServer(settings) as live, httpx.Client(timeout=30) as h:
+        r = h.post(live.url + "/api/matches", content=body(),
+                   headers={"Content-Type": f"multipart/form-data; boundary={boundary}"})
+        assert r.status_code == 413, r.text
+        assert "MATCHLAB_MAX_UPLOAD_BYTES" in r.json()["detail"]
+        assert h.get(live.url + "/api/matches").json()["total"] == 0
+
+
+def test_a_small_valid_tracking_log_has_a_timeline_and_events(client):
+    # issue 15, case 7: /timeline and /events were 500 (ValueError in events/touches.py)
+    rows = ["# matchlab-tracking: 1", "# league: mirosot", "# teams: Blue, Yellow", "# frame_rate_hz: 30",
+            "frame,t,team,id,x,y,theta"]
+    for f in range(3):
+        rows += [f"{f},{f / 30:.4f},ball,0,0.0,0.0,", f"{f},{f / 30:.4f},left,1,-0.9,0.0,0.0",
+                 f"{f},{f / 30:.4f},right,1,0.9,0.0,3.14"]
+    mid = upload(client, ("\n".join(rows) + "\n").encode(), "small.csv").json()["match"]["id"]
+    for part in ("timeline", "events", "space"):
+        assert client.get(f"/api/matches/{mid}/{part}").status_code == 200, part
+
+
+@pytest.mark.parametrize("text", [rcg_text(frames=2, score_at=None)])
+def test_the_stored_match_is_the_one_read(client, text):
+    from matchlab.io import read_match
+
+    m = upload(client, text.encode(), "two.rcg").json()["match"]
+    direct = read_match(text.encode(), name="two.rcg")
+    assert m["frames"] == direct.n_frames and m["teams"] == list(direct.meta.team_names)
+    fr = client.get(f"/api/matches/{m['id']}/frames").json()
+    assert fr["players"][0][0][0] == pytest.approx(direct.players[0, 0, 0].tolist())
