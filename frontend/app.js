@@ -1,8 +1,45 @@
 // Shared helpers for the dashboard pages (no build step: plain ES modules).
+//
+// Every value that comes from a log, a job or a user reaches the page as text: pages build their
+// DOM with h() and fill(), which only ever create text nodes for strings (never innerHTML), and
+// the server's Content-Security-Policy allows scripts from this origin only. A team called
+// "<img src=x onerror=...>" is shown as those characters.
 export const $ = (sel, root = document) => root.querySelector(sel);
 
-export function esc(s) {
-  return String(s ?? "").replace(/[&<>"']/g, c => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;" }[c]));
+function append(el, children) {
+  for (const c of children.flat(Infinity)) {
+    if (c === null || c === undefined || c === false) continue;
+    el.append(c instanceof Node ? c : String(c));  // a string becomes a text node
+  }
+}
+
+// Links are ours (paths) or the viewer's (http/https); anything else (javascript:, data:) is dropped.
+export function safeHref(url) {
+  const u = new URL(String(url), location.href);
+  return ["http:", "https:"].includes(u.protocol) ? u.href : "#";
+}
+
+// h("a", { href: "/x", class: "c", dataset: { id: 3 }, onclick: f }, "text", child, [more]) -> element
+export function h(tag, props = {}, ...children) {
+  const el = document.createElement(tag);
+  for (const [k, v] of Object.entries(props || {})) {
+    if (v === null || v === undefined || v === false) continue;
+    if (k === "class") el.className = v;
+    else if (k === "dataset") for (const [d, x] of Object.entries(v)) el.dataset[d] = String(x);
+    else if (k.startsWith("on")) el.addEventListener(k.slice(2), v);
+    else if (k === "href") el.setAttribute("href", safeHref(v));
+    else if (k === "value" || k === "checked" || k === "selected") el[k] = v;
+    else el.setAttribute(k, v === true ? "" : String(v));
+  }
+  append(el, children);
+  return el;
+}
+
+// Replace an element's children (strings become text).
+export function fill(el, ...children) {
+  el.replaceChildren();
+  append(el, children);
+  return el;
 }
 
 export function token() { return localStorage.getItem("matchlab-token") || ""; }
@@ -17,7 +54,8 @@ export async function api(path, opts = {}) {
   if (!res.ok) {
     let detail = body && body.detail;
     if (Array.isArray(detail)) detail = detail.map(d => `${(d.loc || []).join(".")}: ${d.msg}`).join("\n");
-    const err = new Error(detail || `${res.status} ${res.statusText}`);
+    if (res.status === 401 && !detail) detail = "this needs the admin token (top right)";
+    const err = new Error(typeof detail === "string" ? detail : (detail ? JSON.stringify(detail) : `${res.status} ${res.statusText}`));
     err.status = res.status;
     throw err;
   }
@@ -25,18 +63,18 @@ export async function api(path, opts = {}) {
 }
 
 export function showMessage(el, text, kind = "error") {
-  el.innerHTML = text ? `<div class="msg ${kind}">${esc(text)}</div>` : "";
+  fill(el, text ? h("div", { class: `msg ${kind}` }, text) : null);
 }
 
 const PAGES = [["/", "Matches"], ["/analyses.html", "Analyses & hubs"], ["/jobs.html", "Jobs"], ["/games.html", "Games"], ["/sim.html", "Simulator"], ["/docs", "API"]];
 
 export function header(active) {
-  const nav = PAGES.map(([href, label]) => `<a href="${href}" class="${href === active ? "active" : ""}">${label}</a>`).join("");
-  const el = document.createElement("header");
-  el.innerHTML = `<span class="brand">⚽ matchlab</span><nav>${nav}</nav>
-    <label class="token">admin token <input id="token" type="password" placeholder="for delete / robots" value="${esc(token())}"></label>`;
-  document.body.prepend(el);
-  $("#token", el).addEventListener("change", e => localStorage.setItem("matchlab-token", e.target.value.trim()));
+  const input = h("input", { id: "token", type: "password", placeholder: "for delete / robots", value: token() });
+  input.addEventListener("change", e => localStorage.setItem("matchlab-token", e.target.value.trim()));
+  document.body.prepend(h("header", {},
+    h("span", { class: "brand" }, "⚽ matchlab"),
+    h("nav", {}, PAGES.map(([href, label]) => h("a", { href, class: href === active ? "active" : "" }, label))),
+    h("label", { class: "token" }, "admin token ", input)));
 }
 
 export function makeSortable(table, getRows, render) {
@@ -49,13 +87,24 @@ export function makeSortable(table, getRows, render) {
       const k = th.dataset.key;
       dir = key === k ? -dir : (th.dataset.desc ? -1 : 1);
       key = k;
-      table.querySelectorAll("th").forEach(h => h.classList.remove("sorted-asc", "sorted-desc"));
+      table.querySelectorAll("th").forEach(x => x.classList.remove("sorted-asc", "sorted-desc"));
       th.classList.add(dir > 0 ? "sorted-asc" : "sorted-desc");
       const rows = getRows();
       rows.sort((a, b) => (a[k] > b[k] ? 1 : a[k] < b[k] ? -1 : 0) * dir);
       render(rows);
     });
   });
+}
+
+// A definition list [[term, value], ...] where a value is text or nodes.
+export function facts(el, pairs) {
+  fill(el, pairs.map(([k, v]) => [h("dt", {}, k), h("dd", {}, v)]));
+}
+
+// A table of text cells.
+export function table(heads, rows, numeric = () => true) {
+  return h("table", {}, h("thead", {}, h("tr", {}, heads.map(x => h("th", {}, x)))),
+    h("tbody", {}, rows.map(r => h("tr", {}, r.map((c, i) => h("td", { class: numeric(i) ? "num" : "" }, c))))));
 }
 
 // -- viewer and plots (match page) ------------------------------------------------------------
@@ -69,6 +118,12 @@ export function viewerLink(viewer, kind, key, frame = null) {
   const at = frame == null ? "" : `/${frame}`;
   return `http://${host}:${viewer.port}/?${kind}=${k}${frame == null ? "" : `&frame=${frame}`}` +
     `&websocket=ws://${host}:${viewer.port}/${kind}/${k}${at}`;
+}
+
+// plotly renders trace names, titles and hover texts as (a subset of) HTML: escape what comes
+// from data before handing it over.
+export function plotText(s) {
+  return String(s ?? "").replace(/[&<>"']/g, c => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;" }[c]));
 }
 
 // Dark plotly layout matching style.css; `extra` is merged on top (one level deep for axes).

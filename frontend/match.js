@@ -1,5 +1,5 @@
 // The match page: facts, viewer links, events timeline and the spatial report (thesis Figs. 3.17-3.18).
-import { $, api, esc, header, showMessage, plotTheme, viewerLink } from "/static/app.js";
+import { $, api, facts, fill, h, header, showMessage, plotText, plotTheme, viewerLink } from "/static/app.js";
 
 header("/");
 const id = new URLSearchParams(location.search).get("id");
@@ -22,17 +22,17 @@ async function loadMatch() {
     return false;
   }
   document.title = `matchlab — ${match.teams[0]} ${match.score[0]}–${match.score[1]} ${match.teams[1]}`;
-  $("#title").innerHTML = `<span class="team-left">${esc(match.teams[0])}</span> ${match.score[0]} – ${match.score[1]} <span class="team-right">${esc(match.teams[1])}</span>`;
+  fill($("#title"), h("span", { class: "team-left" }, match.teams[0]), ` ${match.score[0]} – ${match.score[1]} `,
+       h("span", { class: "team-right" }, match.teams[1]));
   const duration = match.frames / match.frame_rate_hz;
-  const facts = [
-    ["League", `${match.league} <span class="muted">${esc(match.format)} v${esc(match.format_version)}</span>`],
+  facts($("#facts"), [
+    ["League", [match.league, " ", h("span", { class: "muted" }, `${match.format} v${match.format_version}`)]],
     ["Frames", `${match.frames} at ${match.frame_rate_hz} Hz (${fmtTime(duration)})`],
     ["Pitch", `${match.pitch.length} × ${match.pitch.width} m, goal ${match.pitch.goal_width} m`],
     ["Players", `${match.players[0].filter(Boolean).length} v ${match.players[1].filter(Boolean).length}`],
-    ["Played", esc((match.played_at || "unknown").replace("T", " "))],
-    ["File", `${esc(match.name)} <span class="muted">${esc(match.sha256.slice(0, 12))}…</span>`],
-  ];
-  $("#facts").innerHTML = facts.map(([k, v]) => `<dt>${k}</dt><dd>${v}</dd>`).join("");
+    ["Played", (match.played_at || "unknown").replace("T", " ")],
+    ["File", [match.name, " ", h("span", { class: "muted" }, `${match.sha256.slice(0, 12)}…`)]],
+  ]);
   $("#content").hidden = false;
   return true;
 }
@@ -86,9 +86,9 @@ async function watchLive() {
     channel = await api(`/api/live/${name}`);
   }
   const link = viewer && viewer.running ? viewerLink(viewer, "live", channel.name) : null;
-  $("#live-msg").innerHTML = `channel <code>${esc(channel.name)}</code> running` +
-    (link ? ` · <a href="${esc(link)}" target="_blank" rel="noopener">open it in the viewer</a>` : "") +
-    ` · <a href="#" id="stop-live">stop</a>`;
+  fill($("#live-msg"), "channel ", h("code", {}, channel.name), " running",
+       link ? [" · ", h("a", { href: link, target: "_blank", rel: "noopener" }, "open it in the viewer")] : null,
+       " · ", h("a", { href: "#", id: "stop-live" }, "stop"));
   $("#stop-live").addEventListener("click", async ev => {
     ev.preventDefault();
     try { await api(`/api/live/${name}`, { method: "DELETE" }); $("#live-msg").textContent = "stopped"; }
@@ -111,11 +111,11 @@ async function loadEvents() {
       const ms = tl.moments.filter(m => m.kind === kind && m.team === team);
       if (!ms.length) continue;
       const side = team === 0 ? "left" : team === 1 ? "right" : "neutral";
-      const name = team < 0 ? kind.replace("_", "-") : `${kind.replace("_", "-")} ${match.teams[team]}`;
+      const name = plotText(team < 0 ? kind.replace("_", "-") : `${kind.replace("_", "-")} ${match.teams[team]}`);
       traces.push({
         type: "scatter", mode: "markers", name, x: ms.map(m => m.t / 60), y: ms.map(() => kind.replace("_", "-")),
         customdata: ms.map(m => m.frame),
-        text: ms.map(m => `${kind.replace("_", "-")} ${team >= 0 ? esc(match.teams[team]) : ""} ${esc(m.label)}<br>cycle ${m.cycle} · ${fmtTime(m.t)}`),
+        text: ms.map(m => `${kind.replace("_", "-")} ${team >= 0 ? plotText(match.teams[team]) : ""} ${plotText(m.label)}<br>cycle ${m.cycle} · ${fmtTime(m.t)}`),
         hovertemplate: "%{text}<extra></extra>",
         marker: { color: COLORS[side], size: kind === "goal" ? 13 : kind === "pass" ? 6 : 9,
                   symbol: ms.map(m => kind === "goal" ? "star" : m.label === "lost" ? "circle-open" : "circle") },
@@ -141,20 +141,21 @@ async function loadSpace() {
   const dt = 1 / match.frame_rate_hz;
   const pct = v => v == null ? "—" : `${v.toFixed(1)} %`;
   const corr = v => v == null ? "—" : v.toFixed(2);
-  const facts = [
-    ["Average team area", `<span class="team-left">${pct(r.team_area_mean_pct[0])}</span> / <span class="team-right">${pct(r.team_area_mean_pct[1])}</span> of ${out.pitch_area_m2.toFixed(0)} m²`],
-    ["Largest team area", `<span class="team-left">${pct(r.team_area_max_pct[0])}</span> / <span class="team-right">${pct(r.team_area_max_pct[1])}</span>`],
+  const pair = v => [h("span", { class: "team-left" }, pct(v[0])), " / ", h("span", { class: "team-right" }, pct(v[1]))];
+  facts($("#space-facts"), [
+    ["Average team area", [pair(r.team_area_mean_pct), ` of ${out.pitch_area_m2.toFixed(0)} m²`]],
+    ["Largest team area", pair(r.team_area_max_pct)],
     ["Possession margin", pct(r.possession_margin_pct)],
-    ["Area follows the ball", `best lag <strong>${r.ball_area_lag_frames} frames</strong> (${(r.ball_area_lag_frames * dt).toFixed(1)} s), r = ${corr(r.ball_area_corr)}; at lag 0 r = ${corr(r.ball_area_corr_lag0)}`],
+    ["Area follows the ball", ["best lag ", h("strong", {}, `${r.ball_area_lag_frames} frames`),
+      ` (${(r.ball_area_lag_frames * dt).toFixed(1)} s), r = ${corr(r.ball_area_corr)}; at lag 0 r = ${corr(r.ball_area_corr_lag0)}`]],
     ["Frames counted", `${r.frames} of open play (${r.frames_excluded} excluded: stopped clock, kick-offs, goals)`],
-  ];
-  $("#space-facts").innerHTML = facts.map(([k, v]) => `<dt>${k}</dt><dd>${v}</dd>`).join("");
+  ]);
   if (!r.series_frame.length) { showMessage($("#space-msg"), "No frames of open play to plot.", "ok"); return; }
 
   const lag = r.ball_area_lag_frames;
   const series = [
     { type: "scatter", mode: "lines", name: "ball x (m)", x: r.series_frame, y: r.series_ball_x, line: { color: "#e6e9ed", width: 1 }, connectgaps: false },
-    { type: "scatter", mode: "lines", name: `${match.teams[0]} area (%)`, x: r.series_frame, y: r.series_left_area_pct, yaxis: "y2", line: { color: COLORS.left, width: 1.5 }, connectgaps: false },
+    { type: "scatter", mode: "lines", name: `${plotText(match.teams[0])} area (%)`, x: r.series_frame, y: r.series_left_area_pct, yaxis: "y2", line: { color: COLORS.left, width: 1.5 }, connectgaps: false },
     { type: "scatter", mode: "lines", name: `area shifted back ${lag} frames (best lag, r = ${corr(r.ball_area_corr)})`, x: r.series_frame.map(f => f - lag), y: r.series_left_area_pct, yaxis: "y2", line: { color: COLORS.left, width: 1, dash: "dot" }, visible: "legendonly" },
   ];
   const seriesLayout = plotTheme({
@@ -165,7 +166,7 @@ async function loadSpace() {
   });
   const edges = r.histogram_edges_pct;
   const centres = edges.slice(0, -1).map((e, i) => (e + edges[i + 1]) / 2);
-  const hist = [0, 1].map(s => ({ type: "bar", name: match.teams[s], x: centres, y: s ? r.histogram_right : r.histogram_left,
+  const hist = [0, 1].map(s => ({ type: "bar", name: plotText(match.teams[s]), x: centres, y: s ? r.histogram_right : r.histogram_left,
     marker: { color: s ? COLORS.right : COLORS.left } }));
   const histLayout = plotTheme({ height: 340, barmode: "group", bargap: 0.1, margin: { l: 55, r: 15, t: 30, b: 45 },
     legend: { orientation: "h", y: 1.12 }, xaxis: { title: { text: "team area (% of pitch)" }, range: [0, 100] },

@@ -30,6 +30,14 @@ class Settings(BaseSettings):
     viewer_port: int = 8080
     # Token for endpoints that delete data or move robots; generated into data_dir/token if unset.
     token: str = ""
+    # Uploads, job launches and live-channel changes need the token too when the service is
+    # reachable beyond loopback; set this to require it on loopback as well (behind a proxy).
+    token_always: bool = False
+    # Host names the service answers to (DNS rebinding): comma-separated, "*" for any; empty =
+    # loopback names plus the bind address (and this machine's names when bound to all).
+    allowed_hosts: str = ""
+    # Origins besides the service's own whose pages may send changes (comma-separated).
+    allowed_origins: str = ""
     max_upload_bytes: int = 64 * 1024 * 1024
     # What an uploaded or imported log may hold (matchlab.io.limits; README "Settings").
     max_inflate_ratio: float = ReadLimits.max_inflate_ratio

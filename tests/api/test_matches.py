@@ -72,7 +72,7 @@ def test_bad_uploads_are_422_and_store_nothing(client, data, needle):
 
 def test_upload_size_limit(settings, tmp_path):
     settings.max_upload_bytes = 2000
-    with TestClient(create_app(settings)) as c:
+    with TestClient(create_app(settings), base_url="http://127.0.0.1") as c:
         r = upload(c, rcg_bytes())  # ~6 kB
         assert r.status_code == 413 and "limit of 2000 bytes" in r.json()["detail"]
         assert upload(c, rcg_bytes(frames=1, score_at=None)).status_code == 201

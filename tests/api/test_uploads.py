@@ -31,7 +31,7 @@ def test_a_gzip_bomb_is_413_naming_the_ratio_and_stores_nothing(client):
 
 def test_content_limits_are_settings_and_422(settings):
     settings.max_frames = 3
-    with TestClient(create_app(settings)) as c:
+    with TestClient(create_app(settings), base_url="http://127.0.0.1") as c:
         r = upload(c, rcg_bytes(frames=5, score_at=None), "five.rcg")
         assert r.status_code == 422 and "MATCHLAB_MAX_FRAMES" in r.json()["detail"]
         assert "five.rcg, line " in r.json()["detail"]
@@ -41,14 +41,14 @@ def test_content_limits_are_settings_and_422(settings):
 def test_memory_and_time_caps_of_the_reading_child(settings, shared_rcg):
     data = shared_rcg[0].read_bytes()
     settings.parse_memory_bytes = 150 * MB
-    with TestClient(create_app(settings)) as c:
+    with TestClient(create_app(settings), base_url="http://127.0.0.1") as c:
         r = upload(c, data, shared_rcg[0].name)
         assert r.status_code == 413 and "MATCHLAB_PARSE_MEMORY_BYTES" in r.json()["detail"]
         # the server is unharmed and the next child reads a small file
         assert upload(c, rcg_bytes(), "tiny.rcg").status_code == 201
     settings.parse_memory_bytes = 3 << 30
     settings.parse_time_limit_s = 0.3
-    with TestClient(create_app(settings)) as c:
+    with TestClient(create_app(settings), base_url="http://127.0.0.1") as c:
         r = upload(c, data, shared_rcg[0].name)
         assert r.status_code == 422 and "MATCHLAB_PARSE_TIME_LIMIT_S" in r.json()["detail"]
         assert c.get("/api/matches").json()["total"] == 1  # the tiny one stored before

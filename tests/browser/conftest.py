@@ -9,6 +9,7 @@ import subprocess
 import sys
 import time
 import urllib.request
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -31,6 +32,7 @@ class Server:
     url: str
     token: str
     log: Path
+    database_url: str = ""
 
     def get_json(self, path: str):
         import json
@@ -39,17 +41,19 @@ class Server:
             return json.loads(r.read())
 
 
-@pytest.fixture(scope="session")
-def server(tmp_path_factory) -> Server:
-    base = tmp_path_factory.mktemp("browser-server")
+@contextmanager
+def running_server(base: Path, **extra_env: str):
+    """uvicorn serving matchlab from ``base`` (its own SQLite file and data directory)."""
     port = free_port()
-    env = {**os.environ, "MATCHLAB_DATA_DIR": str(base / "var"), "DATABASE_URL": f"sqlite:///{base / 'db.sqlite'}",
-           "MATCHLAB_TOKEN": TOKEN, "MATCHLAB_VIEWER_HOST": "127.0.0.1", "MATCHLAB_VIEWER_PORT": str(free_port())}
+    db = f"sqlite:///{base / 'db.sqlite'}"
+    env = {**os.environ, "MATCHLAB_DATA_DIR": str(base / "var"), "DATABASE_URL": db,
+           "MATCHLAB_TOKEN": TOKEN, "MATCHLAB_VIEWER_HOST": "127.0.0.1", "MATCHLAB_VIEWER_PORT": str(free_port()),
+           **extra_env}
     log = base / "server.log"
     with open(log, "wb") as fh:
         proc = subprocess.Popen([sys.executable, "-m", "uvicorn", "--factory", "matchlab.api.app:create_app",
                                  "--host", "127.0.0.1", "--port", str(port)], env=env, stdout=fh, stderr=subprocess.STDOUT)
-    srv = Server(f"http://127.0.0.1:{port}", TOKEN, log)
+    srv = Server(f"http://127.0.0.1:{port}", TOKEN, log, db)
     deadline = time.monotonic() + 60
     try:
         while True:
@@ -71,6 +75,12 @@ def server(tmp_path_factory) -> Server:
         except subprocess.TimeoutExpired:
             proc.kill()
             proc.wait()
+
+
+@pytest.fixture(scope="session")
+def server(tmp_path_factory) -> Server:
+    with running_server(tmp_path_factory.mktemp("browser-server")) as srv:
+        yield srv
 
 
 def serve_matchlab(base: Path, import_paths=(), **env_extra: str):

@@ -120,7 +120,12 @@ def test_exported_clip_plays_in_the_browser(server, browser, uploaded):
         page.fill("#clip-start", "1000")
         page.fill("#clip-stop", "1050")
         page.click("#clip-play")
-        page.wait_for_function("document.querySelector('#clip-video').readyState >= 2", timeout=60_000)
+        # polled with evaluate: wait_for_function compiles its predicate with eval, which the
+        # dashboard's Content-Security-Policy forbids
+        deadline = time.monotonic() + 60
+        while page.evaluate("() => document.querySelector('#clip-video').readyState") < 2:
+            assert time.monotonic() < deadline, "the clip never became playable"
+            page.wait_for_timeout(200)
         width, height, duration = page.evaluate(
             "(() => { const v = document.querySelector('#clip-video');"
             " return [v.videoWidth, v.videoHeight, v.duration]; })()")

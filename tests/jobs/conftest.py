@@ -46,7 +46,7 @@ def settings(env) -> Settings:
 
 @pytest.fixture()
 def client(settings):
-    with TestClient(create_app(settings)) as c:
+    with TestClient(create_app(settings), base_url="http://127.0.0.1") as c:
         yield c
 
 

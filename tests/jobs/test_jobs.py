@@ -138,7 +138,7 @@ def test_dask_fan_out_matches_local(tmp_path, monkeypatch):
 
         for k in ("MATCHLAB_DATA_DIR", "DATABASE_URL", "MATCHLAB_JOB_MODULES", "MATCHLAB_DASK_ADDRESS"):
             monkeypatch.setenv(k, env[k])
-        with TestClient(create_app(Settings())) as c:
+        with TestClient(create_app(Settings()), base_url="http://127.0.0.1") as c:
             w = start_worker(env)
             try:
                 job = c.post("/api/jobs", json={"kind": "count", "params": {"n": 1000, "pieces": 4}}).json()

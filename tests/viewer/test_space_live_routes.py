@@ -16,6 +16,7 @@ from matchlab.store import matches as match_store
 from matchlab.store.db import session_scope
 
 AUTH = {"Authorization": "Bearer test-token"}
+WS = "ws://127.0.0.1"  # the Host the app answers to (TrustedHostMiddleware)
 
 
 @pytest.fixture()
@@ -26,7 +27,7 @@ def settings(tmp_path) -> Settings:
 
 @pytest.fixture()
 def client(settings):
-    with TestClient(create_app(settings)) as c:
+    with TestClient(create_app(settings), base_url="http://127.0.0.1") as c:
         yield c
 
 
@@ -104,7 +105,7 @@ def test_replay_as_live_streams_frames_with_cells(client):
     assert ch["name"] == f"replay-{mid}" and ch["source"] == f"replay:{mid}" and ch["teams"] == ["Alpha", "Beta"]
     assert ch["viewer_url"].endswith(f"/live/replay-{mid}")
     assert client.post("/api/live/replay", json={"match_id": mid}).status_code == 409
-    with client.websocket_connect(f"/ws/live/replay-{mid}") as ws:
+    with client.websocket_connect(WS + f"/ws/live/replay-{mid}") as ws:
         meta = ws.receive_json()
         assert meta["type"] == "meta" and meta["pitch"]["length"] == 105.0 and meta["player_ids"] == [[1, 2], [1, 0]]
         frames = [ws.receive_json() for _ in range(5)]
@@ -120,7 +121,7 @@ def test_replay_as_live_streams_frames_with_cells(client):
 
 
 def test_unknown_live_channel_closes_with_a_reason(client):
-    with client.websocket_connect("/ws/live/nothing") as ws:
+    with client.websocket_connect(WS + "/ws/live/nothing") as ws:
         with pytest.raises(WebSocketDisconnect) as exc:
             ws.receive_json()
     assert exc.value.code == 4404 and "no live channel" in exc.value.reason
@@ -128,16 +129,16 @@ def test_unknown_live_channel_closes_with_a_reason(client):
 
 def test_publishing_needs_the_token_and_reaches_subscribers(client):
     with pytest.raises(WebSocketDisconnect) as exc:
-        with client.websocket_connect("/ws/publish/lab") as ws:
+        with client.websocket_connect(WS + "/ws/publish/lab") as ws:
             ws.receive_json()
     assert exc.value.code == 1008
     meta = {"type": "meta", "league": "mirosot", "teams": ["Home", "Away"], "player_ids": [[1, 2], [1, 2]]}
-    with client.websocket_connect("/ws/publish/lab?token=test-token") as pub:
+    with client.websocket_connect(WS + "/ws/publish/lab?token=test-token") as pub:
         pub.send_text(json.dumps(meta))
         assert pub.receive_json() == {"type": "ready", "channel": "lab"}
         pub.send_text(json.dumps({"t": 0.0, "ball": [0, 0], "players": [[[-0.5, 0], [-0.2, 0.3]], [[0.5, 0], None]],
                                   "targets": [[[-0.4, 0], [-0.1, 0.3]], [[0.4, 0], None]]}))
-        with client.websocket_connect("/ws/live/lab") as sub:
+        with client.websocket_connect(WS + "/ws/live/lab") as sub:
             m = sub.receive_json()
             assert m["teams"] == ["Home", "Away"] and m["pitch"]["length"] == 2.2 and m["source"] == "publish"
             f = sub.receive_json()  # the latest frame, on subscribing

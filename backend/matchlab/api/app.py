@@ -6,11 +6,16 @@ from contextlib import asynccontextmanager
 from pathlib import Path
 
 from fastapi import FastAPI, Request
-from fastapi.responses import FileResponse, JSONResponse, RedirectResponse
+from fastapi.openapi.docs import get_redoc_html, get_swagger_ui_html
+from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, RedirectResponse
 from fastapi.staticfiles import StaticFiles
+from starlette.middleware.trustedhost import TrustedHostMiddleware
 
 from matchlab import __version__
 from matchlab.api.limits import BodySizeLimit
+from matchlab.api.security import (
+    SameOriginMiddleware, SecurityHeaders, default_allowed_hosts, inline_script_hashes, install_log_redaction,
+)
 from matchlab.errors import (
     AnalysisError, ConflictError, LimitExceeded, LogFormatError, MatchlabError, ModelError, NotFoundError,
 )
@@ -75,6 +80,8 @@ def create_app(settings: Settings | None = None, *, migrate: bool = True, worker
         version=__version__,
         summary="A match lab for robot football: team space, concepts and hubs, strategy control.",
         lifespan=lifespan,
+        docs_url=None,  # served below, with a Content-Security-Policy of their own
+        redoc_url=None,
     )
     app.state.settings = settings
     app.state.token = settings.resolved_token()
@@ -83,6 +90,13 @@ def create_app(settings: Settings | None = None, *, migrate: bool = True, worker
     # 64 KiB on top of the file for the multipart envelope
     app.add_middleware(BodySizeLimit, limit=settings.max_upload_bytes + 64 * 1024, paths=("/api/matches",),
                        shown_limit=settings.max_upload_bytes)
+    # Outermost last: security headers on every answer, then Host, then Origin (api/security.py).
+    app.state.allowed_origins = tuple(o.strip() for o in settings.allowed_origins.split(",") if o.strip())
+    app.add_middleware(SameOriginMiddleware, allowed_origins=app.state.allowed_origins)
+    hosts = [h.strip() for h in settings.allowed_hosts.split(",") if h.strip()] or default_allowed_hosts(settings.host)
+    app.add_middleware(TrustedHostMiddleware, allowed_hosts=hosts)
+    app.add_middleware(SecurityHeaders)
+    install_log_redaction()
 
     @app.exception_handler(MatchlabError)
     async def _domain_error(_request: Request, exc: MatchlabError):
@@ -97,8 +111,34 @@ def create_app(settings: Settings | None = None, *, migrate: bool = True, worker
     def health() -> dict:
         return {"status": "ok", "version": __version__}
 
+    _mount_docs(app)
     _mount_frontend(app)
     return app
+
+
+# Swagger UI and ReDoc load their scripts from a CDN and start with an inline script: their
+# policy names the CDN and the hash of that script, nothing else.
+_DOCS_CDN = "https://cdn.jsdelivr.net"
+
+
+def _docs_response(page: HTMLResponse) -> HTMLResponse:
+    html = page.body.decode()
+    scripts = " ".join(inline_script_hashes(html))
+    csp = (f"default-src 'self'; script-src 'self' {_DOCS_CDN} {scripts}; style-src 'self' 'unsafe-inline' "
+           f"{_DOCS_CDN} https://fonts.googleapis.com; font-src 'self' data: https://fonts.gstatic.com; "
+           f"img-src 'self' data: https://fastapi.tiangolo.com {_DOCS_CDN}; worker-src 'self' blob:; "
+           "connect-src 'self'; object-src 'none'; base-uri 'none'; frame-ancestors 'none'")
+    return HTMLResponse(html, headers={"Content-Security-Policy": csp})
+
+
+def _mount_docs(app: FastAPI) -> None:
+    @app.get("/docs", include_in_schema=False)
+    def swagger() -> HTMLResponse:
+        return _docs_response(get_swagger_ui_html(openapi_url=app.openapi_url, title=f"{app.title} - API"))
+
+    @app.get("/redoc", include_in_schema=False)
+    def redoc() -> HTMLResponse:
+        return _docs_response(get_redoc_html(openapi_url=app.openapi_url, title=f"{app.title} - ReDoc"))
 
 
 def _mount_frontend(app: FastAPI) -> None:

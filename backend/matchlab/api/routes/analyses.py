@@ -11,7 +11,7 @@ from typing import Annotated, Literal
 from fastapi import APIRouter, Query, Response, status
 from pydantic import BaseModel, Field
 
-from matchlab.api.deps import Offset, SessionDep, SettingsDep, TokenDep
+from matchlab.api.deps import Offset, SessionDep, SettingsDep, TokenDep, WriteTokenDep
 from matchlab.api.jobs import queue_job
 from matchlab.api.schemas import ValidationOut
 from matchlab.store import analyses
@@ -90,7 +90,7 @@ def list_runs(session: SessionDep, concept: str | None = None,
 
 
 @router.post("", status_code=status.HTTP_201_CREATED, responses={422: {"description": "invalid parameters"}})
-def start_run(body: dict, settings: SettingsDep):
+def start_run(body: dict, settings: SettingsDep, _: WriteTokenDep):
     """Queue an ``abstract`` job with these parameters (see GET /api/jobs/kinds); returns the job."""
     return queue_job(settings, "abstract", body)
 

@@ -9,7 +9,7 @@ from typing import Annotated
 from fastapi import APIRouter, Query, Request, status
 from fastapi.responses import StreamingResponse
 
-from matchlab.api.deps import Offset, SessionDep, SettingsDep
+from matchlab.api.deps import Offset, SessionDep, SettingsDep, WriteTokenDep
 from matchlab.api.jobs import queue_job
 from matchlab.api.schemas import JobIn, JobOut, KindOut
 from matchlab.jobs import service
@@ -31,7 +31,7 @@ def list_kinds(settings: SettingsDep):
 @router.post("", response_model=JobOut, status_code=status.HTTP_201_CREATED,
              responses={200: {"model": JobOut, "description": "an identical job already exists (reused)"},
                         422: {"description": "unknown kind or invalid parameters"}})
-def submit_job(body: JobIn, settings: SettingsDep):
+def submit_job(body: JobIn, settings: SettingsDep, _: WriteTokenDep):
     return queue_job(settings, body.kind, body.params, reuse=body.reuse)
 
 
@@ -52,7 +52,7 @@ def get_job(job_id: int, session: SessionDep):
 
 
 @router.delete("/{job_id}", response_model=JobOut)
-def cancel_job(job_id: int, session: SessionDep):
+def cancel_job(job_id: int, session: SessionDep, _: WriteTokenDep):
     job = service.cancel(session, job_id)
     session.flush()
     return JobOut.from_row(job)

@@ -15,7 +15,6 @@
 from __future__ import annotations
 
 import asyncio
-import hmac
 import json
 import logging
 from typing import Annotated
@@ -23,7 +22,8 @@ from typing import Annotated
 from fastapi import APIRouter, FastAPI, HTTPException, Query, Request, WebSocket, WebSocketDisconnect, status
 from pydantic import BaseModel, Field
 
-from matchlab.api.deps import SessionDep, require_token
+from matchlab.api.deps import SessionDep, WriteTokenDep, require_token
+from matchlab.api.security import given_token, token_matches
 from matchlab.api.routes.matches import cached_match
 from matchlab.errors import ConflictError, MatchlabError, NotFoundError
 from matchlab.live import Channel, ChannelClosed, ChannelMeta, Hub, start_replay
@@ -160,7 +160,7 @@ def get_channel(name: str, request: Request):
 
 @router.post("/api/live/replay", response_model=ChannelOut, status_code=status.HTTP_201_CREATED,
              responses={404: {"description": "no such match"}, 409: {"description": "channel name in use"}})
-def start_replay_channel(body: ReplayIn, request: Request, session: SessionDep):
+def start_replay_channel(body: ReplayIn, request: Request, session: SessionDep, _: WriteTokenDep):
     match_store.get_match_row(session, body.match_id)
     match = cached_match(request, session, body.match_id)
     name = body.channel or f"replay-{body.match_id}"
@@ -171,7 +171,7 @@ def start_replay_channel(body: ReplayIn, request: Request, session: SessionDep):
 
 @router.delete("/api/live/{name}", status_code=status.HTTP_204_NO_CONTENT,
                responses={401: {"description": "a published channel needs the admin token"}})
-def stop_channel(name: str, request: Request):
+def stop_channel(name: str, request: Request, _: WriteTokenDep):
     hub = _hub(request)
     channel = hub.get(name)
     if channel.meta.source == "publish":
@@ -182,12 +182,10 @@ def stop_channel(name: str, request: Request):
 # -- WebSockets ----------------------------------------------------------------------------------
 
 def _ws_token_ok(ws: WebSocket) -> bool:
-    expected = ws.app.state.token
-    given = ws.query_params.get("token") or ws.headers.get("x-matchlab-token") or ""
-    auth = ws.headers.get("authorization") or ""
-    if auth.lower().startswith("bearer "):
-        given = auth[7:].strip()
-    return bool(given) and hmac.compare_digest(given.encode(), expected.encode())
+    # ?token= is accepted for clients that cannot set headers; the access log never shows it
+    given = given_token(ws.headers.get("authorization"), ws.headers.get("x-matchlab-token")) \
+        or ws.query_params.get("token")
+    return token_matches(ws.app.state.token, given)
 
 
 @router.websocket("/ws/live/{name}")

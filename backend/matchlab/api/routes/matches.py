@@ -10,7 +10,7 @@ from fastapi import APIRouter, File, HTTPException, Query, Request, UploadFile, 
 from fastapi.responses import JSONResponse, Response
 from starlette.concurrency import run_in_threadpool
 
-from matchlab.api.deps import Offset, SessionDep, SettingsDep, TokenDep
+from matchlab.api.deps import Offset, SessionDep, SettingsDep, TokenDep, WriteTokenDep
 from matchlab.api.schemas import FramesOut, MatchDetail, MatchPage, MatchSummary, UploadResult
 from matchlab.store import matches as match_store
 from matchlab.store.db import session_scope
@@ -27,11 +27,13 @@ def cached_match(request: Request, session, match_id: int):
 
 @router.post("", response_model=UploadResult, status_code=status.HTTP_201_CREATED,
              responses={200: {"model": UploadResult, "description": "the same file was already stored"},
+                        401: {"description": "the service is reachable beyond loopback and the token is missing"},
                         413: {"description": "upload (or its inflated size, or the memory to read it) over a "
                                              "limit; detail names the setting"},
                         422: {"description": "the file is not a readable log, or over a content limit (frames, "
                                              "players, line length, metadata); detail names file, line, setting"}})
-async def upload_match(request: Request, settings: SettingsDep, file: Annotated[UploadFile, File()]):
+async def upload_match(request: Request, settings: SettingsDep, file: Annotated[UploadFile, File()],
+                       _: WriteTokenDep):
     data = await file.read(settings.max_upload_bytes + 1)
     if len(data) > settings.max_upload_bytes:
         raise HTTPException(413, f"upload larger than the limit of {settings.max_upload_bytes} bytes "

@@ -1,0 +1,93 @@
+// The simulator page: play a stored match (watched live), tournaments, their tables.
+import { $, api, fill, h, header, showMessage, table, viewerLink } from "/static/app.js";
+
+header("/sim.html");
+let viewer = null;
+
+async function launch(kind, params) {
+  try {
+    const j = await api("/api/jobs", { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify({ kind, params }) });
+    showMessage($("#launch-msg"), `Job #${j.id} (${kind}) ${j.reused ? "already done" : "queued"}.`, "ok");
+    if (params.live && viewer && viewer.running && !j.reused) {
+      $("#live").hidden = false;
+      fill($("#live-text"), "Channel ", h("code", {}, params.live), ": ",
+           h("a", { id: "watch", target: "_blank", href: viewerLink(viewer, "live", params.live) }, "watch in the viewer"),
+           " while it plays.");
+    }
+    watch(j.id);
+  } catch (e) { showMessage($("#launch-msg"), `Could not launch ${kind}: ${e.message}`); }
+}
+function watch(id) {
+  const es = new EventSource(`/api/jobs/${id}/events`);
+  es.addEventListener("progress", ev => {
+    const j = JSON.parse(ev.data);
+    if (["succeeded", "failed", "cancelled"].includes(j.status)) { es.close(); load(); }
+    if (j.status === "failed" || j.status === "cancelled") showMessage($("#launch-msg"), `Job #${id} ${j.status}: ${j.error || ""}`);
+    else showMessage($("#launch-msg"), `Job #${id}: ${j.status} ${(j.progress * 100).toFixed(0)}% ${j.message || ""}`, "ok");
+  });
+}
+$("#match").addEventListener("submit", ev => {
+  ev.preventDefault();
+  const f = ev.target, d = Object.fromEntries(new FormData(f).entries());
+  const p = { home: d.home, away: d.away, league: d.league, minutes: +d.minutes, seed: +d.seed, noise: f.noise.checked };
+  if (f.watch.checked) p.live = `sim-${d.home}-${d.away}-${d.seed}-${Date.now() % 100000}`;
+  launch("sim-match", p);
+});
+$("#tournament").addEventListener("submit", ev => {
+  ev.preventDefault();
+  const f = ev.target, d = Object.fromEntries(new FormData(f).entries());
+  const teams = [...f.querySelectorAll("input[name=team]:checked")].map(i => i.value);
+  launch("sim-tournament", { teams, games: +d.games, minutes: +d.minutes, seed: +d.seed });
+});
+
+function resultCell(j) {
+  const r = j.result || {};
+  if (j.kind === "sim-match" && r.score) {
+    const e = r.events || [];
+    return `${r.score[0]} – ${r.score[1]}; passes ${e.map(t => t.passes).join(" / ")}`;
+  }
+  if (j.kind === "sim-tournament" && r.table) return "winner " + r.table[0].team;
+  return "";
+}
+async function load() {
+  try {
+    const jobs = [...await api("/api/jobs?kind=sim-match&limit=50"), ...await api("/api/jobs?kind=sim-tournament&limit=50")]
+      .sort((a, b) => b.id - a.id);
+    fill($("#jobs tbody"), jobs.map(j => {
+      const p = j.params, r = j.result || {};
+      const teams = j.kind === "sim-match" ? `${p.home} v ${p.away} (seed ${p.seed}, ${p.minutes} min)` : (p.teams || []).join(", ");
+      const link = r.match_id ? h("a", { class: "open-match", href: `/match.html?id=${encodeURIComponent(r.match_id)}` }, "open the match")
+        : r.game_run_id ? h("a", { href: "#", dataset: { run: r.game_run_id } }, "table") : null;
+      return h("tr", {}, h("td", {}, j.id), h("td", {}, j.kind), h("td", {}, teams), h("td", {}, j.status),
+               h("td", {}, resultCell(j)), h("td", {}, link));
+    }));
+    $("#empty").hidden = jobs.length > 0;
+  } catch (e) { showMessage($("#list-msg"), "Could not load the simulator's jobs: " + e.message); }
+}
+$("#jobs").addEventListener("click", async ev => {
+  const id = ev.target.dataset.run;
+  if (!id) return;
+  ev.preventDefault();
+  const r = await api(`/api/games/${encodeURIComponent(id)}`);
+  $("#detail").hidden = false;
+  $("#detail-title").textContent = `Tournament #${r.id}`;
+  fill($("#detail-table"), table(["team", "P", "W", "D", "L", "GF", "GA", "Pts", "passes"],
+    r.results.table.map(t => [t.team, t.played, t.won, t.drawn, t.lost, t.goals_for, t.goals_against, t.points, t.passes]),
+    i => i > 0));
+});
+
+(async () => {
+  try {
+    const cat = await api("/api/sim/catalogue");
+    const names = Object.keys(cat.teams);
+    document.querySelectorAll(".team").forEach(sel => {
+      fill(sel, names.map(n => h("option", { title: cat.teams[n] }, n)));
+      sel.value = "role";
+    });
+    fill($("#leagues"), cat.leagues.map(l => h("option", { value: l.name },
+      `${l.name} (${l.robots_per_team} v ${l.robots_per_team}, ${l.pitch_length} × ${l.pitch_width} m)`)));
+    fill($("#tteams"), names.map(n => [h("label", {}, h("input", { type: "checkbox", name: "team", value: n, checked: true }), ` ${n}`), " "]));
+    viewer = await api("/api/viewer");
+  } catch (e) { showMessage($("#launch-msg"), "Could not load the simulator's catalogue: " + e.message); }
+  await load();
+})();
