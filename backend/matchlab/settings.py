@@ -14,8 +14,6 @@ from pathlib import Path
 from pydantic import AliasChoices, Field, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
-from matchlab.io.limits import ReadLimits
-
 
 class Settings(BaseSettings):
     model_config = SettingsConfigDict(env_prefix="MATCHLAB_", extra="ignore")
@@ -39,13 +37,16 @@ class Settings(BaseSettings):
     # Origins besides the service's own whose pages may send changes (comma-separated).
     allowed_origins: str = ""
     max_upload_bytes: int = 64 * 1024 * 1024
-    # What an uploaded or imported log may hold (matchlab.io.limits; README "Settings").
-    max_inflate_ratio: float = ReadLimits.max_inflate_ratio
-    max_inflated_bytes: int = ReadLimits.max_inflated_bytes
-    max_frames: int = ReadLimits.max_frames
-    max_players_per_team: int = ReadLimits.max_players_per_team
-    max_line_bytes: int = ReadLimits.max_line_bytes
-    max_meta_bytes: int = ReadLimits.max_meta_bytes
+    # What an uploaded or imported log may hold (matchlab.io.limits.ReadLimits takes its defaults
+    # from here; README "Settings"). A full RoboCup game is ~7 500 frames, 25 MB of text, 4-5x
+    # its gzip, with a 4 KB server_param line and ~22 KB of metadata; a 60 Hz robot tracking log
+    # of a 13-minute match is 47 000 frames.
+    max_inflate_ratio: float = 20.0  # inflated size / gzip size
+    max_inflated_bytes: int = 256 << 20  # inflated size, whatever the ratio
+    max_frames: int = 50_000
+    max_players_per_team: int = 11  # the largest team of the leagues we read (11 a side)
+    max_line_bytes: int = 64 << 10  # longest line, header and metadata lines included
+    max_meta_bytes: int = 256 << 10  # metadata kept with the match (header, messages, # lines)
     # Uploads are read in child processes (matchlab.io.isolated): how many at once, and each
     # one's address-space cap and wall-clock limit.
     parse_workers: int = 2

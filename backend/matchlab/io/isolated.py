@@ -44,7 +44,7 @@ log = logging.getLogger(__name__)
 
 @dataclass(frozen=True)
 class ParsedLog:
-    """A log read in a child: what :func:`matchlab.store.crud.add_match` stores of a Match."""
+    """A log read in a child: what :func:`matchlab.store.matches.add_match` stores of a Match."""
 
     meta: MatchMeta
     n_frames: int

@@ -1,30 +1,33 @@
 """Limits on what a log may hold, checked while it is read (before memory is spent on it).
 
-Every limit is a setting (``MATCHLAB_<NAME>``, README "Settings") and a refusal names it. The
-defaults leave room for every real log we know: a full RoboCup game is ~7 500 frames, 25 MB of
-text, 4-5x its gzip, with a 4 KB ``server_param`` line and ~22 KB of metadata; a 60 Hz robot
-tracking log of a 13-minute match is 47 000 frames.
+Every limit is a setting (``MATCHLAB_<NAME>``, README "Settings") and a refusal names it; the
+defaults, and why they are what they are, live with the settings (:mod:`matchlab.settings`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 
 from matchlab.errors import LimitExceeded
+from matchlab.settings import Settings
 
 # A gzip that inflates to less than this is never refused for its ratio (tiny files compress
 # oddly well); above it the ratio limit applies.
 INFLATE_RATIO_FLOOR = 8 << 20
 
 
+def _default(name: str):
+    return field(default=Settings.model_fields[name].default)
+
+
 @dataclass(frozen=True)
 class ReadLimits:
-    max_inflate_ratio: float = 20.0  # inflated size / gzip size
-    max_inflated_bytes: int = 256 << 20  # inflated size, whatever the ratio
-    max_frames: int = 50_000
-    max_players_per_team: int = 11  # the largest team of the leagues we read (11 a side)
-    max_line_bytes: int = 64 << 10  # longest line, header and metadata lines included
-    max_meta_bytes: int = 256 << 10  # metadata kept with the match (header, messages, # lines)
+    max_inflate_ratio: float = _default("max_inflate_ratio")  # inflated size / gzip size
+    max_inflated_bytes: int = _default("max_inflated_bytes")  # inflated size, whatever the ratio
+    max_frames: int = _default("max_frames")
+    max_players_per_team: int = _default("max_players_per_team")
+    max_line_bytes: int = _default("max_line_bytes")  # longest line, header lines included
+    max_meta_bytes: int = _default("max_meta_bytes")  # metadata kept with the match
 
     @classmethod
     def from_settings(cls, settings) -> "ReadLimits":
