@@ -176,3 +176,38 @@ def test_replay_source_plays_in_real_time_and_loops(hub):
         frames.append(f)
     assert len(frames) >= 5  # ~25 expected; a loaded machine may deliver fewer, never none
     assert [f.seq for f in frames] == sorted(f.seq for f in frames)
+
+
+def test_a_fanout_encodes_each_frame_once_and_a_slow_listener_only_loses_its_own_stale_frames(hub):
+    # issue 15, case 6: every /ws/live client encoded each frame itself, and 16 of them fell to
+    # ~20 Hz; now one encoder per channel hands the same text to all, newest frame only.
+    from matchlab.live.fanout import fanout_for
+
+    ch = hub.open("lab", ChannelMeta(pitch=MIROSOT_PITCH))
+    calls = []
+
+    def encode(f: Frame) -> str:
+        calls.append(f.seq)
+        return frame_message(ch, f)
+
+    async def scenario():
+        fan = fanout_for(ch, "cells", encode)
+        fast = [fan.join() for _ in range(4)]
+        slow = fan.join()  # never reads until the end
+        got = [[] for _ in fast]
+        for i in range(30):
+            ch.publish(frame(i / 30, x=0.01 * i))
+            texts = [await asyncio.wait_for(listener.next(), 10) for listener in fast]
+            for k, text in enumerate(texts):
+                got[k].append(text)
+        last = await asyncio.wait_for(slow.next(), 10)
+        for listener in fast + [slow]:
+            listener.leave()
+        return fan, fast, slow, got, last
+
+    fan, fast, slow, got, last = asyncio.run(scenario())
+    assert len(calls) == 30 and fan.encoded == 30  # once per frame, not once per listener
+    assert all(a is b for a, b in zip(got[0], got[3]))  # the very same text object to everyone
+    assert [json.loads(t)["seq"] for t in got[1]] == list(range(1, 31))  # the fast ones missed nothing
+    assert json.loads(last)["seq"] == 30 and slow.dropped == 29  # the slow one: the newest only
+    assert ch.stats().dropped == 29 and "cells" not in ch.fanouts  # the last to leave ends it

@@ -160,6 +160,8 @@ class Channel:
         self._derived: dict[str, tuple[int, Any]] = {}
         self._closed = False
         self._on_close = on_close
+        # the WebSocket fan-outs of this channel, by message variant (matchlab.live.fanout)
+        self.fanouts: dict[str, Any] = {}
 
     @property
     def closed(self) -> bool:
@@ -199,6 +201,11 @@ class Channel:
             sub._push(latest)
         return sub
 
+    def note_dropped(self, n: int) -> None:
+        """Count frames a listener outside the subscriptions dropped (a WebSocket fan-out's)."""
+        with self._lock:
+            self._dropped_gone += n
+
     def _unsubscribe(self, sub: Subscription) -> None:
         with self._lock:
             if sub in self._subs:
@@ -218,12 +225,6 @@ class Channel:
             if old is None or old[0] <= frame.seq:
                 self._derived[name] = (frame.seq, value)
         return value
-
-    def derived_if_ready(self, name: str, frame: Frame) -> Any | None:
-        """The value :meth:`derived` holds for ``frame``, or None when it is not computed yet."""
-        with self._lock:
-            hit = self._derived.get(name)
-        return hit[1] if hit is not None and hit[0] == frame.seq else None
 
     def stats(self) -> ChannelStats:
         now = time.monotonic()

@@ -2,7 +2,7 @@
 players' Voronoi cells (thesis §3.4: each player's space, bounded by the pitch).
 
 The cells of a frame are computed once however many clients listen (``Channel.derived``), and
-so is the JSON text.
+so is the JSON text; :mod:`matchlab.live.fanout` hands that one text to every WebSocket.
 """
 
 from __future__ import annotations
@@ -39,8 +39,3 @@ def frame_message(channel: Channel, frame: Frame, *, cells: bool = True) -> str:
         return json.dumps({"type": "frame", **f.to_dict(), "cells": frame_cells(f, channel.meta.pitch.bounds)})
 
     return channel.derived(_key(True), frame, encode)
-
-
-def ready_message(channel: Channel, frame: Frame, *, cells: bool = True) -> str | None:
-    """The frame's JSON text if some listener already had it encoded, else None (cheap)."""
-    return channel.derived_if_ready(_key(cells), frame)

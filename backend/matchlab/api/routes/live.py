@@ -7,8 +7,9 @@
   robot targets). Send an optional ``{"type": "meta", ...}`` first (pitch, teams, player_ids,
   league), then frames ``{"t", "ball": [x, y], "players": [[[x, y] | null, ...], [...]],
   "targets"?, "playmode"?, "score"?}``; the channel closes when the publisher disconnects;
-- ``WS /ws/live/{name}?cells=1``: a ``meta`` message, then every frame with its Voronoi cells;
-  a slow client loses its oldest frames, never slows the source;
+- ``WS /ws/live/{name}?cells=1``: a ``meta`` message, then every frame with its Voronoi cells,
+  each encoded once for all clients (:mod:`matchlab.live.fanout`); a slow client skips to the
+  newest frame, never slows the source or the other clients;
 - ``GET /api/viewer``: where the browser viewer listens.
 """
 
@@ -27,14 +28,14 @@ from matchlab.api.security import given_token, token_matches
 from matchlab.api.routes.matches import cached_match
 from matchlab.errors import ConflictError, MatchlabError, NotFoundError
 from matchlab.live import Channel, ChannelClosed, ChannelMeta, Hub, start_replay
-from matchlab.live.stream import frame_message, meta_message, ready_message
+from matchlab.live.fanout import fanout_for
+from matchlab.live.stream import frame_message, meta_message
 from matchlab.model.frame import Frame, FrameFormatError
 from matchlab.store import matches as match_store
 
 log = logging.getLogger(__name__)
 router = APIRouter(tags=["live"])
 
-SUBSCRIBER_QUEUE = 4  # frames a /ws/live client may fall behind before its oldest are dropped
 MAX_MESSAGE_BYTES = 256 * 1024
 
 
@@ -196,17 +197,14 @@ async def live_stream(ws: WebSocket, name: str, cells: Annotated[bool, Query()] 
     except (NotFoundError, HTTPException) as exc:
         await ws.close(code=4404, reason=str(getattr(exc, "detail", exc))[:120])
         return
-    sub = channel.subscribe(maxlen=SUBSCRIBER_QUEUE)
+    # one encoder per channel and variant; this client gets the newest frame, never a backlog
+    listener = fanout_for(channel, "cells" if cells else "plain",
+                          lambda f: frame_message(channel, f, cells=cells)).join()
 
     async def send_frames() -> None:
         await ws.send_text(meta_message(channel))
         while True:
-            frame = await sub.next()
-            # the first listener computes the cells off the event loop; the others reuse them
-            text = ready_message(channel, frame, cells=cells)
-            if text is None:
-                text = await asyncio.to_thread(frame_message, channel, frame, cells=cells)
-            await ws.send_text(text)
+            await ws.send_text(await listener.next())
 
     async def until_client_leaves() -> None:
         while True:
@@ -226,7 +224,7 @@ async def live_stream(ws: WebSocket, name: str, cells: Annotated[bool, Query()] 
         for task in (sender, watcher):
             task.cancel()
         await asyncio.wait({sender, watcher})  # never raises the tasks' own errors
-        sub.close()
+        listener.leave()
 
 
 @router.websocket("/ws/publish/{name}")
