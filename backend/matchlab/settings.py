@@ -58,6 +58,9 @@ class Settings(BaseSettings):
     queue_url: str = ""
     # Extra modules that register job kinds (comma-separated import paths).
     job_modules: str = ""
+    # How long a writer waits for SQLite's write lock before "database is locked" (every write
+    # transaction is short, so waits are milliseconds; store/db.py).
+    db_busy_timeout_s: float = 30.0
     # A running job whose heartbeat is older than this is presumed lost and retried.
     job_stale_after_s: float = 15.0
 

@@ -46,10 +46,10 @@ def _wait(settings, job_id: int, as_json: bool, poll: float = 0.25) -> dict:
 
     from matchlab.jobs.runner import TERMINAL
     from matchlab.store import jobs as job_store
-    from matchlab.store.db import session_scope
+    from matchlab.store.db import read_scope
 
     def snap() -> dict:
-        with session_scope(settings.resolved_database_url) as s:
+        with read_scope(settings.resolved_database_url) as s:
             return _job_dict(job_store.get_job(s, job_id))
 
     d = snap()
@@ -81,10 +81,10 @@ def list_(status: Annotated[str | None, typer.Option()] = None, kind: Annotated[
           limit: int = 50, as_json: Annotated[bool, typer.Option("--json")] = False):
     """Recent jobs, newest first."""
     from matchlab.store import jobs as job_store
-    from matchlab.store.db import session_scope
+    from matchlab.store.db import read_scope
 
     settings = _settings()
-    with session_scope(settings.resolved_database_url) as s:
+    with read_scope(settings.resolved_database_url) as s:
         rows = [_job_dict(j) for j in job_store.list_jobs(s, status=status, kind=kind, limit=limit)]
     if as_json:
         echo_json(rows)
@@ -96,10 +96,10 @@ def list_(status: Annotated[str | None, typer.Option()] = None, kind: Annotated[
 def show(job_id: int, as_json: Annotated[bool, typer.Option("--json")] = False):
     """One job with its result or error and traceback."""
     from matchlab.store import jobs as job_store
-    from matchlab.store.db import session_scope
+    from matchlab.store.db import read_scope
 
     settings = _settings()
-    with session_scope(settings.resolved_database_url) as s:
+    with read_scope(settings.resolved_database_url) as s:
         d = _job_dict(job_store.get_job(s, job_id))
     echo_json(d) if as_json else _print_job(d)
 
@@ -143,7 +143,7 @@ def run(
     from matchlab.jobs import service
     from matchlab.jobs.runner import execute
     from matchlab.store import jobs as job_store
-    from matchlab.store.db import session_scope
+    from matchlab.store.db import read_scope, session_scope
 
     settings = _settings()
     values = _parse_params(param, params)
@@ -170,7 +170,7 @@ def run(
     if wait or local:
         d = _wait(settings, job_id, as_json)
     else:
-        with session_scope(settings.resolved_database_url) as s:
+        with read_scope(settings.resolved_database_url) as s:
             d = _job_dict(job_store.get_job(s, job_id))
     d["reused"] = reused
     echo_json(d) if as_json else _print_job(d)
@@ -181,12 +181,11 @@ def run(
 def worker(workers: Annotated[int | None, typer.Option(help="worker processes (default: cores - 1)")] = None):
     """Run job workers against the configured database and queue (more machines may share them)."""
     from matchlab.jobs.queue import run_consumer
-    from matchlab.jobs.service import reap_stale, start_reaper
+    from matchlab.jobs.service import start_reaper
 
     settings = _settings()
     n = workers if workers is not None else settings.workers
-    reap_stale(settings)
-    start_reaper(settings)
+    start_reaper(settings)  # its first pass runs at once
     typer.echo(f"matchlab worker: {n} process(es) on {settings.resolved_database_url}", err=True)
     run_consumer(settings, n)
 

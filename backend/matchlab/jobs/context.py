@@ -56,9 +56,11 @@ class JobContext:
 
     # -- data access --------------------------------------------------------------------
     def session(self):
-        from matchlab.store.db import session_scope
+        """A read transaction: a job computes outside any write lock (what it stores goes in
+        ``JobOutput.write``, in the short transaction that marks it succeeded)."""
+        from matchlab.store.db import read_scope
 
-        return session_scope(self.database_url)
+        return read_scope(self.database_url)
 
     # -- fan-out ------------------------------------------------------------------------
     def map(self, fn: Callable[[T], R], items: Sequence[T] | Iterable[T], *, label: str = "",

@@ -21,6 +21,7 @@ from matchlab import __version__
 from matchlab.model.match import Match
 from matchlab.store import artifacts as artifact_store
 from matchlab.store import matches as match_store
+from matchlab.store.db import end_read, url_of, write_scope
 
 SPATIAL_REPORT = "spatial-report"
 EVENTS = "events"
@@ -96,13 +97,15 @@ def computed_once(session: Session, kind: str, match_id: int, load: Callable[[],
     if found is not None:
         return json.loads(found.payload), True
     with _lock_for(f"{kind}:{key}"):
-        session.commit()  # a fresh transaction sees what a concurrent request stored
+        end_read(session)  # a fresh snapshot sees what a concurrent request stored
         found = artifact_store.get_artifact(session, kind, key)
         if found is not None:
             return json.loads(found.payload), True
-        payload = json_safe(COMPUTE[kind](load()))
-        artifact_store.put_artifact(session, kind, key, payload=payload, match_id=match_id)
-        session.commit()
+        match = load()
+        end_read(session)  # no snapshot held while computing
+        payload = json_safe(COMPUTE[kind](match))
+        with write_scope(url_of(session)) as w:  # one insert: the write lock for milliseconds
+            artifact_store.put_artifact(w, kind, key, payload=payload, match_id=match_id)
     return payload, False
 
 

@@ -17,6 +17,7 @@ from matchlab.concepts.measure.primitives import Concept, get_concept
 from matchlab.model.match import Match
 from matchlab.store import artifacts as artifact_store
 from matchlab.store import matches as match_store
+from matchlab.store.db import end_read, url_of, write_scope
 
 KIND = "measurement"
 
@@ -36,8 +37,10 @@ def measurement_for(session: Session, match_ids: Sequence[int], concept: str | C
     if row is not None:
         return Measurement.from_dict(json.loads(gzip.decompress(row.blob))), True
     load = load or (lambda i: match_store.load_match(session, i))
-    m = measure([load(i) for i in match_ids], concept, each=each)
-    artifact_store.put_artifact(session, KIND, key, blob=gzip.compress(json.dumps(m.to_dict()).encode()),
-                      match_id=match_ids[0] if len(match_ids) == 1 else None)
-    session.commit()
+    matches = [load(i) for i in match_ids]
+    end_read(session)  # no snapshot held while measuring
+    m = measure(matches, concept, each=each)
+    blob = gzip.compress(json.dumps(m.to_dict()).encode())
+    with write_scope(url_of(session)) as w:  # stored in one short write transaction
+        artifact_store.put_artifact(w, KIND, key, blob=blob, match_id=match_ids[0] if len(match_ids) == 1 else None)
     return m, False

@@ -12,7 +12,7 @@ from matchlab.events.possession import possession
 from matchlab.model.match import Match
 from matchlab.store import matches as match_store
 from matchlab.store.cache import LRU
-from matchlab.store.db import session_scope
+from matchlab.store.db import read_scope
 
 
 @dataclass(frozen=True)
@@ -55,18 +55,18 @@ class MatchLibrary:
         self._prepared: LRU[ReplayData] = LRU(size=4)
 
     def choices(self, limit: int = 500) -> list[MatchChoice]:
-        with session_scope(self.database_url) as s:
+        with read_scope(self.database_url) as s:
             page = match_store.list_matches(s, limit=limit)
             return [MatchChoice(r.id, f"#{r.id} {r.team_left} {r.score_left}–{r.score_right} {r.team_right}", r.sha256)
                     for r in page.items]
 
     def load(self, match_id: int) -> ReplayData:
         """NotFoundError when the match is not stored."""
-        with session_scope(self.database_url) as s:
+        with read_scope(self.database_url) as s:
             sha = match_store.get_match_row(s, match_id).sha256
 
         def load_match() -> Match:
-            with session_scope(self.database_url) as s:
+            with read_scope(self.database_url) as s:
                 return match_store.load_match(s, match_id)
 
         def build() -> ReplayData:

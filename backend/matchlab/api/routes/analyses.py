@@ -11,7 +11,7 @@ from typing import Annotated, Literal
 from fastapi import APIRouter, Query, Response, status
 from pydantic import BaseModel, Field
 
-from matchlab.api.deps import Offset, SessionDep, SettingsDep, TokenDep, WriteTokenDep
+from matchlab.api.deps import Offset, SessionDep, SettingsDep, TokenDep, WriteSessionDep, WriteTokenDep
 from matchlab.api.jobs import queue_job
 from matchlab.api.schemas import ValidationOut
 from matchlab.store import analyses
@@ -155,5 +155,5 @@ def get_matrix(run_id: int, session: SessionDep):
 
 
 @router.delete("/{run_id}", status_code=status.HTTP_204_NO_CONTENT)
-def delete_run(run_id: int, session: SessionDep, _: TokenDep):
+def delete_run(run_id: int, session: WriteSessionDep, _: TokenDep):
     analyses.delete_run(session, run_id)

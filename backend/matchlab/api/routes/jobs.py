@@ -9,14 +9,14 @@ from typing import Annotated
 from fastapi import APIRouter, Query, Request, status
 from fastapi.responses import StreamingResponse
 
-from matchlab.api.deps import Offset, SessionDep, SettingsDep, WriteTokenDep
+from matchlab.api.deps import Offset, SessionDep, SettingsDep, WriteSessionDep, WriteTokenDep
 from matchlab.api.jobs import queue_job
 from matchlab.api.schemas import JobIn, JobOut, KindOut
 from matchlab.jobs import service
 from matchlab.jobs.kinds import all_kinds, load_kinds
 from matchlab.jobs.runner import TERMINAL
 from matchlab.store import jobs as job_store
-from matchlab.store.db import session_scope
+from matchlab.store.db import read_scope
 
 router = APIRouter(prefix="/api/jobs", tags=["jobs"])
 
@@ -52,7 +52,7 @@ def get_job(job_id: int, session: SessionDep):
 
 
 @router.delete("/{job_id}", response_model=JobOut)
-def cancel_job(job_id: int, session: SessionDep, _: WriteTokenDep):
+def cancel_job(job_id: int, session: WriteSessionDep, _: WriteTokenDep):
     job = service.cancel(session, job_id)
     session.flush()
     return JobOut.from_row(job)
@@ -63,11 +63,11 @@ async def job_events(job_id: int, request: Request, settings: SettingsDep):
     """Server-sent events: one `progress` event whenever status/progress/message change, ending
     with the terminal state."""
     url = settings.resolved_database_url
-    with session_scope(url) as s:
+    with read_scope(url) as s:
         job_store.get_job(s, job_id)
 
     def snapshot() -> dict:
-        with session_scope(url) as s:
+        with read_scope(url) as s:
             return JobOut.from_row(job_store.get_job(s, job_id)).model_dump(mode="json")
 
     async def stream():

@@ -10,10 +10,10 @@ from fastapi import APIRouter, File, HTTPException, Query, Request, UploadFile, 
 from fastapi.responses import JSONResponse, Response
 from starlette.concurrency import run_in_threadpool
 
-from matchlab.api.deps import Offset, SessionDep, SettingsDep, TokenDep, WriteTokenDep
+from matchlab.api.deps import Offset, SessionDep, SettingsDep, TokenDep, WriteSessionDep, WriteTokenDep
 from matchlab.api.schemas import FramesOut, MatchDetail, MatchPage, MatchSummary, UploadResult
 from matchlab.store import matches as match_store
-from matchlab.store.db import session_scope
+from matchlab.store.db import write_scope
 
 router = APIRouter(prefix="/api/matches", tags=["matches"])
 
@@ -51,7 +51,7 @@ async def upload_match(request: Request, settings: SettingsDep, file: Annotated[
 
 def _store_upload(settings, parsed, name: str) -> tuple[dict, bool]:
     """One short write transaction: nothing is computed while it holds the database."""
-    with session_scope(settings.resolved_database_url) as session:
+    with write_scope(settings.resolved_database_url) as session:
         row, created = match_store.add_match(session, parsed, name=name)
         return UploadResult(match=MatchSummary.from_row(row), created=created).model_dump(mode="json"), created
 
@@ -107,6 +107,6 @@ def get_frames(
 
 @router.delete("/{match_id}", status_code=status.HTTP_204_NO_CONTENT,
                responses={401: {"description": "missing or wrong admin token"}})
-def delete_match(match_id: int, session: SessionDep, request: Request, _: TokenDep):
+def delete_match(match_id: int, session: WriteSessionDep, request: Request, _: TokenDep):
     match_store.delete_match(session, match_id)
     request.app.state.match_cache.discard(match_id)
