@@ -69,3 +69,30 @@ register(JobKind(name="count", params=CountParams, run=_count, description="test
 register(JobKind(name="explode", params=ExplodeParams, run=_explode, description="test: always fails"))
 register(JobKind(name="spin", params=SpinParams, run=_spin, description="test: busy loop, no progress calls",
                  time_limit_s=2.0))
+
+
+class StallParams(BaseModel):
+    marker: str = Field(description="file created once the result is written but not committed")
+    stall_s: float = Field(default=60.0, ge=0, le=120)
+
+
+def _stall_in_commit(ctx, p: StallParams) -> JobOutput:
+    """Writes its result, then (on its first attempt) waits inside the committing transaction:
+    the test kills the worker there (kill -9 during the commit)."""
+    from pathlib import Path
+
+    from matchlab.store import jobs as job_store
+
+    def write(session) -> dict:
+        row = artifact_store.put_artifact(session, "test-stall", f"job={ctx.job_id}", payload={"written": True})
+        session.flush()
+        if job_store.get_job(session, ctx.job_id).attempts == 1:
+            Path(p.marker).write_text(str(ctx.job_id))
+            time.sleep(p.stall_s)
+        return {"artifact_id": row.id}
+
+    return JobOutput(summary={"stalled": True}, write=write)
+
+
+register(JobKind(name="stall-commit", params=StallParams, run=_stall_in_commit,
+                 description="test: stalls inside its commit on the first attempt", time_limit_s=120))

@@ -66,6 +66,7 @@ def create_app(settings: Settings | None = None, *, migrate: bool = True, worker
         from matchlab.jobs.pool import start_pool, stop_pool
 
         pool = start_pool(settings) if worker_pool else None
+        app.state.worker_pool = pool  # restarted by its supervisor if it dies (jobs/pool.py)
         start_live_services(app)  # the live hub and the browser viewer (viser)
         try:
             yield

@@ -122,9 +122,12 @@ def _multilevel(ctx, p: MultilevelParams) -> JobOutput:
     return JobOutput(summary={"multilevel": report})
 
 
+# Sized to the work, measured here: a full RoboCup match measures in ~5-10 s and each validation
+# sample costs a few seconds; the limits leave ten times that (the ceiling stays 6 h).
 register(JobKind(name="abstract", params=AbstractParams, run=_abstract, inputs=_corpus_inputs,
                  time_limit_s=6 * 3600,
+                 time_limit=lambda p: 300 + 90 * len(p.match_ids) + 30 * p.validation_samples,
                  description="abstraction run of a concept over stored matches: variables, hubs, validation (Fig. 4.1)"))
 register(JobKind(name="multilevel", params=MultilevelParams, run=_multilevel, inputs=_corpus_inputs,
-                 time_limit_s=6 * 3600,
+                 time_limit_s=6 * 3600, time_limit=lambda p: 300 + 180 * len(p.match_ids),
                  description="Tables 4.15-4.17: the four level N+1 plays against their level N plays (§4.9)"))

@@ -167,9 +167,19 @@ def _run_rounds(ctx, p: RoundsParams) -> JobOutput:
 
 register(JobKind(name="stpg-game", params=StpgGameParams, run=_run_stpg_game, time_limit_s=600,
                  description="one Space-Time Possession Game, stored as a match for the viewer (thesis §3.2)"))
+def _pairs(strategies: list[str] | None, default: int, ordered: bool = False) -> int:
+    n = len(strategies) if strategies else default
+    return n * (n - 1) // (1 if ordered else 2)
+
+
+# Sized to the work, measured here: an STPG game ~0.25 s, a one-round Voronoi game ~0.04 s, an
+# N-round game ~0.01 s a round; the limits leave about ten times that.
 register(JobKind(name="stpg-tournament", params=TournamentParams, run=_run_tournament, time_limit_s=6 * 3600,
+                 time_limit=lambda p: 120 + 2.5 * p.games * _pairs(p.strategies, 10, p.ordered),
                  description="every pairing of STPG strategies: Tables 3.3 (wins) and 3.4 (areas)"))
 register(JobKind(name="voronoi-series", params=VoronoiSeriesParams, run=_run_voronoi_series, time_limit_s=6 * 3600,
+                 time_limit=lambda p: 120 + 0.5 * p.games * (len(p.strategies) if p.strategies else 10),
                  description="one-round Voronoi games per strategy: Table 3.5 and Fig. 3.16"))
 register(JobKind(name="voronoi-rounds", params=RoundsParams, run=_run_rounds, time_limit_s=6 * 3600,
+                 time_limit=lambda p: 120 + 0.1 * p.games * p.rounds * (len(p.strategies) if p.strategies else 3) ** 2,
                  description="N-round Voronoi games: strong vs weak vs mixed marking over time (§3.5)"))

@@ -33,8 +33,20 @@ class JobKind:
     description: str = ""
     # Hashes of everything the job reads (e.g. match sha256s), for reuse of identical jobs.
     inputs: Callable[[Session, BaseModel], list[str]] = lambda _s, _p: []
+    # The most any job of this kind may run; ``time_limit`` sizes one job's limit to its
+    # parameters (matches, games...), below that ceiling.
     time_limit_s: float = 3600.0
+    time_limit: Callable[[Any], float] | None = None
     max_attempts: int = 3
+
+    def limit_for(self, params: BaseModel) -> float:
+        """Seconds a job with these parameters may run before it is stopped."""
+        if self.time_limit is None:
+            return self.time_limit_s
+        return float(min(self.time_limit_s, max(MIN_TIME_LIMIT_S, self.time_limit(params))))
+
+
+MIN_TIME_LIMIT_S = 60.0
 
 
 class UnknownJobKind(MatchlabError):

@@ -47,6 +47,15 @@ def enqueue(settings: Settings, job_id: int) -> None:
             settings.job_stale_after_s)
 
 
+def pending_job_ids(settings: Settings) -> set[int]:
+    """Ids of the jobs whose message waits on the queue (the reaper's check for lost ones)."""
+    ids = set()
+    for task in get_huey(settings).pending():
+        if task.args and isinstance(task.args[0], int):
+            ids.add(task.args[0])
+    return ids
+
+
 def run_consumer(settings: Settings, workers: int) -> None:
     """Block running ``workers`` process workers (what ``matchlab worker`` does)."""
     consumer = get_huey(settings).create_consumer(workers=max(1, workers), worker_type="process",

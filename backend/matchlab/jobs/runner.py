@@ -15,8 +15,11 @@ import os
 import signal
 import socket
 import threading
+import time
 import traceback
 from datetime import datetime, timezone
+
+from sqlalchemy.exc import OperationalError
 
 from matchlab.jobs.context import JobContext, JobInterrupted
 from matchlab.jobs.kinds import get_kind, load_kinds
@@ -103,14 +106,41 @@ def _raise_interrupt(_signum, _frame):
     raise JobInterrupted("interrupted")
 
 
+def _retrying(what: str, job_id: int, fn, *, for_s: float):
+    """``fn()``, tried again while the database is locked for up to ``for_s`` seconds: a claim or
+    a result lost to a busy moment would otherwise leave the job stuck (issue 15, case 5)."""
+    deadline = time.monotonic() + for_s
+    delay = 0.1
+    while True:
+        try:
+            return fn()
+        except OperationalError as exc:
+            if time.monotonic() + delay > deadline:
+                raise
+            log.warning("job %s: %s hit a database error (%s); trying again in %.1f s", job_id, what,
+                        str(exc).splitlines()[0], delay)
+            time.sleep(delay)
+            delay = min(2 * delay, 2.0)
+
+
 def execute(job_id: int, database_url: str, *, dask_address: str = "", job_modules: str = "",
             stale_after_s: float = 15.0) -> str:
-    """Run job ``job_id`` to a terminal state (unless another worker holds it). Returns status."""
-    load_kinds(job_modules)
-    job = _claim(database_url, job_id, stale_after_s)
+    """Run job ``job_id`` to a terminal state (unless another worker holds it). Returns status.
+
+    A claim that keeps failing (the database locked for longer than ``stale_after_s``) raises and
+    leaves the job queued: the reaper finds it without a queue message and queues it again."""
+    job = _retrying("claim", job_id, lambda: _claim(database_url, job_id, stale_after_s), for_s=stale_after_s)
     if job is None:
         return "skipped"
-    kind = get_kind(job.kind)
+    try:
+        load_kinds(job_modules)
+        kind = get_kind(job.kind)
+    except Exception as exc:  # noqa: BLE001 - a worker that cannot run the kind says so on the job
+        _finish(database_url, job_id, "failed", {"error": f"this worker cannot run kind {job.kind!r}: "
+                                                           f"{type(exc).__name__}: {exc}",
+                                                  "traceback": traceback.format_exc(), "message": "failed"},
+                stale_after_s)
+        return "failed"
     ctx = JobContext(job_id, database_url, dask_address=dask_address, time_limit_s=job.time_limit_s)
     main = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGUSR2, _raise_interrupt) if main else None
@@ -124,12 +154,15 @@ def execute(job_id: int, database_url: str, *, dask_address: str = "", job_modul
         finally:
             dog.done.set()
             dog.join()
-        with session_scope(database_url) as s:
-            refs = output.write(s) if output.write else {}
-            row = job_store.get_job(s, job_id)
-            row.status, row.progress, row.finished_at = "succeeded", 1.0, _now()
-            row.message = "done"
-            row.result_json = json.dumps({**output.summary, **(refs or {})}, default=str)
+        def commit() -> None:
+            with session_scope(database_url) as s:
+                refs = output.write(s) if output.write else {}
+                row = job_store.get_job(s, job_id)
+                row.status, row.progress, row.finished_at = "succeeded", 1.0, _now()
+                row.message = "done"
+                row.result_json = json.dumps({**output.summary, **(refs or {})}, default=str)
+
+        _retrying("storing the result", job_id, commit, for_s=stale_after_s)
         return "succeeded"
     except JobInterrupted:
         reason = ctx._interrupt or "cancelled"
@@ -141,9 +174,16 @@ def execute(job_id: int, database_url: str, *, dask_address: str = "", job_modul
     finally:
         if main:
             signal.signal(signal.SIGUSR2, previous or signal.SIG_DFL)
-    with session_scope(database_url) as s:
-        row = job_store.get_job(s, job_id)
-        row.status, row.finished_at = status, _now()
-        for k, v in fields.items():
-            setattr(row, k, v)
+    _finish(database_url, job_id, status, fields, stale_after_s)
     return status
+
+
+def _finish(database_url: str, job_id: int, status: str, fields: dict, stale_after_s: float) -> None:
+    def record() -> None:
+        with session_scope(database_url) as s:
+            row = job_store.get_job(s, job_id)
+            row.status, row.finished_at = status, _now()
+            for k, v in fields.items():
+                setattr(row, k, v)
+
+    _retrying("recording the outcome", job_id, record, for_s=stale_after_s)

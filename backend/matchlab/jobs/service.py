@@ -5,7 +5,8 @@ from __future__ import annotations
 import hashlib
 import json
 import logging
-import threading
+import os
+import time
 from datetime import datetime, timedelta, timezone
 
 from pydantic import ValidationError
@@ -49,11 +50,11 @@ def submit(session: Session, settings: Settings, kind_name: str, raw_params: dic
     canonical = params.model_dump(mode="json")
     digest = input_hash(kind_name, canonical, kind.inputs(session, params))
     if reuse:
-        earlier = job_store.reusable_job(session, digest)
+        earlier = job_store.reusable_job(session, digest, stale_after_s=settings.job_stale_after_s)
         if earlier is not None:
             return earlier, True
     job = job_store.add_job(session, kind=kind_name, params_json=json.dumps(canonical, sort_keys=True),
-                            input_hash=digest, status="queued", time_limit_s=kind.time_limit_s,
+                            input_hash=digest, status="queued", time_limit_s=kind.limit_for(params),
                             max_attempts=kind.max_attempts, message="queued", progress=0.0, attempts=0,
                             cancel_requested=False)
     return job, False
@@ -81,15 +82,25 @@ def cancel(session: Session, job_id: int) -> JobRow:
 
 
 def reap_stale(settings: Settings) -> list[int]:
-    """Re-queue running jobs whose worker stopped beating (killed, machine lost). Returns ids."""
+    """Re-queue running jobs whose worker stopped beating (killed, machine lost), and queued jobs
+    whose queue message is gone (a worker took it and failed to claim the job, or it was never
+    sent). Returns the ids queued again."""
+    from matchlab.jobs.queue import pending_job_ids
+
     url = settings.resolved_database_url
     cutoff = datetime.now(timezone.utc) - timedelta(seconds=settings.job_stale_after_s)
     requeued = []
     with session_scope(url) as s:
+        queued = [j for j in job_store.queued_jobs(s) if _aware(j.heartbeat_at or j.created_at) < cutoff]
+        if queued:
+            on_queue = pending_job_ids(settings)
+            for job in queued:
+                if job.id not in on_queue:
+                    job.message = "queued again (its queue message was lost)"
+                    job.heartbeat_at = datetime.now(timezone.utc)  # not again before another cutoff
+                    requeued.append(job.id)
         for job in job_store.running_jobs(s):
-            beat = job.heartbeat_at
-            if beat is not None and beat.tzinfo is None:
-                beat = beat.replace(tzinfo=timezone.utc)
+            beat = _aware(job.heartbeat_at)
             if beat is None or beat < cutoff:
                 job.message = f"worker {job.worker} lost; queued again"
                 if job.attempts >= job.max_attempts:
@@ -105,17 +116,31 @@ def reap_stale(settings: Settings) -> list[int]:
     return requeued
 
 
-def start_reaper(settings: Settings, interval_s: float = 5.0) -> threading.Event:
-    """A daemon thread calling :func:`reap_stale` every ``interval_s``; set the event to stop."""
-    stop = threading.Event()
+def _aware(dt: datetime | None) -> datetime | None:
+    # SQLite hands back naive datetimes even for timezone-aware columns.
+    return dt.replace(tzinfo=timezone.utc) if dt is not None and dt.tzinfo is None else dt
 
-    def loop() -> None:
-        while not stop.wait(interval_s):
-            try:
-                reap_stale(settings)
-            except Exception as exc:  # noqa: BLE001 - keep reaping after transient DB errors
-                log.warning("job reaper: stale jobs not checked (%s: %s); trying again in %g s",
-                            type(exc).__name__, exc, interval_s)
 
-    threading.Thread(target=loop, daemon=True, name="job-reaper").start()
-    return stop
+def _reap_forever(settings: Settings, interval_s: float, parent: int) -> None:
+    while os.getppid() == parent:  # ends with the worker that started it, even after kill -9
+        try:
+            reap_stale(settings)
+        except Exception as exc:  # noqa: BLE001 - keep reaping after transient DB errors
+            log.warning("job reaper: stale jobs not checked (%s: %s); trying again in %g s",
+                        type(exc).__name__, exc, interval_s)
+        time.sleep(interval_s)
+
+
+def start_reaper(settings: Settings, interval_s: float = 5.0):
+    """A process calling :func:`reap_stale` at once and then every ``interval_s``.
+
+    A process, not a thread: huey forks its workers from the consumer process (at start, and
+    again whenever one died), and a child forked while a thread of its parent was inside a
+    SQLite transaction inherits SQLite's record of that lock and waits for it forever. So the
+    consumer's process never opens the app database; the reaper does, in a fresh interpreter."""
+    import multiprocessing
+
+    proc = multiprocessing.get_context("spawn").Process(
+        target=_reap_forever, args=(settings, interval_s, os.getpid()), daemon=True, name="matchlab-job-reaper")
+    proc.start()
+    return proc

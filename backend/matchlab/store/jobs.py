@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import json
+from datetime import datetime, timedelta, timezone
+
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
-from matchlab.store.models import JobRow
+from matchlab.store.models import AnalysisRunRow, ArtifactRow, GameRunRow, JobRow, MatchRow
 from matchlab.store.rows import get_row, require_row
 
 
@@ -29,14 +32,43 @@ def add_job(session: Session, **columns) -> JobRow:
     return job
 
 
-def reusable_job(session: Session, input_hash: str) -> JobRow | None:
-    """The newest succeeded job with these inputs, else a queued or running one, else None."""
-    done = session.scalar(select(JobRow).where(JobRow.input_hash == input_hash, JobRow.status == "succeeded")
-                          .order_by(JobRow.id.desc()).limit(1))
-    if done is not None:
-        return done
-    return session.scalar(select(JobRow).where(JobRow.input_hash == input_hash,
-                                               JobRow.status.in_(("queued", "running"))).limit(1))
+# What a job's result points at (JobOutput.write's references): a result is alive while they
+# are all stored. An analysis deleted, a match deleted (its artifacts go with it) or stored again
+# under a new id leave the job's result dead, and an identical new job must run again.
+_REFERENCES = {"run_id": AnalysisRunRow, "game_run_id": GameRunRow, "match_id": MatchRow, "artifact_id": ArtifactRow}
+
+
+def result_alive(session: Session, job: JobRow) -> bool:
+    try:
+        result = json.loads(job.result_json or "{}")
+    except ValueError:
+        return False
+    if not isinstance(result, dict):
+        return False
+    refs = [(model, result[key]) for key, model in _REFERENCES.items() if result.get(key) is not None]
+    artifacts = result.get("artifacts") or {}
+    refs += [(ArtifactRow, i) for i in (artifacts.values() if isinstance(artifacts, dict) else [])]
+    return all(isinstance(i, int) and get_row(session, model, i) is not None for model, i in refs)
+
+
+def reusable_job(session: Session, input_hash: str, *, stale_after_s: float = 15.0) -> JobRow | None:
+    """The newest succeeded job with these inputs whose results are all still stored, else one
+    that is queued or running on a live worker, else None (never a dead one)."""
+    done = session.scalars(select(JobRow).where(JobRow.input_hash == input_hash, JobRow.status == "succeeded")
+                           .order_by(JobRow.id.desc()).limit(5))
+    for job in done:
+        if result_alive(session, job):
+            return job
+    cutoff = datetime.now(timezone.utc) - timedelta(seconds=stale_after_s)
+    for job in session.scalars(select(JobRow).where(JobRow.input_hash == input_hash,
+                                                    JobRow.status.in_(("queued", "running")))
+                               .order_by(JobRow.id.desc()).limit(5)):
+        beat = job.heartbeat_at
+        if beat is not None and beat.tzinfo is None:
+            beat = beat.replace(tzinfo=timezone.utc)
+        if job.status == "queued" or (beat is not None and beat >= cutoff):
+            return job
+    return None
 
 
 def list_jobs(session: Session, *, status: str | None = None, kind: str | None = None,
@@ -52,3 +84,7 @@ def list_jobs(session: Session, *, status: str | None = None, kind: str | None =
 
 def running_jobs(session: Session) -> list[JobRow]:
     return list(session.scalars(select(JobRow).where(JobRow.status == "running")))
+
+
+def queued_jobs(session: Session) -> list[JobRow]:
+    return list(session.scalars(select(JobRow).where(JobRow.status == "queued")))
