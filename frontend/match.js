@@ -1,5 +1,5 @@
 // The match page: facts, viewer links, events timeline and the spatial report (thesis Figs. 3.17-3.18).
-import { $, api, facts, fill, h, header, showMessage, plotText, plotTheme, viewerLink } from "/static/app.js";
+import { $, api, facts, fill, h, header, showMessage, plotText, plotTheme, token, viewerLink } from "/static/app.js";
 
 header("/");
 const id = new URLSearchParams(location.search).get("id");
@@ -58,20 +58,64 @@ function clipLinks() {
   }
 }
 
+// A clip: rendered while the request waits when short; a long or wide one is a job (202), which
+// we follow, then ask again for the stored clip.
+async function fetchClip(fmt) {
+  const url = $(`#clip-${fmt}`).href;
+  for (;;) {
+    const r = await fetch(url, { headers: token() ? { Authorization: "Bearer " + token() } : {} });
+    if (r.status === 202) {
+      const job = (await r.json()).job;
+      showMessage($("#clip-msg"), `a long clip: rendering it as job #${job.id}…`, "info");
+      await followJob(job.id);
+      continue;
+    }
+    if (!r.ok) {
+      let detail = `the clip could not be made (${r.status})`;
+      try { detail = (await r.json()).detail || detail; } catch {}
+      throw new Error(detail);
+    }
+    return await r.blob();
+  }
+}
+
+async function followJob(id) {
+  for (;;) {
+    const j = await api(`/api/jobs/${id}`);
+    if (j.status === "succeeded") return j;
+    if (["failed", "cancelled"].includes(j.status)) throw new Error(`job #${id} ${j.status}: ${j.error || ""}`);
+    showMessage($("#clip-msg"), `rendering the clip as job #${id}: ${(100 * j.progress).toFixed(0)} %`, "info");
+    await new Promise(done => setTimeout(done, 1000));
+  }
+}
+
 // The exported MP4 is H.264, which every browser plays: preview the clip before downloading it.
-function playClip() {
+async function playClip() {
   const video = $("#clip-video");
   showMessage($("#clip-msg"), "rendering the clip…", "info");
+  let blob;
+  try { blob = await fetchClip("mp4"); } catch (e) { showMessage($("#clip-msg"), e.message); video.hidden = true; return; }
   video.onloadeddata = () => showMessage($("#clip-msg"), "");
-  video.onerror = async () => {
-    let detail = "the clip could not be played";
-    try { const r = await fetch($("#clip-mp4").href); if (!r.ok) detail = (await r.json()).detail || detail; } catch {}
-    showMessage($("#clip-msg"), detail);
-    video.hidden = true;
-  };
-  video.src = $("#clip-mp4").href;
+  video.onerror = () => { showMessage($("#clip-msg"), "the clip could not be played"); video.hidden = true; };
+  if (video.src.startsWith("blob:")) URL.revokeObjectURL(video.src);
+  video.src = URL.createObjectURL(blob);
   video.hidden = false;
   video.play().catch(() => {});
+}
+
+async function downloadClip(ev) {
+  ev.preventDefault();
+  const fmt = ev.currentTarget.id.endsWith("gif") ? "gif" : "mp4";
+  showMessage($("#clip-msg"), `rendering the ${fmt.toUpperCase()}…`, "info");
+  try {
+    const blob = await fetchClip(fmt);
+    const a = h("a", { download: new URL($(`#clip-${fmt}`).href).pathname.split("/").pop().replace("export", `match-${id}`) });
+    a.href = URL.createObjectURL(blob);
+    document.body.append(a);
+    a.click();
+    a.remove();
+    showMessage($("#clip-msg"), "");
+  } catch (e) { showMessage($("#clip-msg"), e.message); }
 }
 
 async function watchLive() {
@@ -199,6 +243,8 @@ async function main() {
   await loadViewer();
   clipLinks();
   $("#clip-play").addEventListener("click", playClip);
+  $("#clip-mp4").addEventListener("click", downloadClip);
+  $("#clip-gif").addEventListener("click", downloadClip);
   $("#clip-start").addEventListener("input", clipLinks);
   $("#clip-stop").addEventListener("input", clipLinks);
   $("#watch-live").addEventListener("click", watchLive);

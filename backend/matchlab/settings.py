@@ -37,6 +37,15 @@ class Settings(BaseSettings):
     # Origins besides the service's own whose pages may send changes (comma-separated).
     allowed_origins: str = ""
     max_upload_bytes: int = 64 * 1024 * 1024
+    # Any other request body (job parameters, replay requests...).
+    max_body_bytes: int = 1024 * 1024
+    # Requests that name matches: at most this many ids (duplicates count once).
+    max_ids_per_request: int = 200
+    # Work done while the request waits, beyond which the answer is a job to follow (202): a
+    # measurement over more matches than this not measured before, a clip of more frames than
+    # this at 960 px (wider clips count by their pixels).
+    max_sync_matches: int = 2
+    max_sync_export_frames: int = 600
     # What an uploaded or imported log may hold (matchlab.io.limits.ReadLimits takes its defaults
     # from here; README "Settings"). A full RoboCup game is ~7 500 frames, 25 MB of text, 4-5x
     # its gzip, with a 4 KB server_param line and ~22 KB of metadata; a 60 Hz robot tracking log

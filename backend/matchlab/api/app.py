@@ -91,6 +91,8 @@ def create_app(settings: Settings | None = None, *, migrate: bool = True, worker
     # 64 KiB on top of the file for the multipart envelope
     app.add_middleware(BodySizeLimit, limit=settings.max_upload_bytes + 64 * 1024, paths=("/api/matches",),
                        shown_limit=settings.max_upload_bytes)
+    app.add_middleware(BodySizeLimit, limit=settings.max_body_bytes, paths=("/",), exclude=("/api/matches",),
+                       setting="MATCHLAB_MAX_BODY_BYTES")
     # Outermost last: security headers on every answer, then Host, then Origin (api/security.py).
     app.state.allowed_origins = tuple(o.strip() for o in settings.allowed_origins.split(",") if o.strip())
     app.add_middleware(SameOriginMiddleware, allowed_origins=app.state.allowed_origins)

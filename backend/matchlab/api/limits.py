@@ -1,4 +1,4 @@
-"""Upload size limit enforced while the body streams in, before anything is parsed or stored."""
+"""Body size limits enforced while the body streams in, before anything is parsed or stored."""
 
 from __future__ import annotations
 
@@ -14,14 +14,17 @@ class BodySizeLimit:
     """
 
     def __init__(self, app, *, limit: int, paths: tuple[str, ...], shown_limit: int | None = None,
-                 setting: str = "MATCHLAB_MAX_UPLOAD_BYTES"):
+                 setting: str = "MATCHLAB_MAX_UPLOAD_BYTES", exclude: tuple[str, ...] = ()):
         self.app = app
         self.limit = limit
         self.paths = paths
-        self.message = f"upload larger than the limit of {shown_limit or limit} bytes ({setting})"
+        self.exclude = exclude
+        what = "upload" if setting == "MATCHLAB_MAX_UPLOAD_BYTES" else "request body"
+        self.message = f"{what} larger than the limit of {shown_limit or limit} bytes ({setting})"
 
     async def __call__(self, scope, receive, send):
-        if scope["type"] != "http" or scope["method"] not in ("POST", "PUT") or not scope["path"].startswith(self.paths):
+        if (scope["type"] != "http" or scope["method"] not in ("POST", "PUT", "PATCH")
+                or not scope["path"].startswith(self.paths) or scope["path"] in self.exclude):
             return await self.app(scope, receive, send)
         for name, value in scope.get("headers", []):
             if name == b"content-length" and value.isdigit() and int(value) > self.limit:

@@ -11,10 +11,27 @@ from matchlab.jobs.kinds import JobKind, JobOutput, register
 from matchlab.store import matches as match_store
 
 
+def _concept_name(v: str | None) -> str | None:
+    if v is None:
+        return v
+    try:
+        return get_concept(v).name  # the registry's spelling (a 422 names the known concepts)
+    except AnalysisError as exc:
+        raise ValueError(str(exc)) from None
+
+
+def unique_ids(ids: list[int]) -> list[int]:
+    """Match ids once each, in the order given (a corpus naming a match twice measures it once)."""
+    return list(dict.fromkeys(ids))
+
+
+MAX_CORPUS = 1000  # matches in one job's corpus
+
+
 class AbstractParams(BaseModel):
     concept: str = Field("PASS", description="PASS, WINNING STRATEGY, IN HOME, IN AWAY, IN POSSESSION, "
                                              "OUT OF POSSESSION, IHIP, IAIP, IHOP or IAOP")
-    match_ids: list[int] = Field(min_length=1, description="the corpus: stored matches")
+    match_ids: list[int] = Field(min_length=1, max_length=MAX_CORPUS, description="the corpus: stored matches")
     desirable: str | None = Field(None, description="criterion over the outcome columns, e.g. 'goal_difference > 0'")
     undesirable: str | None = None
     compare_with: str | None = Field(None, description="classify against this bipolar opposite concept (§4.6)")
@@ -36,12 +53,12 @@ class AbstractParams(BaseModel):
     @field_validator("concept", "compare_with")
     @classmethod
     def _known(cls, v):
-        if v is None:
-            return v
-        try:
-            return get_concept(v).name  # the registry's spelling (a 422 names the known concepts)
-        except AnalysisError as exc:
-            raise ValueError(str(exc)) from None
+        return _concept_name(v)
+
+    @field_validator("match_ids")
+    @classmethod
+    def _once_each(cls, v):
+        return unique_ids(v)
 
     def settings(self):
         from matchlab.services.abstraction import AbstractionSettings
@@ -54,7 +71,30 @@ class AbstractParams(BaseModel):
 
 
 class MultilevelParams(BaseModel):
-    match_ids: list[int] = Field(min_length=1)
+    match_ids: list[int] = Field(min_length=1, max_length=MAX_CORPUS)
+
+    @field_validator("match_ids")
+    @classmethod
+    def _once_each(cls, v):
+        return unique_ids(v)
+
+
+class MeasureParams(BaseModel):
+    """What ``GET /api/primitives`` hands to a job when the measurement is large."""
+
+    match_ids: list[int] = Field(min_length=1, max_length=MAX_CORPUS)
+    concept: str = "PASS"
+    each: bool | None = None
+
+    @field_validator("match_ids")
+    @classmethod
+    def _once_each(cls, v):
+        return unique_ids(v)
+
+    @field_validator("concept")
+    @classmethod
+    def _known(cls, v):
+        return _concept_name(v)
 
 
 def _corpus_inputs(session, p) -> list[str]:
@@ -114,6 +154,16 @@ def _abstract(ctx, p: AbstractParams) -> JobOutput:
     return JobOutput(summary=summary, write=write)
 
 
+def _measure(ctx, p: MeasureParams) -> JobOutput:
+    from matchlab.services.measurements import measurement_for, stored_measurement_id
+
+    ctx.progress(0.05, f"measuring {p.concept} primitives of {len(p.match_ids)} matches")
+    with ctx.session() as s:  # the measurement stores itself in a short write of its own
+        m, _ = measurement_for(s, p.match_ids, p.concept, each=p.each)
+        artifact = stored_measurement_id(s, p.match_ids, p.concept, each=p.each)
+    return JobOutput(summary={**m.summary(), "artifact_id": artifact})
+
+
 def _multilevel(ctx, p: MultilevelParams) -> JobOutput:
     from matchlab.services.multilevel import multilevel
 
@@ -128,6 +178,10 @@ register(JobKind(name="abstract", params=AbstractParams, run=_abstract, inputs=_
                  time_limit_s=6 * 3600,
                  time_limit=lambda p: 300 + 90 * len(p.match_ids) + 30 * p.validation_samples,
                  description="abstraction run of a concept over stored matches: variables, hubs, validation (Fig. 4.1)"))
+register(JobKind(name="measure", params=MeasureParams, run=_measure, inputs=_corpus_inputs, time_limit_s=6 * 3600,
+                 time_limit=lambda p: 120 + 90 * len(p.match_ids),
+                 description="primitives x variables of a concept over stored matches (what GET /api/primitives "
+                             "serves; queued by it when the measurement is large)"))
 register(JobKind(name="multilevel", params=MultilevelParams, run=_multilevel, inputs=_corpus_inputs,
                  time_limit_s=6 * 3600, time_limit=lambda p: 300 + 180 * len(p.match_ids),
                  description="Tables 4.15-4.17: the four level N+1 plays against their level N plays (§4.9)"))

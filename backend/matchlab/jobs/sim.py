@@ -101,8 +101,12 @@ def _run_tournament(ctx, p: SimTournamentParams) -> JobOutput:
                      write=lambda session: simulation.store_tournament(session, p.model_dump(mode="json"), result))
 
 
+# Sized to the work: a match watched live runs in real time, so a minute of match may take a
+# minute and a half here (the ceilings stay 1 h and 6 h).
 register(JobKind(name="sim-match", params=SimMatchParams, run=_run_match, time_limit_s=3600,
+                 time_limit=lambda p: 120 + 90 * p.minutes,
                  description="one simulated Mirosot/VSS match (role-based team of Listing 2.1 and others), "
                              "stored as a match with its events and team space"))
 register(JobKind(name="sim-tournament", params=SimTournamentParams, run=_run_tournament, time_limit_s=6 * 3600,
+                 time_limit=lambda p: 120 + 90 * p.minutes * p.games * len(p.teams) * (len(p.teams) - 1),
                  description="every ordered pairing of simulated teams plays K matches: a league table"))

@@ -28,6 +28,19 @@ def measurement_key(session: Session, match_ids: Sequence[int], concept: str | C
                       catalogue=get_catalogue(c.catalogue).name)
 
 
+def stored_measurement(session: Session, match_ids: Sequence[int], concept: str | Concept, *,
+                       each: bool | None = None) -> Measurement | None:
+    """The stored measurement with these inputs, or None (nothing is computed)."""
+    row = artifact_store.get_artifact(session, KIND, measurement_key(session, match_ids, get_concept(concept), each))
+    return None if row is None else Measurement.from_dict(json.loads(gzip.decompress(row.blob)))
+
+
+def stored_measurement_id(session: Session, match_ids: Sequence[int], concept: str | Concept, *,
+                          each: bool | None = None) -> int | None:
+    row = artifact_store.get_artifact(session, KIND, measurement_key(session, match_ids, get_concept(concept), each))
+    return None if row is None else row.id
+
+
 def measurement_for(session: Session, match_ids: Sequence[int], concept: str | Concept, *, each: bool | None = None,
                     load: Callable[[int], Match] | None = None) -> tuple[Measurement, bool]:
     """(measurement, cached): the stored one, or measured now and stored (committed at once)."""
