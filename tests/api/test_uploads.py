@@ -120,3 +120,34 @@ def test_the_stored_match_is_the_one_read(client, text):
     assert m["frames"] == direct.n_frames and m["teams"] == list(direct.meta.team_names)
     fr = client.get(f"/api/matches/{m['id']}/frames").json()
     assert fr["players"][0][0][0] == pytest.approx(direct.players[0, 0, 0].tolist())
+
+
+def test_50_concurrent_uploads_store_each_file_once_without_errors(live):
+    # issue 15, case 3: 20 clients at once got 4-6 x 500 "database is locked", 8-10 timed out,
+    # and matches were stored after their client had given up
+    import asyncio
+
+    from sqlalchemy import func, select
+
+    from matchlab.store.db import read_scope
+    from matchlab.store.models import MatchRow
+
+    same = rcg_bytes(frames=6, score_at=None)
+    files = [(f"same-{k}.rcg", same) for k in range(25)]
+    files += [(f"other-{k}.rcg", rcg_text(frames=3 + k % 5, score_at=None).replace("Alpha", f"Team{k}").encode())
+              for k in range(25)]
+
+    async def run():
+        async with httpx.AsyncClient(base_url=live.url, timeout=120) as h:
+            return await asyncio.gather(*(h.post("/api/matches", files={"file": (n, d)}) for n, d in files))
+
+    answers = asyncio.run(run())
+    assert [r.status_code for r in answers if r.status_code not in (200, 201)] == []
+    same_answers = answers[:25]
+    assert sum(r.status_code == 201 for r in same_answers) == 1  # stored once; the others were told so
+    assert len({r.json()["match"]["id"] for r in same_answers}) == 1
+    assert len({r.json()["match"]["id"] for r in answers[25:]}) == 25
+    url = live.app.state.settings.resolved_database_url
+    with read_scope(url) as s:
+        assert s.scalar(select(func.count()).select_from(MatchRow)) == 26
+        assert s.scalar(select(func.count(func.distinct(MatchRow.sha256)))) == 26
