@@ -228,7 +228,10 @@ def _rows_csv(src: LogSource) -> tuple[_Meta, _Rows]:
                 meta[key.strip()] = value.strip()
             continue
         header_line = n
-        header = next(csv.reader([text]), [])
+        try:
+            header = next(csv.reader([text]), [])
+        except csv.Error as exc:
+            raise _fail(src, f"malformed CSV header ({exc})", n) from None
         break
     if header_line is None:
         raise _fail(src, "no header row (expected 'frame,t,team,id,x,y,theta')")
@@ -238,11 +241,14 @@ def _rows_csv(src: LogSource) -> tuple[_Meta, _Rows]:
     index = {c: header.index(c) for c in REQUIRED + OPTIONAL if c in header}
     rows = _Rows(src)
     reader = csv.reader(text for _, text in lines)
-    for values in reader:
-        if not values:
-            continue
-        line = header_line + reader.line_num  # line_num counts the lines the reader consumed
-        rows.add(line, lambda key: values[index[key]] if key in index and index[key] < len(values) else None)
+    try:
+        for values in reader:
+            if not values:
+                continue
+            line = header_line + reader.line_num  # line_num counts the lines the reader consumed
+            rows.add(line, lambda key: values[index[key]] if key in index and index[key] < len(values) else None)
+    except csv.Error as exc:  # a stray carriage return, an unclosed quote...
+        raise _fail(src, f"malformed CSV ({exc})", header_line + reader.line_num) from None
     if "teams" in meta:
         meta["teams"] = [t.strip() for t in str(meta["teams"]).split(",")]
     return meta, rows
