@@ -39,6 +39,9 @@ class Settings(BaseSettings):
     max_upload_bytes: int = 64 * 1024 * 1024
     # Any other request body (job parameters, replay requests...).
     max_body_bytes: int = 1024 * 1024
+    # Decompressed matches kept in memory for the API and the viewer (a full RoboCup match is
+    # ~26 MB of arrays; a miss costs ~60 ms of decompression).
+    match_cache_size: int = 16
     # Requests that name matches: at most this many ids (duplicates count once).
     max_ids_per_request: int = 200
     # Work done while the request waits, beyond which the answer is a job to follow (202): a

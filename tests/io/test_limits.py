@@ -176,6 +176,7 @@ def test_reading_a_tracking_csv_costs_a_few_times_its_size(tmp_path):
     ("1e300,0,ball,0,0,0,\n", "field 'frame' is not an integer"),
     ("0,0,ball,0,0,0,,,,,70000,1\n", "must be a score from 0 to 32767"),
     ("0,0,ball,0,0,0,\n0,0,left,1e400,0,0,0\n", "field 'id' is not an integer"),
+    ("0,0,ball,0,0\r,0,\n", "malformed CSV"),  # found by benchmarks/fuzz_readers.py (csv.Error)
 ])
 def test_numbers_that_would_break_json_or_the_arrays_name_their_field(text, needle):
     head = csv_header().replace("frame,t,team,id,x,y,theta", "frame,t,team,id,x,y,theta,vx,vy,playmode,"

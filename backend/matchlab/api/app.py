@@ -86,7 +86,7 @@ def create_app(settings: Settings | None = None, *, migrate: bool = True, worker
     )
     app.state.settings = settings
     app.state.token = settings.resolved_token()
-    app.state.match_cache = LRU(size=4)
+    app.state.match_cache = LRU(size=settings.match_cache_size)
     app.state.log_reader = IsolatedReader.from_settings(settings)  # uploads are read in capped children
     # 64 KiB on top of the file for the multipart envelope
     app.add_middleware(BodySizeLimit, limit=settings.max_upload_bytes + 64 * 1024, paths=("/api/matches",),

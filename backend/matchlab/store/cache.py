@@ -11,22 +11,43 @@ V = TypeVar("V")
 
 
 class LRU(Generic[V]):
+    """``size`` values by key, least recently used dropped first. A value missing is loaded once
+    however many threads ask for it at the same moment (the others wait for that load): twenty
+    readers of one match decompress it once, not twenty times."""
+
     def __init__(self, size: int = 4):
         self.size = size
         self._items: OrderedDict[object, V] = OrderedDict()
         self._lock = threading.Lock()
+        self._gates: dict[object, threading.Lock] = {}
+
+    def _hit(self, key: object) -> tuple[bool, V | None]:
+        if key in self._items:
+            self._items.move_to_end(key)
+            return True, self._items[key]
+        return False, None
 
     def get(self, key: object, load: Callable[[], V]) -> V:
         with self._lock:
-            if key in self._items:
-                self._items.move_to_end(key)
-                return self._items[key]
-        value = load()
-        with self._lock:
-            self._items[key] = value
-            self._items.move_to_end(key)
-            while len(self._items) > self.size:
-                self._items.popitem(last=False)
+            found, value = self._hit(key)
+            if found:
+                return value  # type: ignore[return-value]
+            gate = self._gates.setdefault(key, threading.Lock())
+        with gate:
+            with self._lock:
+                found, value = self._hit(key)
+            if found:
+                return value  # type: ignore[return-value]
+            try:
+                value = load()
+                with self._lock:
+                    self._items[key] = value
+                    self._items.move_to_end(key)
+                    while len(self._items) > self.size:
+                        self._items.popitem(last=False)
+            finally:
+                with self._lock:
+                    self._gates.pop(key, None)
         return value
 
     def discard(self, key: object) -> None:
