@@ -71,7 +71,12 @@ def _store_payload_rows(database_url: str, match_id: int) -> dict:
         jobs = [JobRow(kind=PA, params_json=json.dumps({"match_id": PB, "note": PA}), input_hash="x", status="failed",
                        message=PA, error=PB, traceback=PA, result_json=json.dumps({"run_id": PB, "note": PA})),
                 JobRow(kind=PB, params_json="{}", input_hash="y", status="succeeded", message=PB,
-                       result_json=json.dumps({"summary": PA}))]
+                       result_json=json.dumps({"summary": PA})),
+                # what the simulator page lists: its two kinds, with the payload in every shown field
+                JobRow(kind="sim-match", params_json=json.dumps({"home": PA, "away": PB, "seed": PA, "minutes": PB}),
+                       input_hash="s1", status=PA, result_json=json.dumps({"score": [PA, PB], "events": [{"passes": PA}]})),
+                JobRow(kind="sim-tournament", params_json=json.dumps({"teams": [PA, PB]}), input_hash="s2",
+                       status="succeeded", result_json=json.dumps({"table": [{"team": PA}], "game_run_id": None}))]
         s.add_all(jobs)
         run = AnalysisRunRow(concept=PA, params_json=json.dumps({"concept": PA}), input_hash="z",
                              match_ids_json=json.dumps([match_id]), summary_json=json.dumps(report), n_hubs=1)
@@ -88,12 +93,17 @@ def _store_payload_rows(database_url: str, match_id: int) -> dict:
                  GameRunRow(game="stpg", params_json="{}", input_hash="g3", match_id=match_id, results_json=json.dumps(
                      {"home": PA, "away": PB, "seed": 0, "winner": 0, "end_tick": 3, "final_area_pct": [60, 40],
                       "area_pct_by_tick": [[50, 50], [55, 45], [60, 40]]})),
+                 GameRunRow(game="sim-tournament", params_json="{}", input_hash="g5", results_json=json.dumps(
+                     {"table": [{"team": PA, "played": PB, "won": 1, "drawn": 0, "lost": 0, "goals_for": 1,
+                                 "goals_against": 0, "points": 3, "passes": PB}]})),
                  GameRunRow(game="voronoi", params_json="{}", input_hash="g4", results_json=json.dumps(
                      {"strategies": [{"strategy": PA, "wins": 1, "mean_pct": 50.0, "median_pct": 50.0, "thesis": None,
                                       "histogram": {"edges_pct": [0, 50, 100], "counts": [1, 1]}}]}))]
         s.add_all(games)
         s.flush()
-        return {"jobs": [j.id for j in jobs], "run": run.id, "games": [g.id for g in games]}
+        s.flush()
+        jobs[-1].result_json = json.dumps({"table": [{"team": PA}], "game_run_id": games[3].id})
+        return {"jobs": [j.id for j in jobs], "run": run.id, "games": [g.id for g in games], "sim_table": games[3].id}
 
 
 @pytest.fixture(scope="module")
@@ -134,6 +144,12 @@ def test_every_page_shows_the_payload_as_text(browser, payload_server):
     }
     for gid in ids["games"]:
         visits[f"games {gid}"] = (f"{srv.url}/games.html?run={gid}", "#runs tbody tr", None, [PA])
+
+    def open_table(p):
+        p.click(f'#jobs a[data-run="{ids["sim_table"]}"]')
+        p.wait_for_selector("#detail-table td", timeout=10_000)
+
+    visits["simulator"] = (f"{srv.url}/sim.html", "#jobs tbody tr", open_table, [PA, PB])
     try:
         for name, (url, ready, then, shown) in visits.items():
             seen = _visit(page, url, ready, then=then)
