@@ -13,7 +13,7 @@ import sys
 
 import pytest
 
-from conftest import LiveServer
+from servers import LiveServer
 from factories import rcg_bytes
 
 def _seed(url: str, settings) -> dict:

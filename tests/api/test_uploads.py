@@ -13,6 +13,7 @@ from fastapi.testclient import TestClient
 
 from factories import rcg_bytes, rcg_text
 from matchlab.api.app import create_app
+from servers import LiveServer
 
 MB = 1 << 20
 
@@ -79,8 +80,6 @@ def test_the_api_answers_while_a_big_log_is_read(live, shared_rcg):
 def test_a_chunked_upload_over_the_limit_is_413(settings):
     # issue 15, case 7: a body without Content-Length over the limit got 400
     settings.max_upload_bytes = 100_000
-    from conftest import LiveServer
-
     boundary = "matchlabboundary"
     head = (f"--{boundary}\r\nContent-Disposition: form-data; name=\"file\"; filename=\"big.rcg\"\r\n"
             "Content-Type: application/octet-stream\r\n\r\n").encode()

@@ -129,11 +129,19 @@ def execute(job_id: int, database_url: str, *, dask_address: str = "", job_modul
 
     A claim that keeps failing (the database locked for longer than ``stale_after_s``) raises and
     leaves the job queued: the reaper finds it without a queue message and queues it again."""
+    # Kinds are imported before the claim: the heartbeat starts with the job, and a claimed job
+    # whose worker spends seconds importing would look lost to the reaper.
+    try:
+        load_kinds(job_modules)
+        not_loaded = None
+    except Exception as exc:  # noqa: BLE001 - recorded on the job below
+        not_loaded = exc
     job = _retrying("claim", job_id, lambda: _claim(database_url, job_id, stale_after_s), for_s=stale_after_s)
     if job is None:
         return "skipped"
     try:
-        load_kinds(job_modules)
+        if not_loaded is not None:
+            raise not_loaded
         kind = get_kind(job.kind)
     except Exception as exc:  # noqa: BLE001 - a worker that cannot run the kind says so on the job
         _finish(database_url, job_id, "failed", {"error": f"this worker cannot run kind {job.kind!r}: "
