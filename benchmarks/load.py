@@ -114,7 +114,7 @@ def read_paths(ids: list[int], rcg_ids: list[int], job_ids: list[int], frames: d
     """One random read of the mix."""
     mid = random.choice(ids)
     f = random.randrange(max(frames.get(mid, 100) - 100, 1))
-    choices = [f"/api/matches?limit=50", f"/api/matches/{mid}", f"/api/matches/{mid}/frames?start={f}&stop={f + 50}",
+    choices = ["/api/matches?limit=50", f"/api/matches/{mid}", f"/api/matches/{mid}/frames?start={f}&stop={f + 50}",
                f"/api/matches/{mid}/events", f"/api/matches/{mid}/timeline", f"/api/matches/{mid}/space",
                f"/api/matches/{mid}/cells?frame={f}", "/api/jobs?limit=20", "/api/analyses", "/api/health",
                "/api/live"]

@@ -226,13 +226,13 @@ async function loadControl() {
   try { c = await api(`/api/control/matches/${id}`); } catch { return; }  // 404: no controller played it
   const s = c.summary, lat = s.latency || {};
   $("#control").hidden = false;
-  $("#control-facts").innerHTML = [["Strategy", esc(s.strategy)], ["Method", `<code>${esc(s.method)}</code>`],
+  facts($("#control-facts"), [["Strategy", s.strategy], ["Method", h("code", {}, s.method)],
     ["Targets met the representative", `${s.targets_met_pct} % of the frames in play`],
-    ["Controller latency", `p50 ${lat.p50_ms} ms, p99 ${lat.p99_ms} ms over ${lat.frames} frames`]]
-    .map(([k, v]) => `<dt>${k}</dt><dd>${v}</dd>`).join("");
-  $("#control-table tbody").innerHTML = s.reproduction.map(r => `<tr><td>${esc(r.play)}</td><td class="num">${r.frames}</td>
-    <td class="num">${r.frames_reproduced.toFixed(1)} %</td><td class="num">${r.variables_met.toFixed(1)} %</td>
-    <td><code>${r.variables.map(v => `${esc(v.label)}${esc(v.relation)}${v.robots}: ${v.mean.toFixed(2)}`).join("  ")}</code></td></tr>`).join("");
+    ["Controller latency", `p50 ${lat.p50_ms} ms, p99 ${lat.p99_ms} ms over ${lat.frames} frames`]]);
+  fill($("#control-table tbody"), s.reproduction.map(r => h("tr", {},
+    h("td", {}, r.play), h("td", { class: "num" }, r.frames),
+    h("td", { class: "num" }, `${r.frames_reproduced.toFixed(1)} %`), h("td", { class: "num" }, `${r.variables_met.toFixed(1)} %`),
+    h("td", {}, h("code", {}, r.variables.map(v => `${v.label}${v.relation}${v.robots}: ${v.mean.toFixed(2)}`).join("  "))))));
 }
 
 async function main() {

@@ -11,7 +11,6 @@ import json
 import subprocess
 import sys
 
-import pytest
 
 from servers import LiveServer
 from factories import rcg_bytes

@@ -75,7 +75,7 @@ def test_stored_with_its_track_served_and_replayed_with_the_overlay(played, db, 
     assert np.allclose(frame.targets[0], track.targets[200], atol=1e-6) and np.isnan(frame.targets[1]).all()
 
     settings = Settings(data_dir=tmp_path / "var", database_url=db, token="t")
-    with TestClient(create_app(settings)) as client:
+    with TestClient(create_app(settings), base_url="http://127.0.0.1") as client:
         r = client.get(f"/api/control/matches/{match_id}")
         assert r.status_code == 200 and r.json()["summary"]["strategy"] == "strategy 3"
         assert client.get("/api/control/matches/999").status_code == 404
@@ -97,7 +97,7 @@ def test_a_strategy_from_a_stored_analysis_hub(shared_rcg, db, tmp_path):
         row, _ = match_store.add_match(s, m, name=log.name)
         run_id = store_run(s, result, [row.id])
     settings = Settings(data_dir=tmp_path / "var", database_url=db, token="t")
-    with TestClient(create_app(settings)) as client:
+    with TestClient(create_app(settings), base_url="http://127.0.0.1") as client:
         hubs = client.get(f"/api/analyses/{run_id}/hubs?limit=200").json()["items"]
         usable = [h for h in hubs if any(v.startswith("closer_to") or v.endswith("_ball_pct") for v in h["variables"])]
         assert usable, "an IN HOME run has hubs with region variables"

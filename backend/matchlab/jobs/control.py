@@ -95,6 +95,8 @@ def _run(ctx, p: ControlMatchParams) -> JobOutput:
     return JobOutput(summary=summary, write=write)
 
 
+# Sized to the work: a match watched live runs in real time (a minute and a half a minute here).
 register(JobKind(name="control-match", params=ControlMatchParams, run=_run, time_limit_s=3600,
+                 time_limit=lambda p: 120 + 90 * p.minutes,
                  description="the representative controller (thesis ch. 5) drives one simulated Mirosot team "
                              "against another; stored with its track and scored as Table 5.6"))

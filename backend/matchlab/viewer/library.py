@@ -72,7 +72,7 @@ class MatchLibrary:
         def build() -> ReplayData:
             from matchlab.services.control import load_track
 
-            with session_scope(self.database_url) as s:
+            with read_scope(self.database_url) as s:
                 found = load_track(s, match_id)
             return prepare(match_id, self.match_cache.get(match_id, load_match), None if found is None else found[:2])
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 from fastapi import APIRouter, status
 from pydantic import BaseModel, Field
 
-from matchlab.api.deps import SessionDep
+from matchlab.api.deps import SessionDep, WriteSessionDep, WriteTokenDep
 from matchlab.errors import NotFoundError
 from matchlab.services import control
 
@@ -34,7 +34,7 @@ def strategies(session: SessionDep) -> list[dict]:
 
 
 @router.post("/strategies", status_code=status.HTTP_201_CREATED)
-def create_strategy(body: StrategyIn, session: SessionDep) -> dict:
+def create_strategy(body: StrategyIn, session: WriteSessionDep, _: WriteTokenDep) -> dict:
     """A strategy from stored hubs (rebuildable variables only, rescaled 11 -> 5 a side)."""
     st = control.strategy_from_hubs(session, [(h.analysis, h.hub) for h in body.hubs], base=body.base, name=body.name)
     sid = control.save_strategy(session, st)
