@@ -165,3 +165,12 @@ def test_tokens_never_reach_the_access_log(tmp_path):
 def test_the_dependency_the_lab_will_reuse_is_documented():
     text = (Path(__file__).resolve().parents[2] / "docs" / "DEVELOPING.md").read_text()
     assert "AdminTokenDep" in text and "SameOriginDep" in text and "WriteTokenDep" in text
+
+
+def test_bound_to_all_addresses_the_machine_s_names_and_addresses_are_answered_to():
+    from matchlab.api.security import _interface_addresses, default_allowed_hosts
+
+    hosts = default_allowed_hosts("0.0.0.0")
+    assert socket.gethostname() in hosts and "127.0.0.1" in hosts
+    assert set(_interface_addresses()) <= set(hosts)
+    assert default_allowed_hosts("10.0.0.7")[-1] == "10.0.0.7" and "evil.example" not in hosts

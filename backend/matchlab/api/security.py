@@ -64,15 +64,33 @@ def is_loopback(host: str | None) -> bool:
         return False
 
 
+def _interface_addresses() -> list[str]:
+    """This machine's IPv4 interface addresses (Linux; empty elsewhere)."""
+    import fcntl
+    import struct
+
+    out = []
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        for _, name in socket.if_nameindex():
+            try:
+                packed = fcntl.ioctl(s.fileno(), 0x8915, struct.pack("256s", name.encode()[:15]))  # SIOCGIFADDR
+                out.append(socket.inet_ntoa(packed[20:24]))
+            except OSError:
+                continue
+    return out
+
+
 def default_allowed_hosts(bind_host: str) -> list[str]:
-    """Loopback names, the bind address itself, and this machine's names when bound to all."""
+    """Loopback names, the bind address itself, and when bound to all addresses this machine's
+    names and interface addresses (what a browser on the LAN puts in Host)."""
     hosts = ["127.0.0.1", "localhost", "[::1]", "::1"]
     if bind_host in ("0.0.0.0", "::", ""):
         name = socket.gethostname()
         hosts += [name, socket.getfqdn(name)]
         try:
             hosts += sorted({info[4][0] for info in socket.getaddrinfo(name, None)})
-        except OSError:
+            hosts += _interface_addresses()
+        except (OSError, ImportError):
             pass
     elif bind_host not in hosts:
         hosts.append(bind_host)
