@@ -29,7 +29,6 @@ import resource
 import socket
 import subprocess
 import sys
-import threading
 import traceback
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import asdict, dataclass
@@ -125,7 +124,6 @@ class IsolatedReader:
         self.recycle_rss_bytes = recycle_rss_bytes
         self._pool = ThreadPoolExecutor(max_workers=self.workers, thread_name_prefix="log-reader")
         self._idle: queue.SimpleQueue[_Child] = queue.SimpleQueue()
-        self._lock = threading.Lock()
         self._closed = False
 
     @classmethod
