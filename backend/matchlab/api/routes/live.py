@@ -24,8 +24,8 @@ from fastapi import APIRouter, FastAPI, HTTPException, Query, Request, WebSocket
 from pydantic import BaseModel, Field
 
 from matchlab.api.deps import SessionDep, WriteTokenDep, require_token
-from matchlab.api.security import given_token, token_matches
 from matchlab.api.routes.matches import cached_match
+from matchlab.api.security import given_token, token_matches
 from matchlab.errors import ConflictError, MatchlabError, NotFoundError
 from matchlab.live import Channel, ChannelClosed, ChannelMeta, Hub, start_replay
 from matchlab.live.fanout import fanout_for
