@@ -52,7 +52,7 @@ def test_a_claim_that_hits_the_lock_leaves_the_job_claimable(tmp_path, client, s
     db.execute("BEGIN IMMEDIATE")  # another writer holds the lock
     worker = start_worker(env)
     try:
-        time.sleep(6)  # the claim has failed and given up by now
+        time.sleep(4)  # the claim has failed (0.5 s busy timeout) and given up (after 2 s) by now
         assert client.get(f"/api/jobs/{job['id']}").json()["status"] == "queued"
         db.execute("COMMIT")
         done = wait_for(client, job["id"], lambda d: d["status"] in TERMINAL, timeout=60)
