@@ -55,26 +55,26 @@ def test_memory_and_time_caps_of_the_reading_child(settings, shared_rcg):
         assert c.get("/api/matches").json()["total"] == 1  # the tiny one stored before
 
 
-def test_the_api_answers_while_a_big_log_is_read(live, shared_rcg):
-    # issue 15, case 2: parsing ran on the event loop and stalled every other request
-    data = shared_rcg[0].read_bytes()
+def test_the_api_answers_while_a_bomb_is_refused(live):
+    # issue 15, case 2: the 1 GiB gzip of blank lines was parsed on the event loop and stalled
+    # every other request for 153 s; now a child refuses it while the API keeps answering
+    bomb = gzip.compress(b"ULG5\n", mtime=0) + gzip.compress(b"\n" * (8 * MB), mtime=0) * 128
     result = {}
 
     def send() -> None:
-        with httpx.Client(timeout=120) as h:
-            result["upload"] = h.post(live.url + "/api/matches", files={"file": (shared_rcg[0].name, data)})
+        with httpx.Client(timeout=300) as h:
+            result["upload"] = h.post(live.url + "/api/matches", files={"file": ("bomb.rcg.gz", bomb)})
 
     t = threading.Thread(target=send)
     t.start()
     answered = 0
-    with httpx.Client(timeout=30) as h:
+    with httpx.Client(timeout=30) as h:  # a stalled loop fails this with a timeout
         while t.is_alive():
             assert h.get(live.url + "/api/health").json()["status"] == "ok"
-            if t.is_alive():
-                answered += 1
+            answered += t.is_alive()
     t.join()
-    assert result["upload"].status_code == 201
-    assert answered >= 5, answered  # many health checks were answered while the log was read
+    assert result["upload"].status_code == 413 and "MATCHLAB_MAX_INFLATE_RATIO" in result["upload"].text
+    assert answered >= 20, answered  # health checks answered while the bomb was being read
 
 
 def test_a_chunked_upload_over_the_limit_is_413(settings):
