@@ -1,0 +1,237 @@
+"""Vision in: a UDP socket (multicast or unicast) and one decoder per protocol, giving one
+:class:`Observation` per camera frame in matchlab's frame (metres, origin at the centre spot).
+
+The field transform (:class:`FieldTransform`) is applied once, here, as kloppy converts
+coordinates while parsing: a unit scale (SSL-Vision sends millimetres), an origin offset and an
+optional half turn (a vision PC whose +x points at the other goal). Everything after this module
+trusts the coordinates.
+
+Arrival times come from the kernel (``SO_TIMESTAMPNS``, CLOCK_REALTIME) when the platform gives
+them, so the loop's latency figures start when the datagram reached the machine, not when the
+loop got round to reading it.
+"""
+
+from __future__ import annotations
+
+import errno
+import math
+import socket
+import struct
+import sys
+import time
+from dataclasses import dataclass
+
+from matchlab.lab import LabError
+from matchlab.lab.endpoints import Endpoint
+from matchlab.wire import WireError, fira, ssl
+
+MAX_DATAGRAM = 65535
+_SO_TIMESTAMPNS = 35 if sys.platform.startswith("linux") else None  # <asm-generic/socket.h>
+_TIMESPEC = struct.Struct("@qq")
+
+Pose = tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class FieldTransform:
+    """Vision coordinates -> matchlab's: ``(raw * scale - origin)``, then a half turn if ``flip``."""
+
+    scale: float = 1.0  # metres per vision unit (SSL-Vision: 0.001)
+    origin: tuple[float, float] = (0.0, 0.0)  # where vision's origin is, in metres of the scaled frame
+    flip: bool = False
+
+    def point(self, x: float, y: float) -> tuple[float, float]:
+        px, py = x * self.scale - self.origin[0], y * self.scale - self.origin[1]
+        return (-px, -py) if self.flip else (px, py)
+
+    def pose(self, x: float, y: float, theta: float) -> Pose:
+        px, py = self.point(x, y)
+        if self.flip:
+            theta = math.atan2(math.sin(theta + math.pi), math.cos(theta + math.pi))
+        return (px, py, theta)
+
+
+@dataclass(frozen=True)
+class Observation:
+    """One camera frame: source time ``t`` (s), ``ball`` (x, y) m or None, each colour's robots by
+    id as (x, y, heading), the field's (length, width) m when the packet says, the score when it
+    says, and ``received_ns`` (CLOCK_REALTIME) of the newest datagram it was made from."""
+
+    t: float
+    ball: tuple[float, float] | None
+    blue: dict[int, Pose]
+    yellow: dict[int, Pose]
+    field: tuple[float, float] | None = None
+    goals: tuple[int, int] | None = None  # (blue, yellow)
+    received_ns: int = 0
+    frame: int = 0
+
+
+class FiraDecoder:
+    """FIRASim ``Environment`` datagrams: one datagram is one whole frame (metres)."""
+
+    protocol = "fira"
+
+    def __init__(self, transform: FieldTransform = FieldTransform()):
+        self.transform = transform
+
+    def feed(self, data: bytes, received_ns: int) -> Observation | None:
+        env = fira.decode_environment(data)
+        tf = self.transform
+        robots = [{r.robot_id: tf.pose(r.x, r.y, r.orientation) for r in team}
+                  for team in (env.robots_blue, env.robots_yellow)]
+        field = None if env.field is None else (env.field.length * tf.scale, env.field.width * tf.scale)
+        return Observation(t=env.step / 1000.0, ball=tf.point(env.ball.x, env.ball.y), blue=robots[0],
+                           yellow=robots[1], field=field, goals=(env.goals_blue, env.goals_yellow),
+                           received_ns=received_ns, frame=env.step // fira.FRAME_MS)
+
+
+class SslDecoder:
+    """SSL-Vision ``SSL_WrapperPacket`` datagrams, one per camera: a frame is complete when every
+    camera heard from in the last ``active_s`` has sent once since the last frame (or one sends
+    twice); its cameras are then merged by confidence (:func:`matchlab.wire.ssl.merge_cameras`)."""
+
+    protocol = "ssl"
+
+    def __init__(self, transform: FieldTransform = FieldTransform(scale=0.001), *, active_s: float = 0.5,
+                 min_confidence: float = 0.1):
+        self.transform = transform
+        self.active_s = active_s
+        self.min_confidence = min_confidence
+        self.latest: dict[int, ssl.DetectionFrame] = {}
+        self.heard: dict[int, float] = {}
+        self.round: set[int] = set()
+        self.field: tuple[float, float] | None = None
+
+    def feed(self, data: bytes, received_ns: int) -> Observation | None:
+        pkt = ssl.decode_wrapper(data)
+        if pkt.geometry is not None:
+            f = pkt.geometry.field
+            self.field = (f.field_length * self.transform.scale, f.field_width * self.transform.scale)
+        det = pkt.detection
+        if det is None:
+            return None
+        now = received_ns / 1e9
+        out = None
+        if det.camera_id in self.round:  # this camera is a frame ahead of a silent one
+            out = self._emit(now, received_ns)
+        self.latest[det.camera_id] = det
+        self.heard[det.camera_id] = now
+        self.round.add(det.camera_id)
+        active = {c for c, t in self.heard.items() if now - t <= self.active_s}
+        if out is None and active <= self.round:
+            out = self._emit(now, received_ns)
+        return out
+
+    def _emit(self, now: float, received_ns: int) -> Observation:
+        cams = [self.latest[c] for c in self.round if now - self.heard.get(c, -1e9) <= self.active_s]
+        self.round = set()
+        m = ssl.merge_cameras(cams, min_confidence=self.min_confidence)
+        tf = self.transform
+        team = lambda d: {k: tf.pose(r.x, r.y, r.orientation or 0.0) for k, r in d.items()}  # noqa: E731
+        return Observation(t=m.t_capture, ball=None if m.ball is None else tf.point(m.ball.x, m.ball.y),
+                           blue=team(m.blue), yellow=team(m.yellow), field=self.field, received_ns=received_ns,
+                           frame=m.frame_number)
+
+
+def decoder_for(endpoint: Endpoint, transform: FieldTransform | None = None):
+    if endpoint.scheme == "fira":
+        return FiraDecoder(transform or FieldTransform())
+    return SslDecoder(transform or FieldTransform(scale=0.001))
+
+
+class VisionSocket:
+    """The vision PC's datagrams: joins the multicast group on ``interface`` or binds unicast."""
+
+    def __init__(self, endpoint: Endpoint):
+        self.endpoint = endpoint
+        s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # several listeners on one group
+        try:
+            if endpoint.multicast:
+                iface = endpoint.params.get("interface", "127.0.0.1")
+                s.bind((endpoint.host, endpoint.port))  # only this group's datagrams
+                mreq = struct.pack("4s4s", socket.inet_aton(endpoint.host), socket.inet_aton(iface))
+                s.setsockopt(socket.IPPROTO_IP, socket.IP_ADD_MEMBERSHIP, mreq)
+            else:
+                s.bind((endpoint.host, endpoint.port))
+        except OSError as exc:
+            s.close()
+            raise LabError(f"vision {endpoint.url()}: cannot listen: {exc}") from None
+        s.setblocking(False)
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
+        self.kernel_stamps = False
+        if _SO_TIMESTAMPNS is not None:
+            try:
+                s.setsockopt(socket.SOL_SOCKET, _SO_TIMESTAMPNS, 1)
+                self.kernel_stamps = True
+            except OSError:
+                pass
+        self.sock = s
+
+    @property
+    def address(self) -> tuple[str, int]:
+        return self.sock.getsockname()
+
+    def fileno(self) -> int:
+        return self.sock.fileno()
+
+    def read_all(self, limit: int = 256) -> list[tuple[bytes, int]]:
+        """Every waiting datagram with its arrival time (ns, CLOCK_REALTIME), oldest first."""
+        out = []
+        for _ in range(limit):
+            try:
+                if self.kernel_stamps:
+                    data, anc, _flags, _addr = self.sock.recvmsg(MAX_DATAGRAM, socket.CMSG_SPACE(_TIMESPEC.size))
+                    stamp = time.time_ns()
+                    for level, kind, payload in anc:
+                        if level == socket.SOL_SOCKET and kind == _SO_TIMESTAMPNS and len(payload) >= _TIMESPEC.size:
+                            sec, nsec = _TIMESPEC.unpack_from(payload)
+                            stamp = sec * 1_000_000_000 + nsec
+                else:
+                    data, _addr = self.sock.recvfrom(MAX_DATAGRAM)
+                    stamp = time.time_ns()
+            except BlockingIOError:
+                break
+            except OSError as exc:
+                if exc.errno in (errno.ECONNREFUSED, errno.ECONNRESET):
+                    continue
+                raise
+            out.append((data, stamp))
+        return out
+
+    def close(self) -> None:
+        self.sock.close()
+
+
+class VisionInput:
+    """A socket and its decoder: :meth:`poll` gives the newest complete observation (or None)
+    and counts what did not decode."""
+
+    def __init__(self, endpoint: Endpoint, transform: FieldTransform | None = None):
+        self.endpoint = endpoint
+        self.socket = VisionSocket(endpoint)
+        self.decoder = decoder_for(endpoint, transform)
+        self.datagrams = 0
+        self.malformed = 0
+        self.last_error = ""
+
+    def fileno(self) -> int:
+        return self.socket.fileno()
+
+    def poll(self) -> Observation | None:
+        newest = None
+        for data, stamp in self.socket.read_all():
+            self.datagrams += 1
+            try:
+                obs = self.decoder.feed(data, stamp)
+            except WireError as exc:
+                self.malformed += 1
+                self.last_error = str(exc)
+                continue
+            if obs is not None:
+                newest = obs
+        return newest
+
+    def close(self) -> None:
+        self.socket.close()
