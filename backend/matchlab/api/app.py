@@ -33,6 +33,7 @@ _ROUTERS: tuple[str, ...] = (
     "matchlab.api.routes.live",
     "matchlab.api.routes.sim",
     "matchlab.api.routes.control",
+    "matchlab.api.routes.lab",
 )
 
 
@@ -60,6 +61,9 @@ def create_app(settings: Settings | None = None, *, migrate: bool = True, worker
         try:
             yield
         finally:
+            from matchlab.api.routes.lab import stop_lab
+
+            stop_lab(app)  # the robots stop before anything else goes
             stop_live_services(app)
             if pool is not None:
                 stop_pool(pool)

@@ -15,3 +15,7 @@ def is_controller_spec(text: str) -> bool:
 
 def controller_brain(spec: str, *, session=None):
     raise LabError(f"strategy {spec!r}: the representative controller is not available in this build")
+
+
+def strategy_choices(database_url: str) -> list[dict]:
+    return []

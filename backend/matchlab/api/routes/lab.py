@@ -1,0 +1,180 @@
+"""The lab: open a loop on a vision source and a radio, start and stop it, e-stop, drive by hand.
+
+Everything that can move robots needs the admin token: ``open``, ``start``, ``reset`` (re-arming
+after an e-stop), ``close`` and the manual-drive WebSocket. ``POST /api/lab/estop`` and
+``POST /api/lab/stop`` only ever stop robots, so they need no token: whoever stands at the
+table must be able to stop the robots from any open Lab page, at once, without looking a token up
+(a stranger can stop a match, never start one). The loop runs in its own process
+(:mod:`matchlab.lab.process`), so none of these requests can stall it.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+from typing import Annotated, Literal
+
+from fastapi import APIRouter, FastAPI, Query, Request, WebSocket, WebSocketDisconnect, status
+from pydantic import BaseModel, Field
+
+from matchlab.api.deps import TokenDep
+from matchlab.api.routes.live import _ws_token_ok
+from matchlab.errors import MatchlabError
+from matchlab.lab.config import LabConfig
+from matchlab.lab.service import LabService
+
+router = APIRouter(tags=["lab"])
+
+
+def lab_service(request_or_ws) -> LabService:
+    app = request_or_ws.app
+    svc = getattr(app.state, "lab", None)
+    if svc is None:
+        s = app.state.settings
+        svc = app.state.lab = LabService(data_dir=s.data_dir, database_url=s.resolved_database_url,
+                                         hub=getattr(app.state, "live_hub", None))
+    return svc
+
+
+def stop_lab(app: FastAPI) -> None:
+    """On shutdown: the robots stop before the service goes (app.py's lifespan)."""
+    svc = getattr(app.state, "lab", None)
+    if svc is not None:
+        svc.shutdown()
+
+
+class LabConfigIn(BaseModel):
+    vision: str = Field("fira://224.0.0.1:10002", max_length=300,
+                        description="fira://GROUP_OR_HOST:PORT, ssl://..., grsim://...; ?interface=ADDR for multicast")
+    radio: str = Field("fira://127.0.0.1:20011", max_length=300,
+                       description="serial:///dev/ttyUSB0?baud=115200, fira://HOST:PORT or grsim://HOST:PORT")
+    strategy: str = Field("3", max_length=40, description="1-5 (Table 5.1), stored:ID, role, formation, stationary")
+    colour: Literal["blue", "yellow"] = "blue"
+    side: Literal["left", "right", "auto"] = "auto"
+    league: Literal["mirosot", "vss"] = "mirosot"
+    robots: int | None = Field(None, ge=1, le=5)
+    vision_timeout_ms: float = Field(100.0, ge=10, le=2000)
+    operator_timeout_ms: float = Field(500.0, ge=50, le=5000)
+    scale: float | None = Field(None, gt=0, le=10, description="metres per vision unit; default mm for SSL, m for FIRASim")
+    origin_x: float = Field(0.0, ge=-50, le=50)
+    origin_y: float = Field(0.0, ge=-50, le=50)
+    flip: bool = False
+    record: bool = True
+
+
+class StopIn(BaseModel):
+    reason: str = Field("", max_length=200)
+
+
+class Choice(BaseModel):
+    spec: str
+    name: str
+    description: str = ""
+
+
+class LabOptionsOut(BaseModel):
+    vision: list[Choice]
+    radio: list[Choice]
+    strategies: list[Choice]
+    leagues: list[str]
+
+
+@router.get("/api/lab", summary="the lab's state, robots, timing, events after ?since=SEQ")
+def get_lab(request: Request, since: Annotated[int, Query(ge=0)] = 0) -> dict:
+    return lab_service(request).status(since)
+
+
+@router.get("/api/lab/options", response_model=LabOptionsOut)
+def lab_options(request: Request):
+    from matchlab.lab.brains import BUILTIN
+    from matchlab.lab.controller import strategy_choices
+
+    strategies = [Choice(**c) for c in strategy_choices(request.app.state.settings.resolved_database_url)]
+    strategies += [Choice(spec=k, name=k, description=v) for k, v in BUILTIN.items()]
+    return LabOptionsOut(
+        vision=[Choice(spec="fira://224.0.0.1:10002", name="FIRASim / matchlab sim serve (multicast)"),
+                Choice(spec="ssl://224.5.23.2:10006", name="SSL-Vision"),
+                Choice(spec="grsim://224.5.23.2:10020", name="grSim's vision")],
+        radio=[Choice(spec="fira://127.0.0.1:20011", name="FIRASim / matchlab sim serve"),
+               Choice(spec="grsim://127.0.0.1:20011", name="grSim"),
+               Choice(spec="serial:///dev/ttyUSB0?baud=115200", name="serial radio")],
+        strategies=strategies, leagues=["mirosot", "vss"])
+
+
+@router.post("/api/lab/open", status_code=status.HTTP_201_CREATED,
+             responses={401: {"description": "needs the admin token"}, 409: {"description": "a lab is open"},
+                        422: {"description": "a setting that cannot work"}})
+async def open_lab(body: LabConfigIn, request: Request, _: TokenDep) -> dict:
+    cfg = LabConfig(**body.model_dump())
+    return await asyncio.to_thread(lab_service(request).open_lab, cfg)
+
+
+def _command(request: Request, cmd: str, **args) -> dict:
+    return lab_service(request).command(cmd, **args)
+
+
+@router.post("/api/lab/start", responses={401: {"description": "needs the admin token"}})
+def start(request: Request, _: TokenDep) -> dict:
+    return _command(request, "start")
+
+
+@router.post("/api/lab/stop", summary="stop the robots (no token: stopping is always allowed)")
+def stop(request: Request, body: StopIn | None = None) -> dict:
+    svc = lab_service(request)
+    if not svc.open:
+        return svc.status()
+    return _command(request, "stop", reason=(body.reason if body and body.reason else "stopped by the operator"))
+
+
+@router.post("/api/lab/estop", summary="e-stop: zeros at once, latched until reset (no token)")
+async def estop(request: Request) -> dict:
+    return await asyncio.to_thread(lab_service(request).estop)
+
+
+@router.post("/api/lab/reset", responses={401: {"description": "needs the admin token"}})
+def reset(request: Request, _: TokenDep) -> dict:
+    return _command(request, "reset")
+
+
+@router.post("/api/lab/close", responses={401: {"description": "needs the admin token"}})
+async def close(request: Request, _: TokenDep) -> dict:
+    return await asyncio.to_thread(lab_service(request).close)
+
+
+@router.websocket("/ws/lab/drive")
+async def drive(ws: WebSocket):
+    """Manual drive: ``{"robot": k, "left": p, "right": p}`` (pulses) at 10-50 Hz while a key or the
+    joystick is held; ``{"type": "release"}`` lets go. Leaving (or going quiet for the operator
+    timeout) ends manual drive and stops that robot."""
+    if not _ws_token_ok(ws):
+        await ws.close(code=1008, reason="manual drive needs the admin token (?token=... or Authorization: Bearer)")
+        return
+    await ws.accept()
+    svc = lab_service(ws)
+    try:
+        while True:
+            text = await ws.receive_text()
+            try:
+                msg = json.loads(text[:2000])
+                if not isinstance(msg, dict):
+                    raise ValueError("expected a JSON object")
+                if msg.get("type") == "release":
+                    svc.command("release", reason="released by the operator")
+                else:
+                    svc.command("drive", robot=int(msg["robot"]), left=int(msg.get("left", 0)),
+                                right=int(msg.get("right", 0)))
+            except (ValueError, KeyError, TypeError) as exc:
+                await ws.send_json({"type": "error", "detail": f"bad message: {exc}"})
+            except MatchlabError as exc:
+                await ws.send_json({"type": "error", "detail": str(exc)})
+    except WebSocketDisconnect:
+        pass
+    finally:
+        if svc.open:
+            try:
+                svc.command("release", reason="the operator's page closed")
+            except MatchlabError:
+                pass
+
+
+__all__ = ["router", "stop_lab"]

@@ -1,0 +1,280 @@
+"""Running the loop: :func:`run_loop` (the one wait-and-cycle loop, used in-process by the CLI and
+in the child by the service) and :class:`LabProcess`, the loop in a process of its own.
+
+Why a process: the service's event loop, its viewer, Voronoi cells for live clients and job
+bookkeeping all share one interpreter lock; a lab loop in a thread beside them would wait for
+the lock behind any of them and miss its 16 ms. In its own process it waits only for its vision
+socket and its command pipe (one ``select``), so an e-stop from the page is handled the moment it
+arrives. The child sends its status (10 Hz), live frames (30 Hz) and events back over the pipe;
+the parent publishes them (the live channel, the page).
+
+If the pipe closes (the service died or was killed) the child stops the robots and exits. If the
+child does not confirm an e-stop in :data:`ESTOP_ACK_S`, the parent kills it and sends the stop
+itself from a radio of its own.
+"""
+
+from __future__ import annotations
+
+import logging
+import multiprocessing as mp
+import select
+import signal
+import threading
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+from matchlab.errors import MatchlabError
+from matchlab.lab import LabError
+from matchlab.lab.config import LabConfig, open_loop
+from matchlab.lab.loop import ESTOPPED, LabLoop
+from matchlab.lab.status import claim, release, write_status
+
+log = logging.getLogger(__name__)
+
+TICK_S = 0.005  # the watchdog looks at least this often when no datagram wakes the loop
+STATUS_S = 0.1
+STATUS_FILE_S = 0.5
+ESTOP_ACK_S = 0.25
+COMMANDS = ("start", "stop", "estop", "reset", "drive", "release", "close")
+
+
+def apply_command(loop: LabLoop, cmd: str, args: dict) -> bool:
+    """Run one command on the loop; False when it asks the loop to close."""
+    if cmd == "close":
+        return False
+    try:
+        if cmd == "drive":
+            loop.drive(int(args["robot"]), int(args.get("left", 0)), int(args.get("right", 0)))
+        elif cmd == "release":
+            loop.release(args.get("reason", "released by the operator"))
+        elif cmd == "stop":
+            loop.stop(args.get("reason", "stopped by the operator"))
+        elif cmd == "estop":
+            loop.estop(args.get("reason", "e-stop"))
+        elif cmd in ("start", "reset"):
+            getattr(loop, cmd)()
+    except MatchlabError as exc:
+        loop._event("refused", f"{cmd}: {exc}")
+    return True
+
+
+def run_loop(loop: LabLoop, *, conn=None, should_stop: Callable[[], bool] = lambda: False,
+             on_status: Callable[[dict], None] | None = None, data_dir: Path | None = None, owner: str = "",
+             until: float | None = None) -> str:
+    """Wait for vision or a command, cycle, report; until told to close. Returns why it ended."""
+    last_status = last_file = 0.0
+    why = "closed"
+    fds = [loop.vision] + ([conn] if conn is not None else [])
+    while True:
+        try:
+            ready, _, _ = select.select(fds, [], [], TICK_S)
+        except InterruptedError:
+            ready = []
+        if conn is not None and conn in ready:
+            try:
+                while conn.poll():
+                    cmd, args = conn.recv()
+                    if not apply_command(loop, cmd, args):
+                        return "closed"
+            except (EOFError, OSError):
+                return "the service went away"
+        loop.cycle()
+        if should_stop():
+            return why
+        now = time.monotonic()
+        if until is not None and now >= until:
+            return "time up"
+        if on_status is not None and now - last_status >= STATUS_S:
+            last_status = now
+            on_status(loop.status())
+        if data_dir is not None and now - last_file >= STATUS_FILE_S:
+            last_file = now
+            write_status(data_dir, loop.status(), owner=owner)
+
+
+def _child(config: dict, conn, data_dir: str, database_url: str) -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C goes to the service, which closes us
+    stop = threading.Event()
+    signal.signal(signal.SIGTERM, lambda *_: stop.set())
+    lock = threading.Lock()
+
+    def send(kind: str, payload) -> None:
+        with lock:
+            try:
+                conn.send((kind, payload))
+            except (OSError, EOFError, BrokenPipeError):
+                stop.set()
+
+    cfg = LabConfig.from_dict(config)
+    try:
+        claim(Path(data_dir), owner="service")
+        if cfg.strategy.strip().lower().startswith("stored:"):  # a strategy made from stored hubs
+            from matchlab.store.db import session_scope
+
+            with session_scope(database_url) as session:
+                loop = _open(cfg, send, database_url, session)
+        else:
+            loop = _open(cfg, send, database_url, None)
+    except MatchlabError as exc:
+        send("error", str(exc))
+        return
+    send("opened", loop.status())
+    why = "closed"
+    try:
+        why = run_loop(loop, conn=conn, should_stop=stop.is_set, on_status=lambda s: send("status", s),
+                       data_dir=Path(data_dir), owner="service")
+    except Exception as exc:  # a bug in the loop: the robots stop before anything else
+        why = f"loop failed: {type(exc).__name__}: {exc}"
+        log.exception("lab loop failed")
+    finally:
+        loop.close(why)
+        send("status", loop.status())
+        for t in list(threading.enumerate()):
+            if t.name == "lab-store":
+                t.join(timeout=30)
+        release(Path(data_dir))
+        send("closed", why)
+
+
+def _open(cfg: LabConfig, send, database_url: str, session) -> LabLoop:
+    from matchlab.sim.clock import RealClock
+
+    def on_session(rec) -> None:  # store off the loop's thread: the robots are stopped already
+        def store() -> None:
+            from matchlab.lab.record import store_session
+
+            try:
+                out = store_session(rec, database_url, extra={"config": cfg.to_dict()})
+            except Exception as exc:  # the match is lost, the lab goes on; say so
+                send("event", {"t": time.time(), "kind": "recording", "state": "", "message": f"not stored: {exc}"})
+                return
+            msg = (f"session stored as match #{out['match_id']} ({out['frames']} frames)" if out else
+                   "session too short to store")
+            send("event", {"t": time.time(), "kind": "recording", "state": "", "message": msg, "result": out})
+
+        threading.Thread(target=store, name="lab-store").start()
+
+    return open_loop(cfg, clock=RealClock(), session=session, on_event=lambda e: send("event", e),
+                     on_frame=lambda f: send("frame", f.to_dict()), on_session=on_session)
+
+
+class LabProcess:
+    """The parent's handle on a lab loop running in a child process."""
+
+    def __init__(self, config: LabConfig, *, data_dir: Path, database_url: str,
+                 on_message: Callable[[str, object], None], open_timeout: float = 15.0):
+        self.config = config.checked()
+        ctx = mp.get_context("spawn")  # a clean interpreter: no threads or sockets of the service
+        self.conn, child_conn = ctx.Pipe()
+        self.on_message = on_message
+        self.status: dict | None = None
+        self.closed_reason: str | None = None
+        self._lock = threading.Lock()
+        self._opened = threading.Event()
+        self._error: str | None = None
+        self.proc = ctx.Process(target=_child, args=(config.to_dict(), child_conn, str(data_dir), database_url),
+                                name="matchlab-lab", daemon=True)
+        self.proc.start()
+        child_conn.close()
+        self._reader = threading.Thread(target=self._read, name="lab-pipe", daemon=True)
+        self._reader.start()
+        if not self._opened.wait(open_timeout):
+            self.kill()
+            raise LabError(f"the lab process did not open within {open_timeout:g} s")
+        if self._error is not None:
+            self.proc.join(timeout=5)
+            raise LabError(self._error)
+
+    @property
+    def alive(self) -> bool:
+        return self.proc.is_alive() and self.closed_reason is None
+
+    def _read(self) -> None:
+        while True:
+            try:
+                kind, payload = self.conn.recv()
+            except (EOFError, OSError):
+                if self.closed_reason is None:
+                    self.closed_reason = "the lab process ended"
+                self._opened.set()
+                self.on_message("closed", self.closed_reason)
+                return
+            if kind == "error":
+                self._error = str(payload)
+                self._opened.set()
+                continue
+            if kind in ("opened", "status"):
+                self.status = payload
+            if kind == "opened":
+                self._opened.set()
+            if kind == "closed":
+                self.closed_reason = str(payload)
+            self.on_message(kind, payload)
+
+    def send(self, cmd: str, **args) -> None:
+        if cmd not in COMMANDS:
+            raise LabError(f"unknown lab command {cmd!r}")
+        with self._lock:
+            try:
+                self.conn.send((cmd, args))
+            except (OSError, BrokenPipeError) as exc:
+                raise LabError(f"the lab process is gone: {exc}") from None
+
+    def estop(self, reason: str = "e-stop") -> bool:
+        """E-stop; True when the child confirmed it, False when it had to be killed (and the
+        stop was sent from here)."""
+        try:
+            self.send("estop", reason=reason)
+        except LabError:
+            pass
+        deadline = time.monotonic() + ESTOP_ACK_S
+        while time.monotonic() < deadline:
+            if self.status is not None and self.status.get("state") == ESTOPPED:
+                return True
+            time.sleep(0.005)
+        log.error("lab process did not confirm the e-stop in %.0f ms: killing it", ESTOP_ACK_S * 1e3)
+        self.kill()
+        emergency_stop(self.config)
+        return False
+
+    def close(self, timeout: float = 10.0) -> None:
+        try:
+            self.send("close")
+        except LabError:
+            pass
+        self.proc.join(timeout)
+        if self.proc.is_alive():
+            self.kill()
+            emergency_stop(self.config)
+
+    def kill(self) -> None:
+        if self.proc.is_alive():
+            self.proc.kill()
+            self.proc.join(timeout=5)
+        self.closed_reason = self.closed_reason or "killed"
+
+
+def emergency_stop(config: LabConfig, repeats: int = 5) -> None:
+    """Zero wheel commands from this process, for when the loop's process cannot send them."""
+    import numpy as np
+
+    from matchlab.lab.endpoints import radio_endpoint
+    from matchlab.lab.radio import open_radio
+    from matchlab.sim.constants import league as league_named
+
+    lg = league_named(config.league, config.robots)
+    try:
+        radio = open_radio(radio_endpoint(config.radio), yellow=config.colour == "yellow", spec=lg.robot)
+    except MatchlabError as exc:
+        log.error("emergency stop impossible: %s", exc)
+        return
+    try:
+        for _ in range(repeats):
+            try:
+                radio.send(np.zeros((lg.robots_per_team, 2), dtype=np.int64))
+            except MatchlabError as exc:
+                log.error("emergency stop: %s", exc)
+            time.sleep(0.01)
+    finally:
+        radio.close()

@@ -1,0 +1,132 @@
+"""The service's lab: at most one :class:`~matchlab.lab.process.LabProcess`, its latest status, its
+events, its live channel (``lab``: the pitch with the controller's overlay for the viewer and the
+Lab page) and the matches its sessions were stored as. What the API's lab routes call."""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections import deque
+from pathlib import Path
+
+from matchlab.errors import ConflictError
+from matchlab.lab import LabError
+from matchlab.lab.config import LabConfig
+from matchlab.lab.process import LabProcess
+from matchlab.live import ChannelMeta, Hub
+from matchlab.model.frame import Frame
+from matchlab.sim.constants import league as league_named
+
+CHANNEL = "lab"
+
+
+class LabService:
+    def __init__(self, *, data_dir: Path, database_url: str, hub: Hub | None = None):
+        self.data_dir = Path(data_dir)
+        self.database_url = database_url
+        self.hub = hub
+        self.proc: LabProcess | None = None
+        self.config: LabConfig | None = None
+        self.events: deque[dict] = deque(maxlen=500)
+        self.sessions: deque[dict] = deque(maxlen=50)
+        self._seq = 0
+        self._lock = threading.RLock()  # open / close
+        self._events_lock = threading.Lock()  # the pipe's reader adds events while open_lab waits
+        self._channel = None
+
+    # -- messages from the child --------------------------------------------------------------------
+    def _on_message(self, kind: str, payload) -> None:
+        if kind == "event":
+            self._add_event(payload)
+            if isinstance(payload, dict) and payload.get("result"):
+                self.sessions.appendleft(payload["result"])
+        elif kind == "frame" and self._channel is not None:
+            try:
+                self._channel.publish(Frame.from_dict(payload))
+            except Exception:  # a closed channel while the lab shuts down
+                pass
+        elif kind == "closed":
+            self._add_event({"t": time.time(), "kind": "close", "state": "closed", "message": f"lab closed: {payload}"})
+            self._close_channel()
+
+    def _add_event(self, ev: dict) -> None:
+        with self._events_lock:
+            self._seq += 1
+            self.events.append({**ev, "seq": self._seq})
+
+    # -- commands -----------------------------------------------------------------------------------
+    @property
+    def open(self) -> bool:
+        return self.proc is not None and self.proc.alive
+
+    def open_lab(self, config: LabConfig) -> dict:
+        with self._lock:
+            if self.open:
+                raise ConflictError("a lab is already open: close it first")
+            cfg = config.checked()
+            self._open_channel(cfg)
+            try:
+                self.proc = LabProcess(cfg, data_dir=self.data_dir, database_url=self.database_url,
+                                       on_message=self._on_message)
+            except Exception:
+                self._close_channel()
+                raise
+            self.config = cfg
+            return self.status()
+
+    def _open_channel(self, cfg: LabConfig) -> None:
+        if self.hub is None:
+            return
+        lg = league_named(cfg.league, cfg.robots)
+        ids = tuple(range(lg.robots_per_team))
+        ours = f"{cfg.colour} ({cfg.strategy})"
+        theirs = "yellow" if cfg.colour == "blue" else "blue"
+        try:
+            self.hub.close(CHANNEL)
+        except Exception:  # no such channel
+            pass
+        names = (ours, theirs) if cfg.side != "right" else (theirs, ours)
+        self._channel = self.hub.open(CHANNEL, ChannelMeta(pitch=lg.pitch, team_names=names, player_ids=(ids, ids),
+                                                           league=lg.name, frame_rate_hz=30.0, source="lab"))
+
+    def _close_channel(self) -> None:
+        ch, self._channel = self._channel, None
+        if ch is not None:
+            ch.close()
+
+    def command(self, cmd: str, **args) -> dict:
+        if not self.open:
+            raise ConflictError("no lab is open")
+        self.proc.send(cmd, **args)
+        return self.status()
+
+    def estop(self, reason: str = "e-stop from the Lab page") -> dict:
+        """Always answers: with no lab open there is nothing to stop."""
+        if self.open:
+            confirmed = self.proc.estop(reason)
+            if not confirmed:
+                self._add_event({"t": time.time(), "kind": "estop", "state": "estopped",
+                                 "message": "the lab process did not confirm the e-stop: killed, stop sent from the service"})
+        return self.status()
+
+    def close(self) -> dict:
+        with self._lock:
+            if self.proc is not None:
+                self.proc.close()
+                self.proc = None
+            self._close_channel()
+            return self.status()
+
+    def shutdown(self) -> None:
+        self.close()
+
+    # -- what the page reads ------------------------------------------------------------------------
+    def status(self, since: int = 0) -> dict:
+        st = dict(self.proc.status or {}) if self.proc is not None else {}
+        if not self.open:
+            st = {**st, "state": "closed", "reason": (self.proc.closed_reason if self.proc else "") or ""}
+        with self._events_lock:
+            events = [e for e in self.events if e["seq"] > since]
+        return {**st, "open": self.open, "config": None if self.config is None else self.config.to_dict(),
+                "channel": CHANNEL if self._channel is not None else None, "events": events[-200:],
+                "sessions": list(self.sessions)}
