@@ -32,6 +32,7 @@ _COMMAND_MODULES: tuple[str, ...] = (
     "matchlab.cli.abstract",
     "matchlab.cli.sim",
     "matchlab.cli.control",
+    "matchlab.cli.lab",
 )
 
 
