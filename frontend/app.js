@@ -1,6 +1,43 @@
 // Shared helpers for the dashboard pages (no build step: plain ES modules).
 export const $ = (sel, root = document) => root.querySelector(sel);
 
+// Pages build their DOM from text with h() and fill() (strings only ever become text nodes).
+function append(el, children) {
+  for (const c of children.flat(Infinity)) {
+    if (c === null || c === undefined || c === false) continue;
+    el.append(c instanceof Node ? c : String(c));  // a string becomes a text node
+  }
+}
+
+// Links are ours (paths) or the viewer's (http/https); anything else (javascript:, data:) is dropped.
+export function safeHref(url) {
+  const u = new URL(String(url), location.href);
+  return ["http:", "https:"].includes(u.protocol) ? u.href : "#";
+}
+
+// h("a", { href: "/x", class: "c", dataset: { id: 3 }, onclick: f }, "text", child, [more]) -> element
+export function h(tag, props = {}, ...children) {
+  const el = document.createElement(tag);
+  for (const [k, v] of Object.entries(props || {})) {
+    if (v === null || v === undefined || v === false) continue;
+    if (k === "class") el.className = v;
+    else if (k === "dataset") for (const [d, x] of Object.entries(v)) el.dataset[d] = String(x);
+    else if (k.startsWith("on")) el.addEventListener(k.slice(2), v);
+    else if (k === "href") el.setAttribute("href", safeHref(v));
+    else if (k === "value" || k === "checked" || k === "selected") el[k] = v;
+    else el.setAttribute(k, v === true ? "" : String(v));
+  }
+  append(el, children);
+  return el;
+}
+
+// Replace an element's children (strings become text).
+export function fill(el, ...children) {
+  el.replaceChildren();
+  append(el, children);
+  return el;
+}
+
 export function esc(s) {
   return String(s ?? "").replace(/[&<>"']/g, c => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;" }[c]));
 }
@@ -28,7 +65,7 @@ export function showMessage(el, text, kind = "error") {
   el.innerHTML = text ? `<div class="msg ${kind}">${esc(text)}</div>` : "";
 }
 
-const PAGES = [["/", "Matches"], ["/analyses.html", "Analyses & hubs"], ["/jobs.html", "Jobs"], ["/games.html", "Games"], ["/sim.html", "Simulator"], ["/docs", "API"]];
+const PAGES = [["/", "Matches"], ["/analyses.html", "Analyses & hubs"], ["/jobs.html", "Jobs"], ["/games.html", "Games"], ["/sim.html", "Simulator"], ["/lab.html", "Lab"], ["/docs", "API"]];
 
 export function header(active) {
   const nav = PAGES.map(([href, label]) => `<a href="${href}" class="${href === active ? "active" : ""}">${label}</a>`).join("");

@@ -222,10 +222,12 @@ class LabLoop:
             self._go(RUNNING, "vision back", now)
         if self.state == RUNNING and obs is not None:
             self._drive(obs, now)
+        elif self.state in (IDLE, STOPPED) and self.manual is not None:
+            if now - self._zero_last >= self.settings.stop_period_s * 0.999:  # at the camera's rate
+                self._zero_last = now
+                self._send(self._manual_only(), now)
         elif self.state in ZEROING:
             self._repeat_zeros(now)
-        elif self.state in (IDLE, STOPPED) and self.manual is not None:
-            self._send(self._manual_only(), now)
         if obs is not None:
             self._publish(now)
 
@@ -247,8 +249,8 @@ class LabLoop:
         xs = xs[np.isfinite(xs)]
         if len(xs):
             self.side = 0 if float(np.mean(xs)) < 0 else 1
-            self._event("side", f"our robots stand in the {'left' if self.side == 0 else 'right'} half: "
-                                f"we defend the {'left' if self.side == 0 else 'right'} goal")
+            name = "left" if self.side == 0 else "right"
+            self._event("side", f"our robots stand in the {name} half: we defend the {name} goal", side=name)
 
     def world(self, est: Estimate) -> WorldState:
         """The estimate as the simulator's true-state record: team 0 = left."""

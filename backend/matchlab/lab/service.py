@@ -33,14 +33,21 @@ class LabService:
         self._lock = threading.RLock()  # open / close
         self._events_lock = threading.Lock()  # the pipe's reader adds events while open_lab waits
         self._channel = None
+        self._side: str | None = None  # the goal the open lab defends, once it knows
 
     # -- messages from the child --------------------------------------------------------------------
     def _on_message(self, kind: str, payload) -> None:
         if kind == "event":
             self._add_event(payload)
+            if isinstance(payload, dict) and payload.get("side"):
+                self._side = payload["side"]
             if isinstance(payload, dict) and payload.get("result"):
                 self.sessions.appendleft(payload["result"])
-        elif kind == "frame" and self._channel is not None:
+        elif kind == "frame":
+            if self._channel is None and self.config is not None and self.open:
+                # opened at the first frame: by then the loop knows which goal we defend
+                side = self._side or self.config.side
+                self._open_channel(self.config, side)
             try:
                 self._channel.publish(Frame.from_dict(payload))
             except Exception:  # a closed channel while the lab shuts down
@@ -64,17 +71,14 @@ class LabService:
             if self.open:
                 raise ConflictError("a lab is already open: close it first")
             cfg = config.checked()
-            self._open_channel(cfg)
-            try:
-                self.proc = LabProcess(cfg, data_dir=self.data_dir, database_url=self.database_url,
-                                       on_message=self._on_message)
-            except Exception:
-                self._close_channel()
-                raise
             self.config = cfg
+            self._side = None
+            self._close_channel()
+            self.proc = LabProcess(cfg, data_dir=self.data_dir, database_url=self.database_url,
+                                   on_message=self._on_message)
             return self.status()
 
-    def _open_channel(self, cfg: LabConfig) -> None:
+    def _open_channel(self, cfg: LabConfig, side: str) -> None:
         if self.hub is None:
             return
         lg = league_named(cfg.league, cfg.robots)
@@ -85,7 +89,7 @@ class LabService:
             self.hub.close(CHANNEL)
         except Exception:  # no such channel
             pass
-        names = (ours, theirs) if cfg.side != "right" else (theirs, ours)
+        names = (theirs, ours) if side == "right" else (ours, theirs)
         self._channel = self.hub.open(CHANNEL, ChannelMeta(pitch=lg.pitch, team_names=names, player_ids=(ids, ids),
                                                            league=lg.name, frame_rate_hz=30.0, source="lab"))
 
