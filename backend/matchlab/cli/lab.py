@@ -33,6 +33,7 @@ def run(
     flip: Annotated[bool, typer.Option("--flip", help="vision's +x points at the other goal")] = False,
     record: Annotated[bool, typer.Option(help="store the session as a match")] = True,
     live: Annotated[Optional[str], typer.Option(help="publish to this live channel of the running service")] = None,
+    realtime: Annotated[bool, typer.Option("--realtime", help="SCHED_FIFO for the loop where the OS allows it")] = False,
     as_json: AsJson = False,
 ):
     """Run the lab's loop here until Ctrl-C (or --seconds): vision in, strategy, radio out; store the session."""
@@ -46,7 +47,8 @@ def run(
 
     settings = get_settings()
     cfg = LabConfig(vision=vision, radio=radio, strategy=strategy, colour=colour, side=side, league=league,
-                    robots=robots, vision_timeout_ms=vision_timeout_ms, scale=scale, flip=flip, record=record).checked()
+                    robots=robots, vision_timeout_ms=vision_timeout_ms, scale=scale, flip=flip, record=record,
+                    realtime=realtime).checked()
     claim(settings.data_dir, owner="cli")
     sessions = []
     pub = _publisher(live, cfg) if live else None
@@ -73,6 +75,10 @@ def run(
         flag["stop"] = True
 
     old = signal.signal(signal.SIGTERM, interrupted), signal.signal(signal.SIGINT, interrupted)
+    if realtime:
+        from matchlab.lab.process import raise_priority
+
+        loop._event("priority", raise_priority())
     loop.start()
     why = "stopped"
     try:

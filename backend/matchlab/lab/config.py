@@ -32,6 +32,7 @@ class LabConfig:
     origin_y: float = 0.0
     flip: bool = False
     record: bool = True
+    realtime: bool = False  # run the loop's process under SCHED_FIFO where the OS allows it
 
     def checked(self) -> "LabConfig":
         vision_endpoint(self.vision)

@@ -39,6 +39,19 @@ ESTOP_ACK_S = 0.25
 COMMANDS = ("start", "stop", "estop", "reset", "drive", "release", "close")
 
 
+def raise_priority(priority: int = 10) -> str:
+    """Real-time scheduling (SCHED_FIFO) for the loop's process, when the OS allows it: the loop
+    sleeps in ``select`` between frames, so it never starves the machine, and a busy machine (a
+    worker pool on two cores) no longer delays its wake-ups. What happened, as a sentence."""
+    import os
+
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+    except (AttributeError, PermissionError, OSError) as exc:
+        return f"real-time priority not granted ({exc}): the loop runs at normal priority"
+    return f"the loop runs under SCHED_FIFO priority {priority}"
+
+
 def apply_command(loop: LabLoop, cmd: str, args: dict) -> bool:
     """Run one command on the loop; False when it asks the loop to close."""
     if cmd == "close":
@@ -119,6 +132,8 @@ def _child(config: dict, conn, data_dir: str, database_url: str) -> None:
     except MatchlabError as exc:
         send("error", str(exc))
         return
+    if cfg.realtime:
+        loop._event("priority", raise_priority())
     send("opened", loop.status())
     why = "closed"
     try:

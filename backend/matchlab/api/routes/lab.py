@@ -60,6 +60,7 @@ class LabConfigIn(BaseModel):
     origin_y: float = Field(0.0, ge=-50, le=50)
     flip: bool = False
     record: bool = True
+    realtime: bool = Field(False, description="SCHED_FIFO for the loop's process where the OS allows it")
 
 
 class StopIn(BaseModel):

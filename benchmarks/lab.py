@@ -1,0 +1,226 @@
+"""The lab's loop end to end: a vision datagram sent -> the command datagram received, 5 v 5 at 60 Hz.
+
+    python benchmarks/lab.py [--strategy 3] [--seconds 20]
+
+The loop runs as the service runs it: in its own process (``LabProcess``), vision and commands
+on loopback UDP. This process plays the world (the simulator's 5 v 5 Mirosot world, closed loop:
+the lab's commands drive it) and sends one FIRASim ``Environment`` every 1/60 s; each command
+datagram is matched to the newest vision datagram sent before it. Printed:
+
+- end-to-end latency p50 / p99 (goal p99 < 5 ms), and the lab's own figure (kernel arrival of
+  the datagram -> its command sent);
+- the anchor, measured in the same run: a child process that sends a datagram back the moment
+  it reads one (the floor of two processes and two loopback hops); ``ratio_vs_anchor``;
+- the same with the loop's process under SCHED_FIFO (``--realtime`` / ``realtime``), when allowed;
+- the watchdog's stop delay: vision stops, time from the last frame to the first all-zero
+  command, over 10 stops (the watchdog waits ``vision_timeout`` = 100 ms by definition, so what
+  it adds is the overshoot past that, goal: within one frame period);
+- the e-stop's delay: the command written to the loop's pipe -> the first all-zero command;
+- the serial frame's capacity at 115200 baud for 5 robots (goal >= 60 frames/s).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing as mp
+import socket
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from matchlab.wire import fira
+
+RATE_HZ = 60.0
+
+
+def _relay(port_q) -> None:
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.bind(("127.0.0.1", 0))
+    port_q.put(s.getsockname()[1])
+    while True:
+        data, addr = s.recvfrom(65535)
+        if data == b"quit":
+            return
+        s.sendto(data[:22], addr)
+
+
+def anchor(frames: int, payload: bytes) -> np.ndarray:
+    """Round trips through a child that only reads and answers (ms), at the same 60 Hz."""
+    q = mp.get_context("spawn").Queue()
+    p = mp.get_context("spawn").Process(target=_relay, args=(q,), daemon=True)
+    p.start()
+    port = q.get(timeout=20)
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.settimeout(1.0)
+    out = []
+    next_t = time.perf_counter()
+    for _ in range(frames):
+        next_t += 1 / RATE_HZ
+        while time.perf_counter() < next_t:
+            time.sleep(0.0005)
+        t0 = time.perf_counter()
+        s.sendto(payload, ("127.0.0.1", port))
+        s.recv(65535)
+        out.append((time.perf_counter() - t0) * 1e3)
+    s.sendto(b"quit", ("127.0.0.1", port))
+    p.join(5)
+    return np.array(out[30:])
+
+
+class World:
+    """The simulator's world played from here: vision out to the lab, the lab's commands applied."""
+
+    def __init__(self, vision_port: int):
+        from matchlab.sim.clock import ManualClock
+        from matchlab.sim.serve import FiraServer, ServeConfig
+
+        self.server = FiraServer(ServeConfig(vision_address="127.0.0.1", vision_port=vision_port, command_port=0,
+                                             referee=True), clock=ManualClock())
+        self.cmd = self.server.cmd_sock
+        self.sent: list[float] = []
+        self.got: list[tuple[float, bool]] = []  # (time, all zero)
+
+    def _drain(self) -> None:
+
+        while True:
+            try:
+                data, _ = self.cmd.recvfrom(65535)
+            except BlockingIOError:
+                return
+            t = time.perf_counter()
+            cmds = fira.decode_packet(data).commands
+            self.got.append((t, not any(c.wheel_left or c.wheel_right for c in cmds)))
+            self.server.handle(data)
+
+    def run(self, seconds: float, *, vision: bool = True) -> None:
+        import select
+
+        end = time.perf_counter() + seconds
+        next_t = time.perf_counter()
+        while time.perf_counter() < end:
+            next_t += 1 / RATE_HZ
+            while True:
+                left = next_t - time.perf_counter()
+                if left <= 0:
+                    break
+                ready, _, _ = select.select([self.cmd], [], [], left)
+                if ready:
+                    self._drain()
+            if vision:
+                self.server.world.step()
+                st = self.server.world.state()
+                if self.server.referee is not None:
+                    self.server.referee.update(st)
+                self.sent.append(time.perf_counter())
+                self.server._send(self.server.world.state())
+        self._drain()
+
+
+def latencies(sent: list[float], got: list[tuple[float, bool]], since: float) -> np.ndarray:
+    s = np.asarray(sent)
+    out = []
+    for t, _zero in got:
+        if t < since:
+            continue
+        k = np.searchsorted(s, t) - 1
+        if k >= 0 and t - s[k] < 1 / RATE_HZ:
+            out.append((t - s[k]) * 1e3)
+    return np.asarray(out)
+
+
+def session(strategy: str, seconds: float, *, realtime: bool, safety: bool) -> dict:
+    from matchlab.lab.config import LabConfig
+    from matchlab.lab.process import LabProcess
+
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        vport = s.getsockname()[1]
+    world = World(vport)
+    cfg = LabConfig(vision=f"fira://127.0.0.1:{vport}", radio=f"fira://127.0.0.1:{world.server.command_address[1]}",
+                    strategy=strategy, record=False, realtime=realtime)
+    tmp = Path(tempfile.mkdtemp(prefix="bench-lab-"))
+    statuses, events = [], []
+    lab = LabProcess(cfg, data_dir=tmp, database_url=f"sqlite:///{tmp / 'db.sqlite'}",
+                     on_message=lambda k, v: statuses.append(v) if k == "status" else events.append(v) if k == "event" else None)
+    out = {}
+    try:
+        world.run(0.5)
+        lab.send("start")
+        world.run(2.0)  # kick-off: warm up
+        t_measure = time.perf_counter()
+        world.run(seconds)
+        out["e2e"] = latencies(world.sent, world.got, t_measure)
+        out["own"] = statuses[-1]["timing"] if statuses else {}
+        out["priority"] = next((e["message"] for e in events if e.get("kind") == "priority"), "normal priority")
+        if safety:
+            delays = []  # the watchdog: vision stops for 0.4 s, ten times
+            for _ in range(10):
+                world.run(1.0)
+                t_last = world.sent[-1]
+                n = len(world.got)
+                world.run(0.4, vision=False)
+                zeros = [t for t, z in world.got[n:] if z]
+                delays.append((zeros[0] - t_last) * 1e3 if zeros else float("nan"))
+            estops = []  # the e-stop: pipe -> first all-zero command
+            for _ in range(5):
+                world.run(0.6)
+                n = len(world.got)
+                t0 = time.perf_counter()
+                lab.send("estop")
+                world.run(0.1)
+                zeros = [t for t, z in world.got[n:] if z and t >= t0]
+                estops.append((zeros[0] - t0) * 1e3 if zeros else float("nan"))
+                lab.send("reset")
+                lab.send("start")
+            out["watchdog"], out["estop"] = np.asarray(delays), np.asarray(estops)
+        out["payload"] = fira.encode_environment(world.server.environment(world.server.world.state()))
+    finally:
+        lab.close()
+        world.server.close()
+    return out
+
+
+def _pct(a) -> dict:
+    p50, p99 = np.percentile(a, [50, 99])
+    return {"p50": round(float(p50), 3), "p99": round(float(p99), 3), "max": round(float(np.max(a)), 3)}
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--strategy", default=None, help="default: 3 (the controller) when available, else role")
+    ap.add_argument("--seconds", type=float, default=20.0)
+    args = ap.parse_args(argv)
+    from matchlab.lab.controller import available
+    from matchlab.lab.radio import frames_per_second
+
+    strategy = args.strategy or ("3" if available() else "role")
+    normal = session(strategy, args.seconds, realtime=False, safety=True)
+    rt = session(strategy, args.seconds, realtime=True, safety=False)
+    e2e, e2e_rt = normal["e2e"], rt["e2e"]
+    base = anchor(len(e2e), normal["payload"])
+    a = _pct(base)
+    d = normal["watchdog"]
+    out = {
+        "strategy": strategy, "frames": len(e2e), "rate_hz": RATE_HZ, "robots": "5 v 5",
+        "end_to_end_ms": {**_pct(e2e), "goal_p99": 5.0},
+        "lab_own_end_to_end_ms": normal["own"].get("end_to_end_ms"), "controller_ms": normal["own"].get("controller_ms"),
+        "end_to_end_ms_realtime": {**_pct(e2e_rt), "priority": rt["priority"]},
+        "anchor_round_trip_ms": a,
+        "ratio_vs_anchor": {"p50": round(_pct(e2e)["p50"] / a["p50"], 2), "p99": round(_pct(e2e)["p99"] / a["p99"], 2),
+                            "realtime_p99": round(_pct(e2e_rt)["p99"] / a["p99"], 2)},
+        "watchdog_stop_delay_ms": {"p50": round(float(np.nanmedian(d)), 1), "max": round(float(np.nanmax(d)), 1),
+                                   "overshoot_past_100ms_p50": round(float(np.nanmedian(d)) - 100.0, 1),
+                                   "overshoot_past_100ms_max": round(float(np.nanmax(d)) - 100.0, 1), "stops": len(d)},
+        "estop_delay_ms": {"p50": round(float(np.nanmedian(normal["estop"])), 2),
+                           "max": round(float(np.nanmax(normal["estop"])), 2)},
+        "serial_frames_per_s_115200_baud_5_robots": round(frames_per_second(115200, 5), 1),
+    }
+    print(json.dumps(out, indent=2))
+
+
+if __name__ == "__main__":
+    sys.exit(main())
