@@ -1,0 +1,44 @@
+"""The representative controller (thesis ch. 5) drives the lab: Table 5.1's strategy 3 on the
+simulator's frames, its targets reached by the shared motion control, its overlay in the live
+frame in the field's frame."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+pytest.importorskip("matchlab.services.control", reason="the controller (control/, issue 13) is not in this build")
+
+from matchlab.lab import LabError  # noqa: E402
+from matchlab.lab.brains import make_brain  # noqa: E402
+from test_loop import Rig  # noqa: E402
+
+
+def test_strategy_3_decides_targets_and_sends_its_overlay(receiver):
+    frames = []
+    rig = Rig(receiver, brain="3")
+    rig.loop.on_frame = frames.append
+    try:
+        rig.loop.start()
+        for _ in range(40):
+            rig.frame()
+        assert rig.loop.state == "running" and rig.loop.controller_errors == 0
+        plan = rig.loop.plan
+        assert plan.overlay["strategy"] and plan.overlay["play"] in ("IN HOME", "IN AWAY")
+        assert np.isfinite(plan.targets).all() and plan.targets.shape == (5, 2)
+        f = frames[-1]
+        assert f.control is not None and f.control["play"] == plan.overlay["play"]
+        # we defend the right goal: the field-frame targets are the controller's turned half a turn
+        assert rig.loop.side == 1
+        np.testing.assert_allclose(f.targets[1], -plan.targets)
+        assert np.isnan(f.targets[0]).all()
+        assert any(c.any() for c in rig.commands())
+    finally:
+        rig.close()
+
+
+def test_unknown_controller_strategies_are_refused():
+    with pytest.raises(LabError, match="strategy '9'"):
+        make_brain("9")
+    with pytest.raises(LabError, match="stored"):
+        make_brain("stored:4")  # a stored strategy needs the database
