@@ -209,7 +209,7 @@ class LabProcess:
         while True:
             try:
                 kind, payload = self.conn.recv()
-            except (EOFError, OSError):
+            except (EOFError, OSError, TypeError, ValueError):  # the child ended, or our end was closed
                 if self.closed_reason is None:
                     self.closed_reason = "the lab process ended"
                 self._opened.set()
