@@ -191,13 +191,12 @@ def _pct(a) -> dict:
 
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--strategy", default=None, help="default: 3 (the controller) when available, else role")
+    ap.add_argument("--strategy", default="3", help="1-5 (the controller, Table 5.1), role, formation")
     ap.add_argument("--seconds", type=float, default=20.0)
     args = ap.parse_args(argv)
-    from matchlab.lab.controller import available
     from matchlab.lab.radio import frames_per_second
 
-    strategy = args.strategy or ("3" if available() else "role")
+    strategy = args.strategy
     normal = session(strategy, args.seconds, realtime=False, safety=True)
     rt = session(strategy, args.seconds, realtime=True, safety=False)
     e2e, e2e_rt = normal["e2e"], rt["e2e"]

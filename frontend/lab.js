@@ -90,7 +90,7 @@ function pushTiming(age, ctrl, p50, p99) {
     timing[k].push(v);
     if (timing[k].length > 600) timing[k].shift();
   }
-  if (now - lastPlot < 0.5 || !window.Plotly) return;
+  if (now - lastPlot < 1.0 || !window.Plotly || document.hidden) return;
   lastPlot = now;
   const x = timing.t.map(t => t - now);
   const line = (y, name) => ({ x, y, name, mode: "lines", type: "scatter" });
@@ -108,9 +108,18 @@ function connectLive() {
   ws.onmessage = ev => {
     const m = JSON.parse(ev.data);
     if (m.type === "meta") { meta = m; if (viewer && viewer.running) { const a = $("#viewer-link"); a.hidden = false; a.href = viewerLink(viewer, "live", "lab"); } }
-    else if (m.type === "frame") { frame = m; draw(); }
+    else if (m.type === "frame") { frame = m; scheduleDraw(); }
   };
   ws.onclose = () => { ws = null; setTimeout(() => { if (status && status.open) connectLive(); }, 1000); };
+}
+
+// Frames arrive at up to 30 Hz; the pitch is drawn at most once per animation frame, so a slow
+// machine draws fewer frames instead of queueing them.
+let drawPending = false;
+function scheduleDraw() {
+  if (drawPending) return;
+  drawPending = true;
+  requestAnimationFrame(() => { drawPending = false; draw(); });
 }
 
 function draw() {

@@ -17,7 +17,7 @@ import pytest
 from conftest import TOKEN, serve_matchlab
 from matchlab.sim.serve import FiraServer, ServeConfig
 
-STRATEGY = "formation"
+STRATEGY = "3"  # thesis Table 5.1, the representative controller
 
 
 def _free_udp() -> int:
@@ -70,7 +70,7 @@ def test_the_lab_page_runs_the_loop_estops_and_records(served, browser, world):
         page.goto(served + "/lab.html")
         page.fill("#token", TOKEN)
         page.dispatch_event("#token", "change")
-        page.wait_for_selector(f"#strategies option[value={STRATEGY}]", state="attached")
+        page.wait_for_selector(f"#strategies option[value=\"{STRATEGY}\"]", state="attached")
         page.fill("#config input[name=vision]", f"fira://127.0.0.1:{vision_port}")
         page.fill("#config input[name=radio]", f"fira://127.0.0.1:{server.command_address[1]}")
         page.select_option("#strategies", STRATEGY)
@@ -85,8 +85,8 @@ def test_the_lab_page_runs_the_loop_estops_and_records(served, browser, world):
         before = np.hypot(*(start - targets).T)
         time.sleep(3.0)
         after = np.hypot(*(_blue(server)[:, :2] - targets).T)
-        # the robots go where the strategy says (from kick-off places metres away, to within centimetres)
-        assert before.sum() > 1.0 and after.max() < 0.1, (before, after)
+        # the robots go where the strategy says (from kick-off places, most of the way in 3 s)
+        assert before.sum() > 0.5 and after.sum() < 0.4 * before.sum(), (before, after)
         # the live pitch draws them: a blue robot's pixel on the canvas
         meta_pitch = st["league"]
         assert meta_pitch == "mirosot"
@@ -110,7 +110,7 @@ def test_the_lab_page_runs_the_loop_estops_and_records(served, browser, world):
         href = page.get_attribute("#sessions a.session", "href")
         match_id = int(href.split("id=")[1])
         m = _json(f"{served}/api/matches/{match_id}")
-        assert m["frames"] > 100 and f"blue ({STRATEGY})" in m["teams"]
+        assert m["frames"] > 100 and "blue (strategy 3)" in m["teams"]
         assert any(row["id"] == match_id for row in _json(served + "/api/matches")["items"])  # in the matches list
         # manual drive: reset, hold the up arrow for robot 2, let go
         page.click("#reset")

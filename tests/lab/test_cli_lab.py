@@ -31,7 +31,7 @@ def test_sim_serve_and_lab_run_play_and_store_a_match(tmp_path):
     sim = _matchlab("sim", "serve", "--vision", f"127.0.0.1:{vport}", "--commands", f"127.0.0.1:{cport}",
                     "--yellow", "role", "--seconds", "12", "--json", env=env)
     lab = _matchlab("lab", "run", "--vision", f"fira://127.0.0.1:{vport}", "--radio", f"fira://127.0.0.1:{cport}",
-                    "--strategy", "role", "--seconds", "4", "--json", env=env)
+                    "--strategy", "3", "--seconds", "4", "--json", env=env)
     try:
         deadline, st = time.monotonic() + 20, {"state": "closed"}
         while time.monotonic() < deadline and st["state"] != "running":

@@ -7,11 +7,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-pytest.importorskip("matchlab.services.control", reason="the controller (control/, issue 13) is not in this build")
-
-from matchlab.lab import LabError  # noqa: E402
-from matchlab.lab.brains import make_brain  # noqa: E402
-from test_loop import Rig  # noqa: E402
+from matchlab.lab import LabError
+from matchlab.lab.brains import make_brain
+from test_loop import Rig
 
 
 def test_strategy_3_decides_targets_and_sends_its_overlay(receiver):

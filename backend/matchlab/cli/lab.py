@@ -113,13 +113,14 @@ def run(
 
 
 def _publisher(channel: str, cfg):
+    from matchlab.lab.brains import label
     from matchlab.live.meta import ChannelMeta
     from matchlab.live.publisher import service_publisher
     from matchlab.sim.constants import league as league_named
 
     lg = league_named(cfg.league, cfg.robots)
     ids = tuple(range(lg.robots_per_team))
-    ours, theirs = f"{cfg.colour} ({cfg.strategy})", "yellow" if cfg.colour == "blue" else "blue"
+    ours, theirs = f"{cfg.colour} ({label(cfg.strategy)})", "yellow" if cfg.colour == "blue" else "blue"
     pub = service_publisher(channel, ChannelMeta(pitch=lg.pitch, team_names=(ours, theirs), player_ids=(ids, ids),
                                                  league=lg.name, frame_rate_hz=30.0), max_rate_hz=30.0)
     if pub.error:

@@ -114,6 +114,13 @@ def formation_targets(snap: Snapshot) -> np.ndarray:
     return out
 
 
+def label(spec: str) -> str:
+    """How a team playing ``spec`` is named (the match record, the live channel): Table 5.1's
+    strategies by their thesis name."""
+    text = str(spec).strip()
+    return f"strategy {text}" if text.isdigit() else text
+
+
 def make_brain(spec: str, *, session=None) -> Brain:
     """The brain named by ``spec`` (see the module docstring)."""
     text = str(spec).strip().lower()

@@ -48,16 +48,7 @@ class ControllerBrain:
         return self._inner.plan(snap)
 
 
-def available() -> bool:
-    """Whether this build has the controller (``control/`` and ``services/control.py``)."""
-    import importlib.util
-
-    return importlib.util.find_spec("matchlab.services.control") is not None
-
-
 def controller_brain(spec: str, *, session=None) -> ControllerBrain:
-    if not available():
-        raise LabError(f"strategy {spec!r}: this build has no representative controller (control/)")
     from matchlab.control import ControllerSettings
     from matchlab.errors import MatchlabError
     from matchlab.services.control import resolve_strategy
@@ -71,8 +62,6 @@ def controller_brain(spec: str, *, session=None) -> ControllerBrain:
 
 def strategy_choices(database_url: str) -> list[dict]:
     """The controller's strategies for the page: Table 5.1's and those made from stored hubs."""
-    if not available():
-        return []
     from matchlab.services.control import list_strategies
     from matchlab.store.db import session_scope
 

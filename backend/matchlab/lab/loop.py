@@ -338,9 +338,8 @@ class LabLoop:
         from matchlab.lab.overlay import field_overlay
 
         overlay = None if self.plan is None or self.state != RUNNING else field_overlay(self.plan.overlay, self.side)
-        extra = {} if overlay is None else {"control": overlay}
         return Frame(t=w.t, ball=w.ball, players=w.robots[..., :2], cycle=self.frames, playmode=self.state,
-                     targets=self._field_targets(self.plan) if self.state == RUNNING else None, **extra)
+                     targets=self._field_targets(self.plan) if self.state == RUNNING else None, control=overlay)
 
     def _publish(self, now: float) -> None:
         if self.on_frame is None or now - self._published < 1.0 / self.settings.publish_hz:

@@ -11,6 +11,7 @@ from pathlib import Path
 
 from matchlab.errors import ConflictError
 from matchlab.lab import LabError
+from matchlab.lab.brains import label
 from matchlab.lab.config import LabConfig
 from matchlab.lab.process import LabProcess
 from matchlab.live import ChannelMeta, Hub
@@ -83,7 +84,7 @@ class LabService:
             return
         lg = league_named(cfg.league, cfg.robots)
         ids = tuple(range(lg.robots_per_team))
-        ours = f"{cfg.colour} ({cfg.strategy})"
+        ours = f"{cfg.colour} ({label(cfg.strategy)})"
         theirs = "yellow" if cfg.colour == "blue" else "blue"
         try:
             self.hub.close(CHANNEL)
