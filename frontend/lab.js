@@ -228,6 +228,7 @@ window.addEventListener("blur", () => { keys.clear(); letGo(); });
   try {
     const opts = await api("/api/lab/options");
     fill($("#strategies"), opts.strategies.map(s => h("option", { value: s.spec, title: s.description }, s.name)));
+    if (opts.strategies.some(s => s.spec === "3")) $("#strategies").value = "3";  // the example, Table 5.1
     fill($("#vision-presets"), opts.vision.map(v => h("option", { value: v.spec }, v.name)));
     fill($("#radio-presets"), opts.radio.map(v => h("option", { value: v.spec }, v.name)));
     viewer = await api("/api/viewer");

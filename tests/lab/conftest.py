@@ -3,35 +3,12 @@ in a thread (``sim_world``), and a UDP receiver standing in for a simulator's co
 
 from __future__ import annotations
 
-import socket
 import threading
-from dataclasses import dataclass
 
 import pytest
 
+from lab_helpers import Receiver, World, free_udp_port
 from matchlab.sim.serve import FiraServer, ServeConfig
-from matchlab.wire import fira
-
-
-def free_udp_port() -> int:
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-@dataclass
-class World:
-    server: FiraServer
-    vision_port: int
-    command_port: int
-
-    @property
-    def vision_url(self) -> str:
-        return f"fira://127.0.0.1:{self.vision_port}"
-
-    @property
-    def radio_url(self) -> str:
-        return f"fira://127.0.0.1:{self.command_port}"
 
 
 @pytest.fixture()
@@ -47,38 +24,6 @@ def sim_world():
         server.stop()
         thread.join(timeout=5)
         server.close()
-
-
-class Receiver:
-    """A UDP socket catching command datagrams (what a simulator's command port would get)."""
-
-    def __init__(self):
-        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        self.sock.bind(("127.0.0.1", 0))
-        self.sock.settimeout(2.0)
-
-    @property
-    def url(self) -> str:
-        return f"fira://127.0.0.1:{self.sock.getsockname()[1]}"
-
-    def packets(self) -> list[bytes]:
-        """Everything waiting, without blocking."""
-        out = []
-        self.sock.setblocking(False)
-        try:
-            while True:
-                out.append(self.sock.recv(65535))
-        except BlockingIOError:
-            pass
-        finally:
-            self.sock.settimeout(2.0)
-        return out
-
-    def next(self) -> fira.Packet:
-        return fira.decode_packet(self.sock.recv(65535))
-
-    def close(self) -> None:
-        self.sock.close()
 
 
 @pytest.fixture()

@@ -13,7 +13,7 @@ import time
 
 from matchlab.wire import fira
 
-from conftest import free_udp_port
+from lab_helpers import free_udp_port
 
 
 def _env(tmp_path) -> dict:

@@ -9,7 +9,7 @@ import pytest
 
 from matchlab.lab import LabError
 from matchlab.lab.brains import make_brain
-from test_loop import Rig
+from lab_helpers import Rig
 
 
 def test_strategy_3_decides_targets_and_sends_its_overlay(receiver):

@@ -3,64 +3,14 @@ sends vision over loopback UDP, a receiver catches the command datagrams the loo
 
 from __future__ import annotations
 
-import select
-
 import numpy as np
 import pytest
 
+from lab_helpers import FRAME, Rig
 from matchlab.lab import LabError
-from matchlab.lab.brains import Plan, make_brain
-from matchlab.lab.endpoints import radio_endpoint, vision_endpoint
-from matchlab.lab.loop import LabLoop, LoopSettings
-from matchlab.lab.process import emergency_stop
+from matchlab.lab.brains import Plan
 from matchlab.lab.config import LabConfig
-from matchlab.lab.radio import open_radio
-from matchlab.lab.vision import VisionInput
-from matchlab.sim.clock import ManualClock
-from matchlab.sim.constants import MIROSOT
-from matchlab.sim.serve import FiraServer, ServeConfig
-
-FRAME = 1 / 60
-
-
-class Rig:
-    """Simulator (manual clock) -> vision socket -> loop (its own manual clock) -> receiver."""
-
-    def __init__(self, receiver, brain="formation", **settings):
-        self.vision = VisionInput(vision_endpoint("fira://127.0.0.1:0"))
-        port = self.vision.socket.address[1]
-        self.server = FiraServer(ServeConfig(vision_address="127.0.0.1", vision_port=port, command_port=0,
-                                             referee=False), clock=ManualClock())
-        self.receiver = receiver
-        self.events = []
-        self.sessions = []
-        self.clock = ManualClock(100.0)
-        radio = open_radio(radio_endpoint(receiver.url), yellow=False, spec=MIROSOT.robot)
-        self.loop = LabLoop(LoopSettings(**settings), self.vision, radio,
-                            make_brain(brain) if isinstance(brain, str) else brain, clock=self.clock,
-                            on_event=self.events.append, on_session=self.sessions.append)
-
-    def frame(self, vision: bool = True):
-        """One camera period: the world sends a frame (or not), the loop cycles."""
-        self.clock.t += FRAME
-        if vision:
-            self.server.tick()
-            select.select([self.vision], [], [], 1.0)
-        self.loop.cycle()
-
-    def commands(self) -> list[np.ndarray]:
-        from matchlab.wire import fira
-
-        out = []
-        for data in self.receiver.packets():
-            cmds = fira.decode_packet(data).commands
-            out.append(np.array([[c.wheel_left, c.wheel_right] for c in cmds]))
-        return out
-
-    def close(self):
-        self.loop.close()
-        self.server.close()
-
+from matchlab.lab.process import emergency_stop
 
 @pytest.fixture()
 def rig(receiver):

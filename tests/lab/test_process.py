@@ -12,7 +12,7 @@ from matchlab.lab.config import LabConfig
 from matchlab.lab.process import LabProcess
 from matchlab.wire import fira
 
-from conftest import free_udp_port
+from lab_helpers import free_udp_port
 
 
 def _zero_packets(receiver) -> list:

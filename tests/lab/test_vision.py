@@ -16,7 +16,7 @@ from matchlab.lab.tracking import Tracker
 from matchlab.lab.vision import FieldTransform, VisionInput
 from matchlab.wire.capture import read_capture
 
-from conftest import free_udp_port
+from lab_helpers import free_udp_port
 
 
 def _replay(records, address, *, pace: float = 0.0):

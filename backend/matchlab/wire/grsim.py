@@ -16,10 +16,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from google.protobuf.message import DecodeError
-
 from matchlab.wire import WireError
 from matchlab.wire.proto.grsim import packet_pb2
+from matchlab.wire.proto2 import parse
 
 COMMAND_PORT = 20011
 
@@ -58,13 +57,7 @@ def encode_commands(commands: Commands) -> bytes:
 
 def decode_packet(data: bytes) -> Commands:
     """A ``grSim_Packet`` holding commands; :class:`WireError` otherwise (or for non-finite values)."""
-    msg = packet_pb2.grSim_Packet()
-    try:
-        msg.ParseFromString(bytes(data))
-    except (DecodeError, ValueError, TypeError) as exc:
-        raise WireError(f"not a grSim_Packet ({len(data)} bytes): {exc}") from None
-    if not msg.IsInitialized():
-        raise WireError(f"not a grSim_Packet ({len(data)} bytes): missing {', '.join(msg.FindInitializationErrors())}")
+    msg = parse(packet_pb2.grSim_Packet, data, "a grSim_Packet")
     if not msg.HasField("commands"):
         raise WireError("grSim_Packet without commands")
     c = msg.commands

@@ -20,10 +20,9 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass, fields
 
-from google.protobuf.message import DecodeError
-
 from matchlab.wire import WireError
 from matchlab.wire.proto.ssl import wrapper_pb2
+from matchlab.wire.proto2 import parse
 
 VISION_GROUP = "224.5.23.2"
 VISION_PORT = 10006  # ssl-vision
@@ -214,14 +213,7 @@ def _to_msg(obj, msg) -> None:
 
 def decode_wrapper(data: bytes) -> WrapperPacket:
     """One SSL-Vision datagram; :class:`WireError` if it is not an ``SSL_WrapperPacket``."""
-    msg = wrapper_pb2.SSL_WrapperPacket()
-    try:
-        msg.ParseFromString(bytes(data))
-    except (DecodeError, ValueError, TypeError) as exc:
-        raise WireError(f"not an SSL_WrapperPacket ({len(data)} bytes): {exc}") from None
-    if not msg.IsInitialized():  # upb parses a packet that lacks proto2 required fields
-        raise WireError(f"not an SSL_WrapperPacket ({len(data)} bytes): missing {', '.join(msg.FindInitializationErrors())}")
-    return _from_msg(WrapperPacket, msg)
+    return _from_msg(WrapperPacket, parse(wrapper_pb2.SSL_WrapperPacket, data, "an SSL_WrapperPacket"))
 
 
 def encode_wrapper(packet: WrapperPacket) -> bytes:
