@@ -4,21 +4,23 @@ Lab page) and the matches its sessions were stored as. What the API's lab routes
 
 from __future__ import annotations
 
+import logging
 import threading
 import time
 from collections import deque
 from pathlib import Path
 
-from matchlab.errors import ConflictError
+from matchlab.errors import ConflictError, MatchlabError
 from matchlab.lab import LabError
 from matchlab.lab.brains import label
 from matchlab.lab.config import LabConfig
 from matchlab.lab.process import LabProcess
-from matchlab.live import ChannelMeta, Hub
+from matchlab.live import ChannelClosed, ChannelMeta, Hub
 from matchlab.model.frame import Frame
 from matchlab.sim.constants import league as league_named
 
 CHANNEL = "lab"
+log = logging.getLogger(__name__)
 
 
 class LabService:
@@ -35,6 +37,7 @@ class LabService:
         self._events_lock = threading.Lock()  # the pipe's reader adds events while open_lab waits
         self._channel = None
         self._side: str | None = None  # the goal the open lab defends, once it knows
+        self._frame_error = ""
 
     # -- messages from the child --------------------------------------------------------------------
     def _on_message(self, kind: str, payload) -> None:
@@ -49,10 +52,16 @@ class LabService:
                 # opened at the first frame: by then the loop knows which goal we defend
                 side = self._side or self.config.side
                 self._open_channel(self.config, side)
+            if self._channel is None:  # the first frames before the process handle is ours
+                return
             try:
                 self._channel.publish(Frame.from_dict(payload))
-            except Exception:  # a closed channel while the lab shuts down
+            except ChannelClosed:  # the lab is shutting down
                 pass
+            except MatchlabError as exc:  # a frame the live protocol refuses: the loop goes on, say why once
+                if not self._frame_error:
+                    self._frame_error = str(exc)
+                    log.warning("lab frame not published: %s", exc)
         elif kind == "closed":
             self._add_event({"t": time.time(), "kind": "close", "state": "closed", "message": f"lab closed: {payload}"})
             self._close_channel()
@@ -87,8 +96,8 @@ class LabService:
         ours = f"{cfg.colour} ({label(cfg.strategy)})"
         theirs = "yellow" if cfg.colour == "blue" else "blue"
         try:
-            self.hub.close(CHANNEL)
-        except Exception:  # no such channel
+            self.hub.close(CHANNEL)  # a channel of that name left by someone else
+        except MatchlabError:  # none
             pass
         names = (theirs, ours) if side == "right" else (ours, theirs)
         self._channel = self.hub.open(CHANNEL, ChannelMeta(pitch=lg.pitch, team_names=names, player_ids=(ids, ids),
