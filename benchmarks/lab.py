@@ -82,6 +82,7 @@ class World:
                                              referee=True), clock=ManualClock())
         self.cmd = self.server.cmd_sock
         self.sent: list[float] = []
+        self.sent_wall: list[float] = []  # time.time() of each vision send, to compare with the lab's events
         self.got: list[tuple[float, bool]] = []  # (time, all zero)
 
     def _drain(self) -> None:
@@ -116,6 +117,7 @@ class World:
                 if self.server.referee is not None:
                     self.server.referee.update(st)
                 self.sent.append(time.perf_counter())
+                self.sent_wall.append(time.time())
                 self.server._send(self.server.world.state())
         self._drain()
 
@@ -157,14 +159,14 @@ def session(strategy: str, seconds: float, *, realtime: bool, safety: bool) -> d
         out["own"] = statuses[-1]["timing"] if statuses else {}
         out["priority"] = next((e["message"] for e in events if e.get("kind") == "priority"), "normal priority")
         if safety:
-            delays = []  # the watchdog: vision stops for 0.4 s, ten times
-            for _ in range(10):
+            delays = []  # the watchdog: vision stops for 0.4 s, ten times; its stop is the zeros sent
+            for _ in range(10):  # with the holding event (the strategy may command zeros itself)
                 world.run(1.0)
-                t_last = world.sent[-1]
-                n = len(world.got)
+                t_last, n_ev, n = world.sent_wall[-1], len(events), len(world.got)
                 world.run(0.4, vision=False)
+                held = [e["t"] for e in events[n_ev:] if e.get("kind") == "state" and "-> holding" in e["message"]]
                 zeros = [t for t, z in world.got[n:] if z]
-                delays.append((zeros[0] - t_last) * 1e3 if zeros else float("nan"))
+                delays.append((held[0] - t_last) * 1e3 if held and zeros else float("nan"))
             estops = []  # the e-stop: pipe -> first all-zero command
             for _ in range(5):
                 world.run(0.6)

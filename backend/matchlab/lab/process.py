@@ -15,6 +15,7 @@ itself from a radio of its own.
 
 from __future__ import annotations
 
+import gc
 import logging
 import multiprocessing as mp
 import select
@@ -76,6 +77,10 @@ def run_loop(loop: LabLoop, *, conn=None, should_stop: Callable[[], bool] = lamb
              on_status: Callable[[dict], None] | None = None, data_dir: Path | None = None, owner: str = "",
              until: float | None = None) -> str:
     """Wait for vision or a command, cycle, report; until told to close. Returns why it ended."""
+    # Everything made while opening (modules, the strategy's tables) leaves the collector's view:
+    # a full collection then walks only what the frames themselves allocate, in microseconds.
+    gc.collect()
+    gc.freeze()
     last_status = last_file = 0.0
     why = "closed"
     fds = [loop.vision] + ([conn] if conn is not None else [])
