@@ -351,6 +351,8 @@ class LabLoop:
 
     def _end_session(self) -> None:
         rec, self.recorder = self.recorder, None
+        if rec is not None:
+            rec.team_names = self._team_names()  # the side may have been found after the start
         if rec is not None and self.on_session is not None:
             self.on_session(rec)
 

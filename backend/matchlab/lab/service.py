@@ -11,7 +11,6 @@ from collections import deque
 from pathlib import Path
 
 from matchlab.errors import ConflictError, MatchlabError
-from matchlab.lab import LabError
 from matchlab.lab.brains import label
 from matchlab.lab.config import LabConfig
 from matchlab.lab.process import LabProcess
