@@ -40,3 +40,19 @@ def test_unknown_controller_strategies_are_refused():
         make_brain("9")
     with pytest.raises(LabError, match="stored"):
         make_brain("stored:4")  # a stored strategy needs the database
+
+
+def test_a_strategy_stored_from_hubs_plays_the_lab(tmp_path, sqlite_url):
+    from matchlab.control import builtin
+    from matchlab.lab.controller import strategy_choices
+    from matchlab.services.control import save_strategy
+    from matchlab.store.db import session_scope, upgrade
+
+    upgrade(sqlite_url)
+    with session_scope(sqlite_url) as session:
+        sid = save_strategy(session, builtin(2))
+    specs = [c["spec"] for c in strategy_choices(sqlite_url)]
+    assert specs[:5] == ["1", "2", "3", "4", "5"] and f"stored:{sid}" in specs  # what the Lab page offers
+    with session_scope(sqlite_url) as session:
+        brain = make_brain(f"stored:{sid}", session=session)
+    assert brain.strategy.to_dict() == builtin(2).to_dict()
