@@ -18,7 +18,7 @@ AUTH = {"Authorization": "Bearer test-token"}
 def client(tmp_path):
     s = Settings(data_dir=tmp_path / "var", database_url=f"sqlite:///{tmp_path / 'lab.sqlite'}", token="test-token",
                  viewer_port=0)
-    with TestClient(create_app(s)) as c:
+    with TestClient(create_app(s), base_url="http://127.0.0.1") as c:  # a host the service answers for
         yield c
 
 
