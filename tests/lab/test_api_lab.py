@@ -42,9 +42,12 @@ def test_robot_endpoints_need_the_token_and_stopping_does_not(client, sim_world)
     # with nothing open, stop and e-stop are no-ops that still answer
     assert client.post("/api/lab/estop").json()["state"] == "closed"
     assert client.post("/api/lab/stop").json()["state"] == "closed"
-    with pytest.raises(Exception):
-        with client.websocket_connect("/ws/lab/drive") as ws:
+    from starlette.websockets import WebSocketDisconnect
+
+    with pytest.raises(WebSocketDisconnect) as refused:
+        with client.websocket_connect("ws://127.0.0.1/ws/lab/drive") as ws:
             ws.receive_text()
+    assert refused.value.code == 1008 and "admin token" in refused.value.reason
 
 
 def test_bad_settings_are_422_naming_the_field(client):
@@ -86,7 +89,7 @@ def test_manual_drive_moves_one_robot_and_leaving_stops_it(client, sim_world):
             "operator_timeout_ms": 300}
     assert client.post("/api/lab/open", json=body, headers=AUTH).status_code == 201
     _until(client, lambda s: s.get("vision", {}).get("frames", 0) > 5)
-    with client.websocket_connect("/ws/lab/drive?token=test-token") as ws:
+    with client.websocket_connect("ws://127.0.0.1/ws/lab/drive?token=test-token") as ws:
         for _ in range(20):
             ws.send_json({"robot": 2, "left": 60, "right": 60})
             time.sleep(0.05)
