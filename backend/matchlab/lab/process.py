@@ -70,6 +70,8 @@ def apply_command(loop: LabLoop, cmd: str, args: dict) -> bool:
             getattr(loop, cmd)()
     except MatchlabError as exc:
         loop._event("refused", f"{cmd}: {exc}")
+    except (KeyError, TypeError, ValueError) as exc:  # a malformed command must not end the loop
+        loop._event("refused", f"{cmd}: bad arguments {args!r} ({exc})")
     return True
 
 
@@ -78,7 +80,7 @@ def run_loop(loop: LabLoop, *, conn=None, should_stop: Callable[[], bool] = lamb
              until: float | None = None) -> str:
     """Wait for vision or a command, cycle, report; until told to close. Returns why it ended."""
     # Everything made while opening (modules, the strategy's tables) leaves the collector's view:
-    # a full collection then walks only what the frames themselves allocate, in microseconds.
+    # a full collection then walks only what the frames themselves allocate, not the whole heap.
     gc.collect()
     gc.freeze()
     last_status = last_file = 0.0
