@@ -41,6 +41,7 @@ _ROUTERS: tuple[str, ...] = (
     "matchlab.api.routes.live",
     "matchlab.api.routes.sim",
     "matchlab.api.routes.control",
+    "matchlab.api.routes.lab",
 )
 
 
@@ -71,6 +72,9 @@ def create_app(settings: Settings | None = None, *, migrate: bool = True, worker
         try:
             yield
         finally:
+            from matchlab.api.routes.lab import stop_lab
+
+            stop_lab(app)  # the robots stop before anything else goes
             app.state.log_reader.close()
             stop_live_services(app)
             if pool is not None:

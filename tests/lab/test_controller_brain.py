@@ -1,0 +1,58 @@
+"""The representative controller (thesis ch. 5) drives the lab: Table 5.1's strategy 3 on the
+simulator's frames, its targets reached by the shared motion control, its overlay in the live
+frame in the field's frame."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from matchlab.lab import LabError
+from matchlab.lab.brains import make_brain
+from lab_helpers import Rig
+
+
+def test_strategy_3_decides_targets_and_sends_its_overlay(receiver):
+    frames = []
+    rig = Rig(receiver, brain="3")
+    rig.loop.on_frame = frames.append
+    try:
+        rig.loop.start()
+        for _ in range(40):
+            rig.frame()
+        assert rig.loop.state == "running" and rig.loop.controller_errors == 0
+        plan = rig.loop.plan
+        assert plan.overlay["strategy"] and plan.overlay["play"] in ("IN HOME", "IN AWAY")
+        assert np.isfinite(plan.targets).all() and plan.targets.shape == (5, 2)
+        f = frames[-1]
+        assert f.control is not None and f.control["play"] == plan.overlay["play"]
+        # we defend the right goal: the field-frame targets are the controller's turned half a turn
+        assert rig.loop.side == 1
+        np.testing.assert_allclose(f.targets[1], -plan.targets)
+        assert np.isnan(f.targets[0]).all()
+        assert any(c.any() for c in rig.commands())
+    finally:
+        rig.close()
+
+
+def test_unknown_controller_strategies_are_refused():
+    with pytest.raises(LabError, match="strategy '9'"):
+        make_brain("9")
+    with pytest.raises(LabError, match="stored"):
+        make_brain("stored:4")  # a stored strategy needs the database
+
+
+def test_a_strategy_stored_from_hubs_plays_the_lab(tmp_path, sqlite_url):
+    from matchlab.control import builtin
+    from matchlab.lab.controller import strategy_choices
+    from matchlab.services.control import save_strategy
+    from matchlab.store.db import session_scope, upgrade
+
+    upgrade(sqlite_url)
+    with session_scope(sqlite_url) as session:
+        sid = save_strategy(session, builtin(2))
+    specs = [c["spec"] for c in strategy_choices(sqlite_url)]
+    assert specs[:5] == ["1", "2", "3", "4", "5"] and f"stored:{sid}" in specs  # what the Lab page offers
+    with session_scope(sqlite_url) as session:
+        brain = make_brain(f"stored:{sid}", session=session)
+    assert brain.strategy.to_dict() == builtin(2).to_dict()
