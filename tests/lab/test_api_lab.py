@@ -101,3 +101,16 @@ def test_manual_drive_moves_one_robot_and_leaving_stops_it(client, sim_world):
     assert abs(sim_world.server.world.state().robot_vel[1, 2, :2]).max() < 1e-6
     assert any("manual drive of robot 2 ended" in e["message"] for e in st["events"])
     client.post("/api/lab/close", headers=AUTH)
+
+
+def test_every_lab_route_is_documented_with_the_status_schema(client):
+    spec = client.get("/openapi.json").json()
+    ref = "#/components/schemas/LabStatusOut"
+    for path, method, code in [("/api/lab", "get", "200"), ("/api/lab/open", "post", "201"),
+                               ("/api/lab/start", "post", "200"), ("/api/lab/stop", "post", "200"),
+                               ("/api/lab/estop", "post", "200"), ("/api/lab/reset", "post", "200"),
+                               ("/api/lab/close", "post", "200")]:
+        content = spec["paths"][path][method]["responses"][code]["content"]["application/json"]
+        assert content["schema"]["$ref"] == ref, path
+    robot = spec["components"]["schemas"]["RobotOut"]["properties"]
+    assert {"seen", "pose", "target", "command", "battery"} <= set(robot)

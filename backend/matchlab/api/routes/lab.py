@@ -15,7 +15,7 @@ import json
 from typing import Annotated, Literal
 
 from fastapi import APIRouter, FastAPI, Query, Request, WebSocket, WebSocketDisconnect, status
-from pydantic import BaseModel, Field
+from pydantic import BaseModel, ConfigDict, Field
 
 from matchlab.api.deps import TokenDep
 from matchlab.api.routes.live import _ws_token_ok
@@ -80,8 +80,86 @@ class LabOptionsOut(BaseModel):
     leagues: list[str]
 
 
-@router.get("/api/lab", summary="the lab's state, robots, timing, events after ?since=SEQ")
-def get_lab(request: Request, since: Annotated[int, Query(ge=0)] = 0) -> dict:
+class _Open(BaseModel):
+    # the loop's status grows with the lab; fields added later still reach old pages
+    model_config = ConfigDict(extra="allow")
+
+
+class Percentiles(_Open):
+    p50: float | None = None
+    p99: float | None = None
+    max: float | None = None
+
+
+class TimingOut(_Open):
+    end_to_end_ms: Percentiles = Percentiles()
+    controller_ms: Percentiles = Percentiles()
+    frames: int = 0
+
+
+class VisionOut(_Open):
+    url: str = ""
+    frames: int = 0
+    datagrams: int = 0
+    malformed: int = 0
+    age_ms: float | None = Field(None, description="ms since the last vision frame")
+    last_error: str | None = None
+    ball: list[float | None] | None = Field(None, description="the filtered ball (x, y, vx, vy), m and m/s")
+
+
+class RadioOut(_Open):
+    name: str = ""
+    sent: int = 0
+    errors: int = 0
+
+
+class RobotOut(_Open):
+    id: int
+    seen: bool
+    age_ms: float | None = None
+    pose: list[float | None] | None = Field(None, description="x, y m and theta rad on the lab's pitch")
+    velocity: list[float | None] | None = None
+    target: list[float | None] | None = Field(None, description="the controller's target for it, m")
+    command: list[int] = Field(description="left, right wheel pulses (-255..255) last sent")
+    battery: float | None = Field(None, description="as the radio reports it (none of ours does yet)")
+    manual: bool = False
+
+
+class LabEventOut(_Open):
+    seq: int
+    t: float
+    kind: str
+    state: str = ""
+    message: str = ""
+
+
+class LabStatusOut(_Open):
+    """The lab as the page and ``matchlab lab status --json`` show it."""
+
+    state: str = Field("", description="closed, idle, running, holding, stopped or estopped")
+    open: bool
+    reason: str | None = ""
+    strategy: str | None = None
+    colour: str | None = None
+    side: str | None = None
+    league: str | None = None
+    robots_per_team: int | None = None
+    vision: VisionOut | None = None
+    radio: RadioOut | None = None
+    controller_errors: int = 0
+    timing: TimingOut | None = None
+    robots: list[RobotOut] = []
+    manual: dict | None = None
+    recording: dict | None = None
+    play: str | None = None
+    config: dict | None = None
+    channel: str | None = Field(None, description="the live channel the lab's pitch is streamed on")
+    events: list[LabEventOut] = []
+    sessions: list[dict] = Field([], description="the matches recent sessions were stored as")
+
+
+@router.get("/api/lab", response_model=LabStatusOut, summary="the lab's state, robots, timing, events after ?since=SEQ")
+def get_lab(request: Request, since: Annotated[int, Query(ge=0)] = 0):
     return lab_service(request).status(since)
 
 
@@ -102,10 +180,10 @@ def lab_options(request: Request):
         strategies=strategies, leagues=["mirosot", "vss"])
 
 
-@router.post("/api/lab/open", status_code=status.HTTP_201_CREATED,
+@router.post("/api/lab/open", status_code=status.HTTP_201_CREATED, response_model=LabStatusOut,
              responses={401: {"description": "needs the admin token"}, 409: {"description": "a lab is open"},
                         422: {"description": "a setting that cannot work"}})
-async def open_lab(body: LabConfigIn, request: Request, _: TokenDep) -> dict:
+async def open_lab(body: LabConfigIn, request: Request, _: TokenDep):
     cfg = LabConfig(**body.model_dump())
     return await asyncio.to_thread(lab_service(request).open_lab, cfg)
 
@@ -114,31 +192,31 @@ def _command(request: Request, cmd: str, **args) -> dict:
     return lab_service(request).command(cmd, **args)
 
 
-@router.post("/api/lab/start", responses={401: {"description": "needs the admin token"}})
-def start(request: Request, _: TokenDep) -> dict:
+@router.post("/api/lab/start", response_model=LabStatusOut, responses={401: {"description": "needs the admin token"}})
+def start(request: Request, _: TokenDep):
     return _command(request, "start")
 
 
-@router.post("/api/lab/stop", summary="stop the robots (no token: stopping is always allowed)")
-def stop(request: Request, body: StopIn | None = None) -> dict:
+@router.post("/api/lab/stop", response_model=LabStatusOut, summary="stop the robots (no token: stopping is always allowed)")
+def stop(request: Request, body: StopIn | None = None):
     svc = lab_service(request)
     if not svc.open:
         return svc.status()
     return _command(request, "stop", reason=(body.reason if body and body.reason else "stopped by the operator"))
 
 
-@router.post("/api/lab/estop", summary="e-stop: zeros at once, latched until reset (no token)")
-async def estop(request: Request) -> dict:
+@router.post("/api/lab/estop", response_model=LabStatusOut, summary="e-stop: zeros at once, latched until reset (no token)")
+async def estop(request: Request):
     return await asyncio.to_thread(lab_service(request).estop)
 
 
-@router.post("/api/lab/reset", responses={401: {"description": "needs the admin token"}})
-def reset(request: Request, _: TokenDep) -> dict:
+@router.post("/api/lab/reset", response_model=LabStatusOut, responses={401: {"description": "needs the admin token"}})
+def reset(request: Request, _: TokenDep):
     return _command(request, "reset")
 
 
-@router.post("/api/lab/close", responses={401: {"description": "needs the admin token"}})
-async def close(request: Request, _: TokenDep) -> dict:
+@router.post("/api/lab/close", response_model=LabStatusOut, responses={401: {"description": "needs the admin token"}})
+async def close(request: Request, _: TokenDep):
     return await asyncio.to_thread(lab_service(request).close)
 
 
