@@ -91,7 +91,7 @@ class _Rows:
         self.max_frames = lim.max_frames
         self.max_players = lim.max_players_per_team
         self.max_rows = lim.max_frames * (2 * lim.max_players_per_team + 1)
-        self.frame, self.id, self.line = array("q"), array("q"), array("q")
+        self.frame, self.id = array("q"), array("q")
         self.team = array("b")
         self.t, self.x, self.y, self.theta, self.vx, self.vy = (array("d") for _ in range(6))
         self.mode = array("i")  # index into self.modes, -1 where the row gives none
@@ -99,7 +99,6 @@ class _Rows:
         self.score_l, self.score_r = array("i"), array("i")  # -1 where the row gives none
         self.ids: tuple[set[int], set[int]] = (set(), set())
         self.frames = 0
-        self.frame_t: dict[int, float] = {}
         self._last: int | None = None
 
     def __len__(self) -> int:
@@ -177,7 +176,6 @@ class _Rows:
         self.frame.append(frame)
         self.team.append(team)
         self.id.append(rid)
-        self.line.append(line)
         for col, v in ((self.x, x), (self.y, y), (self.theta, theta), (self.vx, vx), (self.vy, vy)):
             col.append(v)
         self.mode.append(code)
@@ -255,6 +253,156 @@ def _rows_csv(src: LogSource) -> tuple[_Meta, _Rows]:
 
 
 def _rows_jsonl(src: LogSource) -> tuple[_Meta, _Rows]:
+    # A simulated or lab match is hundreds of thousands of rows: read them as columns (several
+    # times faster), and only when a log strays from the plain shape our writer gives go row by
+    # row, which is the reader of record: it accepts what it accepts and names the failing line.
+    return _rows_jsonl_columns(src) or _rows_jsonl_by_row(src)
+
+
+_FAST_TEAMS = {"left": 0, "right": 1, "ball": BALL}
+_BATCH_ROWS = 4096  # row objects held at once (a few MB), then columns
+_NUMBER = (int, float)
+
+
+def _numbers(values: list, *, optional: bool) -> np.ndarray | None:
+    """float64 of JSON numbers (None -> NaN where ``optional``), None for anything else: a
+    string, a bool, a non-finite number."""
+    if optional:
+        values = [np.nan if v is None else v for v in values]
+    if not all(type(v) in _NUMBER for v in values):
+        return None
+    a = np.array(values, dtype=np.float64)
+    # the row reader lets NaN stand for "not given" in an optional column, never infinity
+    bad = np.isinf(a) if optional else ~np.isfinite(a)
+    return None if bad.any() else a
+
+
+def _integers(values: list) -> np.ndarray | None:
+    if not all(type(v) is int and -MAX_INTEGER <= v <= MAX_INTEGER for v in values):
+        return None
+    return np.array(values, dtype=np.int64)
+
+
+def _rows_jsonl_columns(src: LogSource) -> tuple[_Meta, _Rows] | None:
+    """The rows of a plain JSON Lines log as columns, a batch of lines at a time; None as soon as
+    a line is anything :func:`_rows_jsonl_by_row` would have to look at closely (a string where a
+    number goes, a team spelled otherwise, a limit reached, bad JSON...), so that it decides.
+
+    Every value it takes, it takes as the row-by-row reader would (equal results, tested)."""
+    meta = _Meta(src)
+    rows = _Rows(src)
+    loads = json.loads
+    required = frozenset(REQUIRED)
+    try:
+        for first, raw_lines in src.line_batches():
+            objs = []
+            for n, raw in enumerate(raw_lines, first):
+                text = raw.decode("utf-8")
+                if not text.strip():
+                    continue
+                obj = loads(text)
+                if type(obj) is not dict:
+                    return None
+                if "matchlab_tracking" in obj:
+                    given = obj.get("meta") or {}
+                    if not isinstance(given, dict):
+                        return None
+                    meta.count(len(text), n)
+                    meta.update(given)
+                    continue
+                if not required <= obj.keys():
+                    return None
+                objs.append(obj)
+                if len(objs) >= _BATCH_ROWS:
+                    if not _add_columns(rows, objs):
+                        return None
+                    objs = []
+            if objs and not _add_columns(rows, objs):
+                return None
+    except (ValueError, TypeError, OverflowError, LogFormatError):  # bad UTF-8 or JSON, a limit...
+        return None
+    return meta, rows
+
+
+def _add_columns(rows: _Rows, objs: list[dict]) -> bool:
+    """Append a batch of row objects to ``rows`` with :meth:`_Rows.add`'s checks, vectorised;
+    False (rows left half-filled: the caller drops them) where one needs the row reader."""
+    frame = _integers([o["frame"] for o in objs])
+    teams = [_FAST_TEAMS.get(o["team"]) if type(o["team"]) is str else None for o in objs]
+    if frame is None or None in teams:
+        return False
+    team = np.array(teams, dtype=np.int8)
+    if (np.diff(frame) < 0).any() or (rows._last is not None and frame[0] < rows._last):
+        return False
+    new = np.empty(len(frame), dtype=bool)
+    new[0] = frame[0] != rows._last
+    new[1:] = frame[1:] != frame[:-1]
+    rows.frames += int(new.sum())
+    if rows.frames > rows.max_frames or len(rows.frame) + len(objs) > rows.max_rows:
+        return False
+    starts = np.flatnonzero(new)
+    t_start = _numbers([objs[i]["t"] for i in starts.tolist()], optional=False)  # a frame's time is its first row's
+    x, y = _numbers([o["x"] for o in objs], optional=False), _numbers([o["y"] for o in objs], optional=False)
+    theta = _numbers([o["theta"] for o in objs], optional=True)
+    vx = _numbers([o.get("vx") for o in objs], optional=True)
+    vy = _numbers([o.get("vy") for o in objs], optional=True)
+    if t_start is None or x is None or y is None or theta is None or vx is None or vy is None:
+        return False
+    if new[0]:
+        t = t_start[np.cumsum(new) - 1]
+    else:  # the batch opens inside the previous batch's last frame
+        t = np.concatenate([[rows.t[-1]], t_start])[np.cumsum(new)]
+    players = np.flatnonzero(team != BALL)
+    rid = np.zeros(len(objs), dtype=np.int64)
+    ids = _integers([objs[i]["id"] for i in players.tolist()])
+    if ids is None:
+        return False
+    rid[players] = ids
+    for side in (0, 1):
+        seen = rows.ids[side]
+        seen.update(np.unique(rid[team == side]).tolist())
+        if len(seen) > rows.max_players:
+            return False
+    mode = np.full(len(objs), -1, dtype=np.int32)
+    for i, m in enumerate(o.get("playmode") for o in objs):
+        if m is None or m == "":
+            continue
+        if type(m) is not str or len(m) > MAX_PLAYMODE_CHARS:
+            return False
+        mode[i] = rows.modes.setdefault(m, len(rows.modes))
+    if len(rows.modes) > MAX_PLAYMODES:
+        return False
+    # as the row reader: a row gives the score only with both sides given, else neither counts
+    sl, sr = [o.get("score_left") for o in objs], [o.get("score_right") for o in objs]
+    given = [a is not None and a != "" and b is not None and b != "" for a, b in zip(sl, sr)]
+    score_l = np.full(len(objs), -1, dtype=np.int32)
+    score_r = score_l.copy()
+    if any(given):
+        at = [i for i, g in enumerate(given) if g]
+        left, right = _scores([sl[i] for i in at]), _scores([sr[i] for i in at])
+        if left is None or right is None:
+            return False
+        score_l[at], score_r[at] = left, right
+    rows._last = int(frame[-1])
+    rows.frame.frombytes(frame.tobytes())
+    rows.team.frombytes(team.tobytes())
+    rows.id.frombytes(rid.tobytes())
+    for col, v in ((rows.t, t), (rows.x, x), (rows.y, y), (rows.theta, theta), (rows.vx, vx), (rows.vy, vy)):
+        col.frombytes(v.tobytes())
+    rows.mode.frombytes(mode.tobytes())
+    rows.score_l.frombytes(score_l.tobytes())
+    rows.score_r.frombytes(score_r.tobytes())
+    return True
+
+
+def _scores(values: list) -> np.ndarray | None:
+    if not all(type(v) is int and 0 <= v <= MAX_SCORE for v in values):
+        return None
+    return np.array(values, dtype=np.int32)
+
+
+def _rows_jsonl_by_row(src: LogSource) -> tuple[_Meta, _Rows]:
+    """Row by row through :meth:`_Rows.add`: every check, and the line of the first that fails."""
     meta = _Meta(src)
     rows = _Rows(src)
     for n, raw in _text_lines(src):
