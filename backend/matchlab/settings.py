@@ -42,6 +42,9 @@ class Settings(BaseSettings):
     # Decompressed matches kept in memory for the API and the viewer (a full RoboCup match is
     # ~26 MB of arrays; a miss costs ~60 ms of decompression).
     match_cache_size: int = 16
+    # Positions only (~3 MB a RoboCup match), for the frames and cells a viewer scrubs through:
+    # many more matches than the full cache, each loaded in a tenth of the time.
+    position_cache_size: int = 96
     # Requests that name matches: at most this many ids (duplicates count once).
     max_ids_per_request: int = 200
     # Work done while the request waits, beyond which the answer is a job to follow (202): a
@@ -65,6 +68,9 @@ class Settings(BaseSettings):
     parse_memory_bytes: int = 3 << 30
     parse_time_limit_s: float = 60.0
     workers: int = Field(default_factory=lambda: max(1, (os.cpu_count() or 2) - 1))
+    # Job workers run this much nicer than the service (os.nice): an hour of mining or an
+    # export yields the CPU to the requests people are waiting on; 0 keeps the same priority.
+    worker_nice: int = Field(10, ge=0, le=19)
     dask_address: str = ""
     # Job queue: empty = huey on a SQLite file in data_dir (one machine); redis://... for many.
     queue_url: str = ""
@@ -90,7 +96,7 @@ class Settings(BaseSettings):
     def resolved_database_url(self) -> str:
         if self.database_url:
             return self.database_url
-        return f"sqlite:///{(self.data_dir / 'matchlab.sqlite').resolve()}"
+        return _sqlite_url(self.data_dir, os.getcwd())  # asked on every request: resolving costs syscalls
 
     def ensure_dirs(self) -> None:
         self.data_dir.mkdir(parents=True, exist_ok=True)
@@ -113,3 +119,8 @@ class Settings(BaseSettings):
 @lru_cache(maxsize=1)
 def get_settings() -> Settings:
     return Settings()
+
+
+@lru_cache(maxsize=64)
+def _sqlite_url(data_dir: Path, cwd: str) -> str:
+    return f"sqlite:///{(Path(cwd) / data_dir / 'matchlab.sqlite').resolve()}"

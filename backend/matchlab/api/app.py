@@ -91,6 +91,8 @@ def create_app(settings: Settings | None = None, *, migrate: bool = True, worker
     app.state.settings = settings
     app.state.token = settings.resolved_token()
     app.state.match_cache = LRU(size=settings.match_cache_size)
+    app.state.position_cache = LRU(size=settings.position_cache_size)
+    app.state.response_cache = LRU(size=4 * settings.position_cache_size)  # stored analyses as answered (api/routes/space.py)
     app.state.log_reader = IsolatedReader.from_settings(settings)  # uploads are read in capped children
     # 64 KiB on top of the file for the multipart envelope
     app.add_middleware(BodySizeLimit, limit=settings.max_upload_bytes + 64 * 1024, paths=("/api/matches",),
@@ -115,7 +117,7 @@ def create_app(settings: Settings | None = None, *, migrate: bool = True, worker
         app.include_router(importlib.import_module(name).router)
 
     @app.get("/api/health", tags=["meta"])
-    def health() -> dict:
+    async def health() -> dict:  # no I/O: answered on the event loop, never queued for a thread
         return {"status": "ok", "version": __version__}
 
     _mount_docs(app)

@@ -185,6 +185,8 @@ def worker(workers: Annotated[int | None, typer.Option(help="worker processes (d
 
     settings = _settings()
     n = workers if workers is not None else settings.workers
+    if settings.worker_nice:
+        os.nice(settings.worker_nice)  # huey's worker processes inherit it
     start_reaper(settings)  # its first pass runs at once
     typer.echo(f"matchlab worker: {n} process(es) on {settings.resolved_database_url}", err=True)
     run_consumer(settings, n)

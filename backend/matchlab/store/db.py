@@ -61,10 +61,12 @@ def get_engine(url: str) -> Engine:
         path = url.split("sqlite:///", 1)[-1]
         if path and path != ":memory:":
             Path(path).parent.mkdir(parents=True, exist_ok=True)
-        # A connection per thread that asks: the API's thread pool, job watchdogs and the live
-        # encoder may all read at once, and SQLite connections are cheap.
+        # A connection per thread that asks: the API's thread pool (40 threads), job watchdogs
+        # and the live encoder may all read at once, and SQLite connections are cheap to keep
+        # but not to open (the pragmas below): the pool keeps as many as the threads, so busy
+        # reads never open and close overflow connections.
         engine = create_engine(url, connect_args={"check_same_thread": False, "timeout": _busy_timeout_s()},
-                               pool_size=20, max_overflow=40, pool_timeout=_busy_timeout_s())
+                               pool_size=48, max_overflow=16, pool_timeout=_busy_timeout_s())
         event.listen(engine, "connect", _sqlite_pragmas)
         event.listen(engine, "begin", _sqlite_begin)
         return engine
@@ -74,7 +76,11 @@ def get_engine(url: str) -> Engine:
 @lru_cache(maxsize=16)
 def _factory(url: str, write: bool) -> sessionmaker[Session]:
     engine = get_engine(url)
-    return sessionmaker(bind=engine.execution_options(**{_WRITE: True}) if write else engine, expire_on_commit=False)
+    factory = sessionmaker(bind=engine.execution_options(**{_WRITE: True}) if write else engine,
+                           expire_on_commit=False)
+    if not write:  # once for every read session it makes (a listener per session costs 50 us)
+        event.listen(factory, "before_flush", _refuse_writes)
+    return factory
 
 
 def session_factory(url: str) -> sessionmaker[Session]:
@@ -112,7 +118,6 @@ session_scope = write_scope  # the name every caller used before reads were told
 def read_scope(url: str) -> Iterator[Session]:
     """A read transaction (deferred: no lock that blocks writers); refuses to write."""
     session = _factory(url, False)()
-    event.listen(session, "before_flush", _refuse_writes)
     try:
         yield session
     finally:
