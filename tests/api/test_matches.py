@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import gzip
 
+import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 
 from factories import rcg_bytes, rcg_gz, rcg_text
 from matchlab.api.app import create_app
+from matchlab.io import read_match
 
 AUTH = {"Authorization": "Bearer test-token"}
 
@@ -115,3 +117,30 @@ def test_openapi_and_dashboard(client):
     assert client.get("/docs").status_code == 200
     page = client.get("/")
     assert page.status_code == 200 and "Upload a log" in page.text
+
+
+def test_frames_and_cells_read_positions_only_and_forget_a_deleted_match(client):
+    mid = upload(client, rcg_gz(), "tiny.rcg.gz").json()["match"]["id"]
+    full = read_match(rcg_gz(), name="tiny.rcg.gz")
+    fr = client.get(f"/api/matches/{mid}/frames", params={"start": 0, "stop": 7}).json()
+    cached = client.app.state.position_cache.get(mid, lambda: None)
+    assert cached.body is None and cached.stamina is None and full.body is not None  # positions only
+    assert np.array_equal(cached.players, full.players, equal_nan=True) and fr["frame"] == full.frame.tolist()
+    cells = client.get(f"/api/matches/{mid}/cells", params={"frame": 3}).json()
+    assert cells["cycle"] == int(full.frame[3]) and len(cells["areas"][0]) == 2
+    assert client.delete(f"/api/matches/{mid}", headers=AUTH).status_code == 204
+    assert client.app.state.position_cache.get(mid, lambda: "gone") == "gone"
+
+
+def test_stored_analyses_are_answered_from_their_first_answer_until_the_match_goes(client):
+    mid = upload(client, rcg_gz(), "tiny.rcg.gz").json()["match"]["id"]
+    for part in ("events", "space", "timeline"):
+        first = client.get(f"/api/matches/{mid}/{part}").json()
+        second = client.get(f"/api/matches/{mid}/{part}")
+        third = client.get(f"/api/matches/{mid}/{part}")
+        assert first["cached"] is False and second.json()["cached"] is True
+        assert {**first, "cached": True} == second.json() == third.json() and second.content == third.content
+    assert len([k for k in client.app.state.response_cache._items if k[1] == mid]) == 3
+    assert client.delete(f"/api/matches/{mid}", headers=AUTH).status_code == 204
+    assert not [k for k in client.app.state.response_cache._items if k[1] == mid]
+    assert client.get(f"/api/matches/{mid}/events").status_code == 404

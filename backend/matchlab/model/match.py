@@ -202,10 +202,13 @@ class Match:
         return buf.getvalue()
 
     @classmethod
-    def from_npz_bytes(cls, blob: bytes) -> "Match":
+    def from_npz_bytes(cls, blob: bytes, arrays: tuple[str, ...] | None = None) -> "Match":
+        """The match of :meth:`to_npz_bytes`; with ``arrays``, only those of the optional arrays
+        are decompressed (the others stay None), e.g. ``POSITIONS`` for a viewer."""
         with np.load(io.BytesIO(blob), allow_pickle=False) as z:
             meta = MatchMeta.from_json(bytes(z["_meta"]).decode())
-            kwargs = {name: z[name] for name in _ARRAYS if name in z.files}
+            wanted = _ARRAYS if arrays is None else [n for n in _ARRAYS if n in REQUIRED_ARRAYS or n in arrays]
+            kwargs = {name: z[name] for name in wanted if name in z.files}
             return cls(
                 meta=meta,
                 playmode_names=tuple(str(s) for s in z["_playmode_names"]),
@@ -218,6 +221,11 @@ class Match:
         sl = slice(start, stop, step)
         changes = {name: getattr(self, name)[sl] for name in _ARRAYS if getattr(self, name) is not None}
         return replace(self, **changes)
+
+
+# What a match cannot be without, and the least a pitch view needs: positions, clock and score.
+REQUIRED_ARRAYS = ("frame", "t", "ball", "players", "playmode", "score", "stopped")
+POSITIONS: tuple[str, ...] = ()
 
 
 def match_field_names() -> list[str]:

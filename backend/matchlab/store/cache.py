@@ -50,6 +50,23 @@ class LRU(Generic[V]):
                     self._gates.pop(key, None)
         return value
 
+    def peek(self, key: object) -> V | None:
+        """The value if present (counted as a use), else None; never loads."""
+        with self._lock:
+            return self._hit(key)[1]
+
+    def put(self, key: object, value: V) -> None:
+        with self._lock:
+            self._items[key] = value
+            self._items.move_to_end(key)
+            while len(self._items) > self.size:
+                self._items.popitem(last=False)
+
     def discard(self, key: object) -> None:
         with self._lock:
             self._items.pop(key, None)
+
+    def discard_where(self, test: Callable[[object], bool]) -> None:
+        with self._lock:
+            for key in [k for k in self._items if test(k)]:
+                del self._items[key]

@@ -71,12 +71,13 @@ def get_match_row(session: Session, match_id: int) -> MatchRow:
     return require_row(session, MatchRow, match_id, "match")
 
 
-def load_match(session: Session, match_id: int) -> Match:
-    """The full :class:`Match` (arrays decompressed from the blob)."""
+def load_match(session: Session, match_id: int, arrays: tuple[str, ...] | None = None) -> Match:
+    """The full :class:`Match` (arrays decompressed from the blob), or with ``arrays`` only
+    those of its optional arrays (:meth:`Match.from_npz_bytes`)."""
     frames = get_row(session, MatchFramesRow, match_id)
     if frames is None:
         raise NotFoundError(f"match {match_id} not found")
-    return Match.from_npz_bytes(frames.npz)
+    return Match.from_npz_bytes(frames.npz, arrays)
 
 
 def list_matches(

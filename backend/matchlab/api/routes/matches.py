@@ -12,6 +12,7 @@ from starlette.concurrency import run_in_threadpool
 
 from matchlab.api.deps import Offset, SessionDep, SettingsDep, TokenDep, WriteSessionDep, WriteTokenDep
 from matchlab.api.schemas import FramesOut, MatchDetail, MatchPage, MatchSummary, UploadResult
+from matchlab.model.match import POSITIONS
 from matchlab.store import matches as match_store
 from matchlab.store.db import write_scope
 
@@ -23,6 +24,13 @@ MAX_FRAMES_PER_REQUEST = 5000
 def cached_match(request: Request, session, match_id: int):
     """Decompressed matches are kept in a small per-app LRU (scrubbing asks for many ranges)."""
     return request.app.state.match_cache.get(match_id, lambda: match_store.load_match(session, match_id))
+
+
+def cached_positions(request: Request, session, match_id: int):
+    """A match with only its positions, clock and score (``Match.from_npz_bytes(arrays=())``):
+    what the frames and cells of a viewer need, kept for many more matches than the full ones
+    (a RoboCup match is 3 of its 23 MB, loaded in ~6 of ~55 ms)."""
+    return request.app.state.position_cache.get(match_id, lambda: match_store.load_match(session, match_id, POSITIONS))
 
 
 @router.post("", response_model=UploadResult, status_code=status.HTTP_201_CREATED,
@@ -89,7 +97,7 @@ def get_frames(
     step: Annotated[int, Query(ge=1)] = 1,
 ):
     match_store.get_match_row(session, match_id)
-    match = cached_match(request, session, match_id)
+    match = cached_positions(request, session, match_id)
     stop = min(match.n_frames, start + 100 * step if stop is None else stop)
     if stop < start:
         raise HTTPException(422, "stop must not be smaller than start")
@@ -110,3 +118,5 @@ def get_frames(
 def delete_match(match_id: int, session: WriteSessionDep, request: Request, _: TokenDep):
     match_store.delete_match(session, match_id)
     request.app.state.match_cache.discard(match_id)
+    request.app.state.position_cache.discard(match_id)
+    request.app.state.response_cache.discard_where(lambda key: key[1] == match_id)

@@ -11,14 +11,15 @@ The results are computed and stored by :mod:`matchlab.services.match_analysis`.
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from typing import Annotated
 
 import numpy as np
-from fastapi import APIRouter, HTTPException, Query, Request
+from fastapi import APIRouter, HTTPException, Query, Request, Response
 from pydantic import BaseModel, Field
 
 from matchlab.api.deps import SessionDep
-from matchlab.api.routes.matches import cached_match
+from matchlab.api.routes.matches import cached_match, cached_positions
 from matchlab.services.match_analysis import EVENTS, SPATIAL_REPORT, TIMELINE, computed_once
 from matchlab.spatial.snapshot import frame_space
 from matchlab.store import matches as match_store
@@ -65,10 +66,30 @@ class TimelineOut(BaseModel):
     moments: list[MomentOut]
 
 
+def _answered_once(request: Request, session, kind: str, match_id: int, build: Callable[[], BaseModel]):
+    """A stored analysis of a match as the bytes it was answered with the first time it was read
+    from the store: the payload never changes for the same file (its sha256 is in the key), and
+    re-validating and re-serialising it was most of the cost of these reads."""
+    row = match_store.get_match_row(session, match_id)
+    key = (kind, match_id, row.sha256)
+    cache = request.app.state.response_cache
+    body = cache.peek(key)
+    if body is not None:
+        return Response(body, media_type="application/json")
+    out = build()
+    if out.cached:  # a first computation says cached=false once; later answers say true
+        cache.put(key, out.model_dump_json().encode())
+    return out
+
+
 @router.get("/{match_id}/space", response_model=SpaceOut,
             responses={404: {"description": "no such match"},
                        422: {"description": "the match has no frame of open play to report on"}})
 def get_space(match_id: int, request: Request, session: SessionDep):
+    return _answered_once(request, session, SPATIAL_REPORT, match_id, lambda: _space(match_id, request, session))
+
+
+def _space(match_id: int, request: Request, session) -> SpaceOut:
     payload, cached = computed_once(session, SPATIAL_REPORT, match_id, lambda: cached_match(request, session, match_id))
     meta = json.loads(match_store.get_match_row(session, match_id).meta_json)
     area = float(meta["pitch"]["length"]) * float(meta["pitch"]["width"])
@@ -77,6 +98,10 @@ def get_space(match_id: int, request: Request, session: SessionDep):
 
 @router.get("/{match_id}/timeline", response_model=TimelineOut, responses={404: {"description": "no such match"}})
 def get_timeline(match_id: int, request: Request, session: SessionDep):
+    return _answered_once(request, session, TIMELINE, match_id, lambda: _timeline(match_id, request, session))
+
+
+def _timeline(match_id: int, request: Request, session) -> TimelineOut:
     from matchlab.events.timeline import KINDS
 
     payload, cached = computed_once(session, TIMELINE, match_id, lambda: cached_match(request, session, match_id))
@@ -103,6 +128,10 @@ class EventsOut(BaseModel):
 
 @router.get("/{match_id}/events", response_model=EventsOut, responses={404: {"description": "no such match"}})
 def get_events(match_id: int, request: Request, session: SessionDep):
+    return _answered_once(request, session, EVENTS, match_id, lambda: _events(match_id, request, session))
+
+
+def _events(match_id: int, request: Request, session) -> EventsOut:
     payload, cached = computed_once(session, EVENTS, match_id, lambda: cached_match(request, session, match_id))
     return EventsOut(match_id=match_id, cached=cached, teams=[TeamEventsOut(**t) for t in payload["teams"]],
                      events=payload)
@@ -125,7 +154,7 @@ def get_cells(match_id: int, request: Request, session: SessionDep,
               frame: Annotated[int, Query(ge=0, description="frame index (0-based)")] = 0):
     """One frame's player space and structure (thesis §3.3.1, Fig. 3.13), for other clients."""
     match_store.get_match_row(session, match_id)
-    m = cached_match(request, session, match_id)
+    m = cached_positions(request, session, match_id)
     if frame >= m.n_frames:
         raise HTTPException(422, f"frame {frame} is past the match's last frame ({m.n_frames - 1})")
     fs = frame_space(m.players[frame], m.pitch)
