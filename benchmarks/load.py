@@ -1,18 +1,22 @@
 """The served app under load: many writers, many readers, heavy jobs at once.
 
-    python benchmarks/load.py [--seconds 60] [--clients 20] [--uploads 50]
+    python benchmarks/load.py [--seconds 60] [--clients 20] [--uploads 50] [--rate 10]
 
 Starts `matchlab serve` (its own process, a worker pool of 2, temp SQLite, free ports) and then:
 
 1. **50 concurrent uploads**: the shared RoboCup logs (when present) and distinct synthetic
    tracking logs, all sent at once; counts errors and duplicates (goal 0 and 0).
-2. **anchor**: 10 s of the mixed reads below from the same clients with nothing else running.
+2. **anchor**: 10 s of the mixed reads below from the same clients with nothing else running,
+   back to back (the server's saturation) and paced (``--rate`` 10 reads a second per client,
+   a dashboard polling fast).
 3. **load**: an ``abstract`` job over the stored RoboCup matches and a long replay export (an
-   ``export-clip`` job) are started, and 20 clients read for 60 s: match list and details,
-   frames, events, timeline, team space, one frame's cells, jobs and their progress, analyses,
-   health. Prints errors (goal 0), reads/s, p50/p99/max latency (goal p99 < 100 ms) and p99 as
-   a ratio to the anchor's, and whether the jobs finished. ``MATCHLAB_BENCH_DETAIL=1`` adds the
-   latencies of each kind of read.
+   ``export-clip`` job) are started, and 20 clients read for 60 s paced, then 30 s back to back:
+   match list and details, frames, events, timeline, team space, one frame's cells, jobs and
+   their progress, analyses, health. Prints errors (goal 0), reads/s, p50/p99/max latency (goal
+   p99 < 100 ms) and p99 as a ratio to the anchor's, and whether the jobs finished.
+   ``MATCHLAB_BENCH_DETAIL=1`` adds the latencies of each kind of read. Back to back, 20 clients
+   wait on one another's reads on the service's one core (FastAPI answers a read in ~2-3 ms of
+   CPU here), so that p99 is throughput, not stalls: compare it with its anchor.
 
 The clients run in this process, the server in its own; on a shared 2-core machine both compete
 with whatever else runs, so read the ratios.
@@ -123,32 +127,45 @@ def read_paths(ids: list[int], rcg_ids: list[int], job_ids: list[int], frames: d
     return choices
 
 
-async def readers(url: str, clients: int, seconds: float, ids, rcg_ids, job_ids, frames) -> tuple[list[float], list]:
-    import httpx
+async def readers(url: str, clients: int, seconds: float, ids, rcg_ids, job_ids, frames,
+                  rate: float = 0.0) -> tuple[list[float], list]:
+    """Each client reads back to back (``rate`` 0: the server's saturation), or ``rate`` reads a
+    second on a fixed schedule (a dashboard polling), latency then counted from the time the
+    read was due, so a server that falls behind is charged for the wait (no coordinated
+    omission)."""
+    # aiohttp, not httpx: the readers share the 2 cores with the server they measure, and
+    # httpx spent ~5 ms of CPU a request here (more than the server), aiohttp ~1 ms.
+    import aiohttp
 
     latencies: list[float] = []
     errors: list = []
     by_kind: dict[str, list[float]] = {}
     end = time.monotonic() + seconds
 
-    async def one(h) -> None:
+    async def one(h, k: int) -> None:
+        due = time.perf_counter() + (k / clients / rate if rate else 0.0)  # clients spread over a period
         while time.monotonic() < end:
             path = random.choice(read_paths(ids, rcg_ids, job_ids, frames))
-            t0 = time.perf_counter()
+            if rate:
+                await asyncio.sleep(max(0.0, due - time.perf_counter()))
+                t0, due = due, due + 1.0 / rate
+            else:
+                t0 = time.perf_counter()
             try:
-                r = await h.get(path)
-                ok = r.status_code == 200
-            except httpx.HTTPError as exc:
-                ok, r = False, exc
+                async with h.get(url + path) as r:
+                    await r.read()
+                    ok, status, text = r.status == 200, r.status, "" if r.status == 200 else (await r.text())[:200]
+            except (aiohttp.ClientError, asyncio.TimeoutError) as exc:
+                ok, status, text = False, repr(exc), ""
             latencies.append(time.perf_counter() - t0)
             kind = "/".join(x if not x.isdigit() else "N" for x in path.split("?")[0].split("/"))
             by_kind.setdefault(kind, []).append(latencies[-1])
             if not ok:
-                errors.append((path, getattr(r, "status_code", r), getattr(r, "text", "")[:200]))
+                errors.append((path, status, text))
 
-    limits = httpx.Limits(max_connections=clients, max_keepalive_connections=clients)
-    async with httpx.AsyncClient(base_url=url, timeout=60, limits=limits) as h:
-        await asyncio.gather(*(one(h) for _ in range(clients)))
+    connector = aiohttp.TCPConnector(limit=clients)
+    async with aiohttp.ClientSession(connector=connector, timeout=aiohttp.ClientTimeout(total=60)) as h:
+        await asyncio.gather(*(one(h, k) for k in range(clients)))
     if os.environ.get("MATCHLAB_BENCH_DETAIL"):
         for kind, lat in sorted(by_kind.items()):
             a = np.array(lat) * 1e3
@@ -171,6 +188,7 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=60.0)
     ap.add_argument("--clients", type=int, default=20)
     ap.add_argument("--uploads", type=int, default=50)
+    ap.add_argument("--rate", type=float, default=10.0, help="reads a second per client in the paced phases")
     args = ap.parse_args()
     random.seed(0)
     import httpx
@@ -200,8 +218,11 @@ def main() -> None:
                     h.get(f"/api/matches/{mid}/{part}")
         print(f"first views (space, events, timeline computed and stored): {len(ids)} matches in "
               f"{time.perf_counter() - t0:.0f} s")
+        paced = f"{args.rate:g} reads/s each"
         lat, errs = asyncio.run(readers(url, args.clients, 10.0, ids, rcg_ids, [], frames))
-        anchor = summary("anchor, reads alone (10 s)", lat, errs, 10.0)
+        anchor = summary("anchor, reads alone, back to back (10 s)", lat, errs, 10.0)
+        lat, errs = asyncio.run(readers(url, args.clients, 10.0, ids, rcg_ids, [], frames, args.rate))
+        anchor_paced = summary(f"anchor, reads alone, {paced} (10 s)", lat, errs, 10.0)
 
         jobs = []
         if rcg_ids:
@@ -213,9 +234,14 @@ def main() -> None:
             jobs.append(clip.json()["job"]["id"])
         print(f"started: abstract over {len(rcg_ids)} matches, export {'job' if clip.status_code == 202 else clip.status_code}"
               f" (jobs {jobs})")
-        lat, errs = asyncio.run(readers(url, args.clients, args.seconds, ids, rcg_ids, jobs, frames))
-        p99 = summary(f"load, {args.clients} clients for {args.seconds:.0f} s while the jobs run", lat, errs, args.seconds)
-        print(f"p99 {p99:.1f} ms (goal < 100 ms), {p99 / anchor:.2f}x the anchor's")
+        lat, errs = asyncio.run(readers(url, args.clients, args.seconds, ids, rcg_ids, jobs, frames, args.rate))
+        p99 = summary(f"load, {args.clients} clients at {paced} for {args.seconds:.0f} s while the jobs run", lat, errs,
+                      args.seconds)
+        print(f"p99 {p99:.1f} ms (goal < 100 ms), {p99 / anchor_paced:.2f}x the paced anchor's")
+        lat, errs = asyncio.run(readers(url, args.clients, args.seconds / 2, ids, rcg_ids, jobs, frames))
+        p99_sat = summary(f"load, {args.clients} clients back to back for {args.seconds / 2:.0f} s while the jobs run",
+                          lat, errs, args.seconds / 2)
+        print(f"saturated p99 {p99_sat:.1f} ms, {p99_sat / anchor:.2f}x the back-to-back anchor's")
         for j in jobs:
             d = httpx.get(f"{url}/api/jobs/{j}").json()
             print(f"job {j} {d['kind']}: {d['status']} {100 * d['progress']:.0f}% {d['message']}")
