@@ -1,13 +1,13 @@
 """The served app under load: many writers, many readers, heavy jobs at once.
 
-    python benchmarks/load.py [--seconds 60] [--clients 20] [--uploads 50] [--rate 10]
+    python benchmarks/load.py [--seconds 60] [--clients 20] [--uploads 50] [--rate 5]
 
 Starts `matchlab serve` (its own process, a worker pool of 2, temp SQLite, free ports) and then:
 
 1. **50 concurrent uploads**: the shared RoboCup logs (when present) and distinct synthetic
    tracking logs, all sent at once; counts errors and duplicates (goal 0 and 0).
 2. **anchor**: 10 s of the mixed reads below from the same clients with nothing else running,
-   back to back (the server's saturation) and paced (``--rate`` 10 reads a second per client,
+   back to back (the server's saturation) and paced (``--rate`` 5 reads a second per client,
    a dashboard polling fast).
 3. **load**: an ``abstract`` job over the stored RoboCup matches and a long replay export (an
    ``export-clip`` job) are started, and 20 clients read for 60 s paced, then 30 s back to back:
@@ -188,7 +188,7 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=60.0)
     ap.add_argument("--clients", type=int, default=20)
     ap.add_argument("--uploads", type=int, default=50)
-    ap.add_argument("--rate", type=float, default=10.0, help="reads a second per client in the paced phases")
+    ap.add_argument("--rate", type=float, default=5.0, help="reads a second per client in the paced phases")
     args = ap.parse_args()
     random.seed(0)
     import httpx
