@@ -33,8 +33,9 @@ CODE_VERSIONS = {
     TIMELINE: f"{__version__}+timeline-1",
 }
 
-_locks: dict[str, threading.Lock] = {}
-_locks_guard = threading.Lock()
+# Striped locks: a fixed number, so the table never grows with the matches served; two keys
+# that share a stripe only compute one after the other.
+_LOCKS = tuple(threading.Lock() for _ in range(64))
 
 
 def json_safe(value):
@@ -83,8 +84,7 @@ def artifact_key_for(kind: str, match_sha256: str) -> str:
 
 
 def _lock_for(key: str) -> threading.Lock:
-    with _locks_guard:
-        return _locks.setdefault(key, threading.Lock())
+    return _LOCKS[hash(key) % len(_LOCKS)]
 
 
 def computed_once(session: Session, kind: str, match_id: int, load: Callable[[], Match]) -> tuple[dict, bool]:
