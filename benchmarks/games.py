@@ -21,31 +21,22 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-from matchlab.games import TABLE_3_5, Arena, StpgConfig, one_round_series, tournament
+from matchlab.games import TABLE_3_5_ROWS, Arena, StpgConfig, one_round_series, tournament
 from matchlab.games.board import Board
 from matchlab.games.grid import distributed_areas, ownership
+from matchlab.games.reference import TABLE_3_3_TOTAL_WINS, TABLE_3_4_AVERAGE_AREA, TABLE_3_5
 from matchlab.games.stpg_strategies import cooperative
 from matchlab.games.voronoi_game import random_opponents
 from matchlab.spatial.voronoi import cell_areas
 
-# Thesis Table 3.5: wins, mean %, median %.
-TABLE_3_5_THESIS = {
-    "Random": (57, 51.9, 51.1), "Optimal": (100, 78.1, 77.9), "One-on-one": (100, 77.4, 77.7),
-    "Two-on-one": (100, 73.9, 73.6), "Radius": (88, 60.3, 59.5), "Overlap": (81, 58.6, 59.7),
-    "Exclusive Radius": (78, 56.3, 54.9), "Exclusive Overlap": (72, 55.2, 54.2),
-    "Vertices": (5, 36.6, 35.9), "Grid": (73, 53.9, 53.2),
-}
-# Thesis Tables 3.3 (total wins of 90) and 3.4 (average area %), in STRATEGIES order.
-TABLE_3_3_TOTALS = (2, 28, 43, 53, 42, 21, 56, 54, 72, 80)
-TABLE_3_4_AVERAGE = (34.57, 36.36, 42.54, 46.60, 44.98, 36.29, 46.24, 47.21, 60.48, 62.70)
 
 
 def table_3_5(mapper) -> None:
     print("Table 3.5 (100 games, seed 0): ours / thesis")
     print(f"{'strategy':<18}{'wins':>10}{'mean %':>14}{'median %':>14}   delaunay circles")
-    for name in TABLE_3_5:
+    for name in TABLE_3_5_ROWS:
         s = one_round_series(name, 100, 0, map=mapper)
-        w, m, md = TABLE_3_5_THESIS[name]
+        w, m, md = TABLE_3_5[name]
         extra = ""
         if "Radius" in name or "Overlap" in name:
             d = one_round_series(name, 100, 0, arena=Arena(circles="delaunay"), map=mapper)
@@ -99,8 +90,8 @@ def tables_3_3_3_4(mapper) -> None:
     print(f"Tables 3.3-3.4 (10 games per pair, seed 0, {time.perf_counter() - t0:.0f} s): "
           "total wins / thesis, average area % / thesis")
     for i, name in enumerate(r.strategies):
-        print(f"{name:<15}{r.totals[i]:>4} /{TABLE_3_3_TOTALS[i]:>3}"
-              f"{r.mean_areas[i]:>9.2f} /{TABLE_3_4_AVERAGE[i]:>6}")
+        print(f"{name:<15}{r.totals[i]:>4} /{TABLE_3_3_TOTAL_WINS[name]:>3}"
+              f"{r.mean_areas[i]:>9.2f} /{TABLE_3_4_AVERAGE_AREA[name]:>6}")
     print("ranking: " + ", ".join(r.ranking()))
 
 

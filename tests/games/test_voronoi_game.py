@@ -5,7 +5,7 @@ import pytest
 import shapely
 
 from matchlab.games import (
-    TABLE_3_5,
+    TABLE_3_5_ROWS,
     Arena,
     one_round_match,
     one_round_series,
@@ -31,7 +31,7 @@ def _place(name, opp, n, arena=ARENA):
 
 
 def test_table_3_5_lists_ten_strategies():
-    assert TABLE_3_5 == ("Random", "Optimal", "One-on-one", "Two-on-one", "Radius", "Overlap",
+    assert TABLE_3_5_ROWS == ("Random", "Optimal", "One-on-one", "Two-on-one", "Radius", "Overlap",
                          "Exclusive Radius", "Exclusive Overlap", "Vertices", "Grid")
 
 

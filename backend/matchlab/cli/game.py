@@ -117,10 +117,10 @@ def voronoi(
     as_json: Json = False,
 ):
     """One-round Voronoi games against random opponents (Table 3.5, Fig. 3.16)."""
-    from matchlab.games import TABLE_3_5, Arena
+    from matchlab.games import TABLE_3_5_ROWS, Arena
     from matchlab.services import games as game_service
 
-    names = list(TABLE_3_5) if strategy.lower() == "all" else [strategy]
+    names = list(TABLE_3_5_ROWS) if strategy.lower() == "all" else [strategy]
     arena = Arena(circles=circles, segments=segments)
     with _mapper(workers) as mapper:
         out = [s.to_dict() for s in game_service.voronoi_series(

@@ -42,14 +42,14 @@ from matchlab.games.voronoi_rounds import (
     play_rounds_task,
 )
 from matchlab.games.voronoi_strategies import STRATEGIES as VORONOI_STRATEGIES
-from matchlab.games.voronoi_strategies import TABLE_3_5, Arena
+from matchlab.games.voronoi_strategies import TABLE_3_5_ROWS, Arena
 
 __all__ = [
     "WINNING_CONDITIONS", "WinCondition", "SHARED", "ownership", "distributed_areas",
     "contiguous_area", "links_ends", "StpgConfig", "StpgGame", "run_game",
     "symmetric_openings", "STPG_STRATEGIES", "GameTask", "GameOutcome", "TournamentResult",
     "tournament_tasks", "play_task", "tabulate", "tournament", "Arena", "VORONOI_STRATEGIES",
-    "TABLE_3_5", "OneRoundGame", "OneRoundSeries", "OneRoundTask", "default_cell_areas",
+    "TABLE_3_5_ROWS", "OneRoundGame", "OneRoundSeries", "OneRoundTask", "default_cell_areas",
     "random_opponents", "play_one_round", "play_one_round_task", "one_round_series",
     "RoundsConfig", "RoundsGame", "RoundsTask", "RoundsComparison", "STRONG_WEAK_MIX",
     "play_rounds", "play_rounds_task", "compare_rounds", "stpg_match", "one_round_match",

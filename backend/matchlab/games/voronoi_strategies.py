@@ -389,7 +389,7 @@ STRATEGIES: dict[str, Placement] = {
 }
 """Table 3.5's ten strategies in its order, then the strong/weak Mix of §3.5."""
 
-TABLE_3_5 = tuple(list(STRATEGIES)[:10])
+TABLE_3_5_ROWS = tuple(list(STRATEGIES)[:10])  # the strategies of Table 3.5, in its order
 
 
 def strategy_name(name: str) -> str:
