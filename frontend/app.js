@@ -42,6 +42,21 @@ export function fill(el, ...children) {
   return el;
 }
 
+export const TERMINAL = ["succeeded", "failed", "cancelled"];
+
+// Follow a job (its server-sent events) until it ends: onProgress(job) on every update while it
+// runs, onEnd(job) once when it succeeded, failed or was cancelled. A broken stream is closed,
+// not retried for ever (the pages reload their lists instead).
+export function followJob(id, { onProgress = () => {}, onEnd = () => {} } = {}) {
+  const es = new EventSource(`/api/jobs/${encodeURIComponent(id)}/events`);
+  es.addEventListener("progress", ev => {
+    const j = JSON.parse(ev.data);
+    if (TERMINAL.includes(j.status)) { es.close(); onEnd(j); } else onProgress(j);
+  });
+  es.onerror = () => es.close();
+  return es;
+}
+
 export function token() { return localStorage.getItem("matchlab-token") || ""; }
 
 export async function api(path, opts = {}) {

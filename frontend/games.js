@@ -1,5 +1,5 @@
 // The games page: launch STPG and Voronoi games as jobs, list results, tables and heat maps (thesis chapter 3).
-import { $, api, fill, h, header, plotText, showMessage, table } from "/static/app.js";
+import { $, api, fill, followJob, h, header, plotText, showMessage, table } from "/static/app.js";
 
 header("/games.html");
 let cat = null;
@@ -14,12 +14,12 @@ async function launch(kind, params) {
   } catch (e) { showMessage($("#launch-msg"), `Could not launch ${kind}: ${e.message}`); }
 }
 function watch(id) {
-  const es = new EventSource(`/api/jobs/${id}/events`);
-  es.addEventListener("progress", ev => {
-    const j = JSON.parse(ev.data);
-    if (j.status === "succeeded") { es.close(); loadRuns().then(() => j.result && j.result.game_run_id && show(j.result.game_run_id)); }
-    else if (j.status === "failed" || j.status === "cancelled") { es.close(); showMessage($("#launch-msg"), `Job #${id} ${j.status}: ${j.error || ""}`); }
-    else showMessage($("#launch-msg"), `Job #${id}: ${(j.progress * 100).toFixed(0)}% ${j.message}`, "ok");
+  followJob(id, {
+    onProgress: j => showMessage($("#launch-msg"), `Job #${id}: ${(j.progress * 100).toFixed(0)}% ${j.message}`, "ok"),
+    onEnd: j => {
+      if (j.status === "succeeded") loadRuns().then(() => j.result && j.result.game_run_id && show(j.result.game_run_id));
+      else showMessage($("#launch-msg"), `Job #${id} ${j.status}: ${j.error || ""}`);
+    },
   });
 }
 function formParams(form) {

@@ -1,8 +1,7 @@
 // The jobs page: launch a job of any kind, follow progress (server-sent events), inspect results.
-import { $, api, facts, fill, h, header, showMessage } from "/static/app.js";
+import { $, TERMINAL, api, facts, fill, followJob, h, header, showMessage } from "/static/app.js";
 
 header("/jobs.html");
-const TERMINAL = ["succeeded", "failed", "cancelled"];
 let kinds = [], matches = [];
 const streams = new Map();
 
@@ -67,15 +66,13 @@ async function loadJobs() {
 
 function follow(id) {
   if (streams.has(id)) return;
-  const es = new EventSource(`/api/jobs/${id}/events`);
-  streams.set(id, es);
-  es.addEventListener("progress", ev => {
-    const j = JSON.parse(ev.data);
+  const show = j => {
     const tr = document.querySelector(`tr[data-id="${Number(id)}"]`);
     if (tr) tr.replaceWith(row(j));
-    if (TERMINAL.includes(j.status)) { es.close(); streams.delete(id); }
-  });
-  es.onerror = () => { es.close(); streams.delete(id); };
+  };
+  const es = followJob(id, { onProgress: show, onEnd: j => { show(j); streams.delete(id); } });
+  streams.set(id, es);
+  es.addEventListener("error", () => streams.delete(id));
 }
 
 async function showJob(id) {

@@ -1,5 +1,5 @@
 // The simulator page: play a stored match (watched live), tournaments, their tables.
-import { $, api, fill, h, header, showMessage, table, viewerLink } from "/static/app.js";
+import { $, api, fill, followJob, h, header, showMessage, table, viewerLink } from "/static/app.js";
 
 header("/sim.html");
 let viewer = null;
@@ -18,13 +18,10 @@ async function launch(kind, params) {
   } catch (e) { showMessage($("#launch-msg"), `Could not launch ${kind}: ${e.message}`); }
 }
 function watch(id) {
-  const es = new EventSource(`/api/jobs/${id}/events`);
-  es.addEventListener("progress", ev => {
-    const j = JSON.parse(ev.data);
-    if (["succeeded", "failed", "cancelled"].includes(j.status)) { es.close(); load(); }
-    if (j.status === "failed" || j.status === "cancelled") showMessage($("#launch-msg"), `Job #${id} ${j.status}: ${j.error || ""}`);
-    else showMessage($("#launch-msg"), `Job #${id}: ${j.status} ${(j.progress * 100).toFixed(0)}% ${j.message || ""}`, "ok");
-  });
+  const say = j => j.status === "failed" || j.status === "cancelled"
+    ? showMessage($("#launch-msg"), `Job #${id} ${j.status}: ${j.error || ""}`)
+    : showMessage($("#launch-msg"), `Job #${id}: ${j.status} ${(j.progress * 100).toFixed(0)}% ${j.message || ""}`, "ok");
+  followJob(id, { onProgress: say, onEnd: j => { say(j); load(); } });
 }
 $("#match").addEventListener("submit", ev => {
   ev.preventDefault();

@@ -70,3 +70,21 @@ def test_launch_pass_abstraction_from_the_dashboard(served, browser):
         assert specs == sorted(specs, reverse=True)
     finally:
         page.close()
+
+
+def test_a_game_launched_from_the_games_page_is_followed_until_its_table_shows(served, browser):
+    page = browser.new_page()
+    try:
+        page.goto(served + "/games.html")
+        page.fill("#voronoi input[name=games]", "3")
+        page.click("#voronoi button[type=submit]")
+        page.wait_for_selector("#launch-msg .msg.ok")
+        # followJob: progress while it runs, then the finished run opens by itself
+        page.wait_for_selector("#detail-title:has-text('voronoi')", timeout=180_000)  # (the CSP forbids eval)
+        title = page.inner_text("#detail-title")
+        run_id = int(title.split()[0].lstrip("#"))
+        assert page.locator(f"#runs tbody tr >> text={run_id}").count() >= 1
+        run = json.loads(urllib.request.urlopen(f"{served}/api/games/{run_id}").read())
+        assert run["game"].startswith("voronoi") and run["params"]["games"] == 3
+    finally:
+        page.close()
