@@ -1,6 +1,7 @@
 """The simulator page as a user works it, in headless Chromium against `matchlab serve` (embedded
 worker): play a short match with the live view on, watch its channel appear while it runs, then
-open the stored match and find its goals, passes and team space on the match page."""
+open the stored match and find its goals, passes and team space on the match page, then replay it
+in the viewer."""
 
 from __future__ import annotations
 
@@ -11,11 +12,20 @@ import urllib.request
 import pytest
 
 from conftest import serve_matchlab
+from viewer_page import SCENE, canvas_image, changed_fraction, set_frame, settle, wait_for_frame
 
 
 @pytest.fixture(scope="module")
 def served(tmp_path_factory):
     yield from serve_matchlab(tmp_path_factory.mktemp("serve-sim"))
+
+
+def _team_fractions(img) -> tuple[float, float]:
+    """Share of the canvas in each team's cell colour (BGR): yellow-green left, salmon right."""
+    b, g, r = img[..., 0], img[..., 1], img[..., 2]
+    left = (g > b + 40) & (r > b + 40) & (abs(r - g) < 60)
+    right = (r > g + 30) & (r > b + 30)
+    return float(left.mean()), float(right.mean())
 
 
 def _json(url: str):
@@ -58,5 +68,22 @@ def test_play_a_match_watch_it_live_and_open_it(served, browser):
         space = _json(f"{served}/api/matches/{match_id}/space")
         assert 30 < space["report"]["team_area_mean_pct"][0] < 70
         page.wait_for_selector("text=passes")
+
+        # and it replays in the viewer: the Mirosot pitch drawn, the robots moving frame to frame
+        viewer = _json(served + "/api/viewer")
+        page.set_viewport_size({"width": 1200, "height": 720})
+        page.goto(viewer["match_url_template"].replace("{id}", str(match_id)))
+        page.wait_for_selector(SCENE, timeout=30_000)
+        assert wait_for_frame(page, lambda f: f == 0) == 0
+        set_frame(page, 600)
+        wait_for_frame(page, lambda f: f == 600)
+        settle(page)
+        early = canvas_image(page)
+        cells = _team_fractions(early)
+        assert min(cells) > 0.1 and sum(cells) > 0.6  # both teams' space tints most of the board
+        set_frame(page, 1800)
+        wait_for_frame(page, lambda f: f == 1800)
+        settle(page)
+        assert changed_fraction(early, canvas_image(page)) > 0.01  # the robots and their cells moved
     finally:
         page.close()

@@ -188,13 +188,16 @@ class VoronoiLayer(Layer):
     """Each player's space filled in the team colour, one mesh per team (or, per player, one
     shade of it for each player), with the cell borders as one line node."""
 
-    def __init__(self, scene, root: str, n_slots: int, *, per_player: bool = False, opacity: float = 0.72):
+    def __init__(self, scene, root: str, n_slots: int, *, thickness: float, per_player: bool = False,
+                 opacity: float = 0.72):
         super().__init__(scene, root)
         self.n = n_slots
         self.per_player = per_player
         self.opacity = opacity
         self._meshes: dict[str, object] = {}
-        self._borders = SegmentsNode(scene, f"{root}/borders", Z["borders"], (20, 30, 20), 0.08)
+        # in metres like every line here, so scaled to the pitch (a fixed 8 cm was a thin line on
+        # a 105 m pitch and a band 4 % of a Mirosot pitch wide)
+        self._borders = SegmentsNode(scene, f"{root}/borders", Z["borders"], (20, 30, 20), thickness)
 
     def _colour(self, side: int, slot: int | None) -> tuple[int, int, int]:
         base = lighten(sc.TEAM_RGB[side], 0.15)

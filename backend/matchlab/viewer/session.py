@@ -194,7 +194,8 @@ class ViewerSession:
         radius = max(player_radius, pitch.length / 80)
         self._layers = {
             "pitch": ly.PitchLayer(s, "/pitch", pitch),
-            "cells": ly.VoronoiLayer(s, "/overlays/voronoi", n_slots, per_player=self.overlays.per_player),
+            "cells": ly.VoronoiLayer(s, "/overlays/voronoi", n_slots, thickness=0.55 * lw,
+                                     per_player=self.overlays.per_player),
             "delaunay": ly.DelaunayLayer(s, "/overlays/delaunay", lw),
             "trees": ly.TeamTreeLayer(s, "/overlays/trees", 2.2 * lw),
             "trails": ly.TrailLayer(s, "/overlays/trails", 1.2 * lw, pitch.length / 10),
