@@ -146,3 +146,12 @@ def test_bad_input_names_file_and_line(data, message, line):
     assert message in str(err.value)
     assert err.value.source == "bad.rcg"
     assert err.value.line == line
+
+
+@pytest.mark.parametrize("focus", ["nan", "1e9"])
+def test_an_integer_field_that_is_not_one_is_refused_naming_its_line(focus):
+    # found by benchmarks/fuzz_readers.py: a focus of NaN was cast to a garbage int16, not refused
+    text = rcg_text(frames=3, score_at=None).replace("(f l 2)", f"(f l {focus})", 1)
+    line = next(k for k, row in enumerate(text.splitlines(), 1) if f"(f l {focus})" in row)
+    with pytest.raises(LogFormatError, match=rf"bad.rcg, line {line}: a player's focus is not an integer"):
+        read_match(text.encode(), name="bad.rcg")

@@ -373,8 +373,16 @@ def _build_match(src: LogSource, version: int, header: dict, fr: dict, events, s
     # rcssserver lists l1..lN then r1..rN: then the team layout is a plain reshape.
     plain = P == 2 * N and (teams == np.repeat([0, 1], N)).all() and (slot == np.tile(np.arange(N), 2)).all()
 
-    def grid(flat: np.ndarray, fill, dtype) -> np.ndarray:
-        """(T*P, ...) per listed player -> (T, 2, N, ...) per team slot."""
+    def grid(flat: np.ndarray, fill, dtype, field: str = "", top: int = 0) -> np.ndarray:
+        """(T*P, ...) per listed player -> (T, 2, N, ...) per team slot. An integer ``field``
+        (read as a float by the scanner) must be a finite number within +-``top``, the column it
+        is stored in: a cast of NaN or of 1e30 gives garbage, not an error."""
+        if field:
+            bad = ~(np.abs(flat) <= top)
+            if bad.any():
+                row = int(np.flatnonzero(bad.reshape(len(flat), -1).any(axis=1))[0])
+                raise _fail(src, f"a player's {field} is not an integer from -{top} to {top}",
+                            show_lineno[row // P])
         tail = flat.shape[1:]
         if plain:
             return flat.reshape((T, 2, N) + tail).astype(dtype, copy=False)
@@ -382,7 +390,7 @@ def _build_match(src: LogSource, version: int, header: dict, fr: dict, events, s
         out[:, teams, slot] = flat.reshape((T, P) + tail)
         return out
 
-    state = grid(fr["state"], 0, np.int64).astype(np.int32)
+    state = grid(fr["state"], 0, np.int64, "state", 2**31 - 1).astype(np.int32)
     absent = state == 0
     # Slots whose player never connected (handicapped teams) carry uniform number 0.
     used = (~absent).any(axis=0)
@@ -468,10 +476,10 @@ def _build_match(src: LogSource, version: int, header: dict, fr: dict, events, s
         body=body,
         neck=neck,
         player_state=state,
-        player_type=grid(fr["type"], -1, np.int64).astype(np.int16),
+        player_type=grid(fr["type"], -1, np.int64, "type", 2**15 - 1).astype(np.int16),
         stamina=grid(fr["stamina"], np.nan, np.float64),
-        counters=grid(fr["counters"], 0, np.int64).astype(np.int32),
-        focus=grid(fr["focus"], -1, np.int64).astype(np.int16),
+        counters=grid(fr["counters"], 0, np.int64, "counters", 2**31 - 1).astype(np.int32),
+        focus=grid(fr["focus"], -1, np.int64, "focus", 2**15 - 1).astype(np.int16),
         view=grid(fr["view"], np.nan, np.float64),
         focus_point=grid(fr["fp"], np.nan, np.float64) if fr["has_fp"] else None,
         arm=np.deg2rad(grid(fr["arm"], np.nan, np.float64)) if np.isfinite(fr["arm"]).any() else None,
