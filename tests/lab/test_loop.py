@@ -147,3 +147,15 @@ def test_our_side_is_found_from_where_our_robots_stand(rig):
     assert rig.loop.side == 1  # blue starts on the right in sim serve (as on FIRASim)
     w = rig.loop.world(rig.loop.estimate)
     assert (w.robots[1, :, 0] > 0).all() and (w.robots[0, :, 0] < 0).all()
+
+
+def test_the_loop_sleeps_no_longer_than_the_watchdogs_next_limit(rig):
+    # run_loop's select waits min(5 ms tick, due): the stop leaves as the 100 ms pass, not up to a tick late
+    wd = rig.loop.watchdog
+    assert wd.due(rig.clock.t) == float("inf")  # no vision yet: nothing to wait for
+    rig.loop.start()
+    rig.frame()
+    last = wd.last_vision
+    assert wd.due(last + 0.097) == pytest.approx(0.0032, abs=1e-6)  # 3 ms to the limit, and just past it
+    assert wd.vision_lost(last + 0.0997 + wd.due(last + 0.0997)) is not None
+    assert wd.due(last + 0.2) == float("inf")  # past it already: the loop holds, the tick paces it

@@ -88,7 +88,7 @@ def run_loop(loop: LabLoop, *, conn=None, should_stop: Callable[[], bool] = lamb
     fds = [loop.vision] + ([conn] if conn is not None else [])
     while True:
         try:
-            ready, _, _ = select.select(fds, [], [], TICK_S)
+            ready, _, _ = select.select(fds, [], [], min(TICK_S, loop.watchdog.due(loop.clock.now())))
         except InterruptedError:
             ready = []
         if conn is not None and conn in ready:

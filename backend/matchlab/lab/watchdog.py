@@ -46,6 +46,14 @@ class Watchdog:
             return f"no vision for {age * 1000:.0f} ms (limit {self.settings.vision_timeout * 1000:.0f} ms)"
         return None
 
+    def due(self, now: float) -> float:
+        """Seconds until a limit not yet passed will be (just past it), or inf: the loop sleeps no
+        longer than this, so a stop goes out as the limit passes, not up to a tick later."""
+        waits = [last + limit - now for last, limit in ((self.last_vision, self.settings.vision_timeout),
+                                                           (self.last_operator, self.settings.operator_timeout))]
+        ahead = [w for w in waits if w >= 0]
+        return min(ahead) + 2e-4 if ahead else math.inf
+
     def operator_lost(self, now: float) -> str | None:
         age = now - self.last_operator
         if age > self.settings.operator_timeout:
