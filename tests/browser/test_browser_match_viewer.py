@@ -11,7 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from viewer_page import SCENE, canvas_image, changed_fraction, grass_fraction, set_frame, settle, wait_for_frame
+from viewer_page import (SCENE, canvas_image, changed_fraction, frame_in_hud, grass_fraction, set_frame, settle,
+                         wait_for_frame)
 
 pytestmark = [pytest.mark.browser, pytest.mark.shared_data]
 
