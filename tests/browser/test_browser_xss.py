@@ -61,7 +61,7 @@ def _upload_payload_match(url: str) -> int:
 
 def _store_payload_rows(database_url: str, match_id: int) -> dict:
     from matchlab.store.db import session_scope
-    from matchlab.store.models import AnalysisRunRow, GameRunRow, HubRow, JobRow, RepresentativeRow
+    from matchlab.store.models import AnalysisRunRow, ArtifactRow, GameRunRow, HubRow, JobRow, RepresentativeRow
 
     report = {"concept": PA, "compare_with": PB, "indifferent": 0, "excluded_variables": [PA], "notes": [PA, PB],
               "hubs": {"count": 1, "truncated": False}, "chance": {}, "validation": None,
@@ -103,6 +103,8 @@ def _store_payload_rows(database_url: str, match_id: int) -> dict:
         s.flush()
         s.flush()
         jobs[-1].result_json = json.dumps({"table": [{"team": PA}], "game_run_id": games[3].id})
+        # a stored strategy the Lab page offers, its name and description the payload
+        s.add(ArtifactRow(kind="strategy", key=uuid.uuid4().hex, payload=json.dumps({"name": PA, "description": PB})))
         return {"jobs": [j.id for j in jobs], "run": run.id, "games": [g.id for g in games], "sim_table": games[3].id}
 
 
@@ -150,6 +152,8 @@ def test_every_page_shows_the_payload_as_text(browser, payload_server):
         p.wait_for_selector("#detail-table td", timeout=10_000)
 
     visits["simulator"] = (f"{srv.url}/sim.html", "#jobs tbody tr", open_table, [PA, PB])
+    visits["lab"] = (f"{srv.url}/lab.html", "#strategies",
+                     lambda p: p.wait_for_selector("#strategies option[value^=stored]", state="attached"), [PA])
     try:
         for name, (url, ready, then, shown) in visits.items():
             seen = _visit(page, url, ready, then=then)

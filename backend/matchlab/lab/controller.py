@@ -63,9 +63,9 @@ def controller_brain(spec: str, *, session=None) -> ControllerBrain:
 def strategy_choices(database_url: str) -> list[dict]:
     """The controller's strategies for the page: Table 5.1's and those made from stored hubs."""
     from matchlab.services.control import list_strategies
-    from matchlab.store.db import session_scope
+    from matchlab.store.db import read_scope
 
-    with session_scope(database_url) as session:
+    with read_scope(database_url) as session:  # a read: no write lock for a page's options
         rows = list_strategies(session)
     return [{"spec": r["spec"], "name": f"{r['spec']}: {r['name']}" if r.get("builtin") else f"{r['spec']} ({r['name']})",
              "description": r.get("description", "")} for r in rows]
