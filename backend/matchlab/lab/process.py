@@ -130,9 +130,9 @@ def _child(config: dict, conn, data_dir: str, database_url: str) -> None:
     try:
         claim(Path(data_dir), owner="service")
         if cfg.strategy.strip().lower().startswith("stored:"):  # a strategy made from stored hubs
-            from matchlab.store.db import session_scope
+            from matchlab.store.db import read_scope
 
-            with session_scope(database_url) as session:
+            with read_scope(database_url) as session:  # only reads the strategy: no write lock while opening
                 loop = _open(cfg, send, database_url, session)
         else:
             loop = _open(cfg, send, database_url, None)
