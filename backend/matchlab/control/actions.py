@@ -294,17 +294,53 @@ class Segments:
         seg = np.where(self.keys[i] == keys, i, -1)
         return seg, clearance(model, xy, rm, self.settings)
 
-    def distances(self, xy: np.ndarray, segments: np.ndarray, deepest: int = 64) -> np.ndarray:
+    def distances(self, xy: np.ndarray, segments: np.ndarray, deepest: int = 64,
+                  need: np.ndarray | None = None) -> np.ndarray:
         """(k, len(segments)) m from each point to the nearest of the ``deepest`` points of each
-        of the given segments (where a robot would be sent in it)."""
+        of the given segments (where a robot would be sent in it), or with ``need`` (S,) m to
+        the nearest point at least that deep in it (its deepest if none is)."""
         xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
         out = np.empty((len(xy), len(segments)))
         for j, s in enumerate(segments):
             sl = self.members(int(s))
-            p = self.points[sl.start : min(sl.stop, sl.start + deepest)]
+            stop = min(sl.stop, sl.start + deepest) if need is None else sl.start + self._deep(sl, need[int(s)])
+            p = self.points[sl.start : stop]
             d2 = (xy[:, None, 0] - p[None, :, 0]) ** 2 + (xy[:, None, 1] - p[None, :, 1]) ** 2
             out[:, j] = np.sqrt(d2.min(axis=1))
         return out
+
+
+    def reach(self, xy: np.ndarray, need: np.ndarray) -> np.ndarray:
+        """(k, S) m from each point to the nearest point of each segment at least ``need`` (S,)
+        m deep (its deepest point if none is)."""
+        xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+        owner = np.repeat(np.arange(len(self)), np.diff(self.starts))
+        deep = self.margin >= need[owner]
+        deep[self.starts[:-1]] = True  # every segment's deepest point
+        p = self.points[deep].astype(np.float64)
+        d = np.sqrt((xy[:, None, 0] - p[None, :, 0]) ** 2 + (xy[:, None, 1] - p[None, :, 1]) ** 2)
+        first = np.searchsorted(np.flatnonzero(deep), self.starts[:-1])
+        return np.minimum.reduceat(d, first, axis=1)
+
+    def _deep(self, sl: slice, need: float) -> int:
+        """How many of a segment's points (deepest first) lie at least ``need`` deep (at least 1)."""
+        m = self.margin[sl]
+        return max(1, int(np.searchsorted(-m, -need, side="right")))
+
+    def nearest(self, s: int, xy: np.ndarray, need: float, taken: np.ndarray) -> np.ndarray:
+        """(2,) the point of segment ``s`` nearest ``xy`` that lies ``need`` deep and at least
+        ``spacing`` from every point of ``taken`` (k, 2); failing that, the deepest point
+        furthest from them."""
+        sl = self.members(s)
+        p = self.points[sl.start : sl.start + self._deep(sl, need)]
+        gap = np.full(len(p), np.inf)
+        for q in taken:
+            np.minimum(gap, _dist(p, q[0], q[1]), out=gap)
+        ok = gap >= self.settings.spacing
+        if ok.any():
+            d = _dist(p, float(xy[0]), float(xy[1]))
+            return p[int(np.argmin(np.where(ok, d, np.inf)))].astype(np.float64)
+        return self.targets(s, len(taken) + 1, taken)[-1]
 
 
 def _dist(xy: np.ndarray, cx: float, cy: float) -> np.ndarray:

@@ -118,14 +118,16 @@ def decide(strategy: Strategy, pitch: Pitch, ball, home, away, *, t: float | Non
     robots = obs.home[obs.usable]
     model = pitch_model(rep, pitch, settings.team, used, robots, obs.opponents)
     prev = state if (settings.hysteresis and state.play == rep.play) else None
-    step = delaunay_step if settings.targets == "delaunay" else segments_step
     kept = still_good(model, robots, obs, settings, prev) if settings.targets == "segments" else None
     searched, best = state.searched, state.best
     if kept is not None:
         points, keys = kept
         candidates, vertices, complete = np.zeros((0, 2)), np.zeros((0, 2)), True
+    elif settings.targets == "delaunay":
+        points, keys, candidates, vertices, complete, best = delaunay_step(model, robots, obs, settings, prev)
     else:
-        points, keys, candidates, vertices, complete, best = step(model, robots, obs, settings, prev)
+        ahead = _ahead(strategy, pitch, settings, ball_track, used, robots, obs)
+        points, keys, candidates, vertices, complete, best = segments_step(model, robots, obs, settings, prev, ahead)
         searched = state.frame
     targets = hold.copy()
     placed = np.zeros(len(hold), dtype=bool)
@@ -144,6 +146,35 @@ def decide(strategy: Strategy, pitch: Pitch, ball, home, away, *, t: float | Non
         depth[slots] = clearance(model, points, rm, settings.segments.scaled(pitch.length))
     return decision, ControlState(state.frame + 1, rep.play, targets, tuple(sorted(keys)), ball_track, searched, best,
                                   depth)
+
+
+def _ahead(strategy: Strategy, pitch: Pitch, settings: ControllerSettings, ball_track, used: np.ndarray,
+           robots: np.ndarray, obs: Observation) -> PitchModel | None:
+    """The regions of the representative the ball calls for a moment from now, a soft second
+    aim for the placement (the thesis's "using prediction to estimate target points in
+    advance", §5.4): the ball ``lookahead`` s ahead when that crosses the halfway line; else,
+    while the ball is within ``switch_zone`` of the line, the ball just across it (so the
+    robots wait where a switch of representative moves them least); else the ball ahead in its
+    own half. None when there is nothing to look at (no look-ahead, the ball not moving)."""
+    if settings.lookahead <= 0 and settings.switch_zone <= 0:
+        return None
+    scale = pitch.length / 2.2
+    rep = strategy.select(float(used[0]), settings.team)
+    later = None
+    if settings.lookahead > 0 and ball_track is not None:
+        later = np.clip(ball_track.predict(settings.lookahead), [-pitch.half_length, -pitch.half_width],
+                        [pitch.half_length, pitch.half_width])
+        if float(np.hypot(*(later - used))) < 0.01 * scale:
+            later = None
+    crosses = later is not None and strategy.select(float(later[0]), settings.team).play != rep.play
+    if not crosses and abs(float(used[0])) < settings.switch_zone * scale:
+        home_side = -1.0 if settings.team == 0 else 1.0  # the half this team defends
+        side = -home_side if rep.play == "IN HOME" else home_side  # the other representative's half
+        later = np.array([side * settings.switch_margin * scale, float(used[1])])
+    if later is None:
+        return None
+    return pitch_model(strategy.select(float(later[0]), settings.team), pitch, settings.team, later, robots,
+                       obs.opponents)
 
 
 def _hold(hold: np.ndarray, obs: Observation, settings: ControllerSettings, why: str) -> Decision:

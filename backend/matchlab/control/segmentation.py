@@ -86,6 +86,13 @@ class PitchModel:
                 np.minimum(margin, s.boundary_distance(xy), out=margin)
         return sig, margin
 
+    def joined(self, later: "PitchModel") -> "PitchModel":
+        """This frame's model with the regions of ``later`` (the same frame, the ball a moment
+        ahead) added after its own: a point's signature is then (R + R') long, its margin the
+        distance to the nearest boundary of either. The representative stays this one's."""
+        return PitchModel(self.pitch, self.team, self.representative, self.ball, self.opponents,
+                          self.shapes + later.shapes)
+
     def centres(self) -> set[tuple[float, float]]:
         return {s.centre for s in self.shapes if isinstance(s, Disc)}
 

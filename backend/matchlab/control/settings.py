@@ -14,6 +14,7 @@ from matchlab.errors import AnalysisError
 SELECTIONS = ("greedy", "exact")
 TARGETS = ("delaunay", "segments")
 AIMS = ("values", "slack")
+PLACES = ("near", "deep")
 
 
 @dataclass(frozen=True)
@@ -24,13 +25,20 @@ class ControllerSettings:
     selection: str = "exact"
     targets: str = "segments"
     hysteresis: bool = True
-    predict: float = 0.0  # s of ball prediction; 0: the ball where it is seen
+    predict: float = 0.0  # s of ball prediction the regions are built round; 0: the ball where it is seen
+    lookahead: float = 0.0  # s: the regions of the ball this far ahead as a soft second aim ("near" placement); 0: none
+    lookahead_weight: float = 0.3  # m of travel worth one requirement of the look-ahead kept
+    switch_zone: float = 0.0  # m: with the ball this near the halfway line, the other representative is the soft aim
+    switch_margin: float = 0.03  # m across the line the ball is put for that aim
     team: int = 0  # 0 defends the goal at x = -length/2
     segments: SegmentSettings = SegmentSettings()
     keep_band: float = 0.5  # robots of closeness a new plan must gain to replace the kept one
     keep_margin: float = 0.03  # m a kept target must lie inside its segment (half as deep as its deepest point if less)
     keep_bonus: float = 0.15  # m a robot travels further to keep its previous target
     research: int = 10  # frames at most between two full searches while the kept targets meet everything
+    place: str = "deep"  # where in its segment a robot goes: "near" (least movement) or "deep" (its deepest points)
+    place_depth: float = 0.08  # m a "near" target lies inside its segment (half as deep as its deepest point if less)
+    aim_weight: float = 0.2  # m of travel ("near" placement) worth one robot closer to the aim
     aim: str = "slack"  # what the exact selection stays close to: "values" or "slack" (see aim())
     greedy_full: bool = False  # Listing 5.4 with "at its maximum" counted as overvalued (see selection.greedy)
     top: int = 8  # plans compared by movement
@@ -42,17 +50,19 @@ class ControllerSettings:
             raise AnalysisError(f"unknown selection {self.selection!r} (expected one of {', '.join(SELECTIONS)})")
         if self.aim not in AIMS:
             raise AnalysisError(f"unknown aim {self.aim!r} (expected one of {', '.join(AIMS)})")
+        if self.place not in PLACES:
+            raise AnalysisError(f"unknown placement {self.place!r} (expected one of {', '.join(PLACES)})")
         if self.targets not in TARGETS:
             raise AnalysisError(f"unknown target generator {self.targets!r} (expected one of {', '.join(TARGETS)})")
         if self.team not in (0, 1):
             raise AnalysisError(f"team must be 0 or 1, got {self.team!r}")
-        if not (self.predict >= 0 and self.frame_period > 0 and self.top >= 1):
-            raise AnalysisError("predict must be >= 0, frame_period > 0 and top >= 1")
+        if not (self.predict >= 0 and self.lookahead >= 0 and self.frame_period > 0 and self.top >= 1):
+            raise AnalysisError("predict and lookahead must be >= 0, frame_period > 0 and top >= 1")
 
     @classmethod
     def thesis(cls, **kw) -> "ControllerSettings":
         """The thesis's controller as written: greedy on Delaunay targets, no memory."""
-        return cls(selection="greedy", targets="delaunay", hysteresis=False, predict=0.0, **kw)
+        return cls(selection="greedy", targets="delaunay", hysteresis=False, predict=0.0, lookahead=0.0, **kw)
 
     @property
     def method(self) -> str:

@@ -7,12 +7,15 @@ features (K, 2), whether the search was complete, the best plan's closeness).
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from matchlab.control.actions import Actions, Segments, clearance, delaunay_actions, segment_actions
 from matchlab.control.assignment import assign, assign_grouped, distances, movement
 from matchlab.control.inputs import Observation
+from matchlab.control.placement import cheapest
 from matchlab.control.segmentation import PitchModel, pack
 from matchlab.control.selection import Plan, exact, greedy
 from matchlab.control.settings import ControllerSettings, ControlState
@@ -86,12 +89,25 @@ def _by_movement(plans: list[Plan], cost, keep: Plan | None = None) -> Plan:
     return min(tied, key=lambda p: movement(c, p.per_segment[used]))
 
 
-def segments_step(model: PitchModel, robots: np.ndarray, obs: Observation, s: ControllerSettings, prev):
+def segments_step(model: PitchModel, robots: np.ndarray, obs: Observation, s: ControllerSettings, prev,
+                  ahead: PitchModel | None = None):
+    """Ours. ``ahead``: the regions of the representative the ball will call for ``lookahead``
+    s later; with the "near" placement and the exact selection they are a soft second aim (a
+    placement still right then is preferred, :func:`~matchlab.control.placement.cheapest`)."""
     n = len(robots)
     mine = None  # each robot's previous target (n, 2), NaN where it had none
     if prev is not None and prev.targets is not None and len(prev.targets) == len(obs.usable):
         mine = prev.targets[obs.usable]
-    segs = segment_actions(model, s.segments, extra=mine)
+    near = s.place == "near"
+    extra = mine
+    if near:  # the robots' own positions join the search: where each stands, and how deep
+        extra = robots if mine is None else np.concatenate([mine, robots])
+    soft = None
+    if ahead is not None and near and s.selection == "exact":
+        segs = segment_actions(model.joined(ahead), s.segments, extra=extra)
+        soft = ahead.representative.bounds(n)
+    else:
+        segs = segment_actions(model, s.segments, extra=extra)
     rep = model.representative
     lo, hi = rep.bounds(n)
 
@@ -100,6 +116,18 @@ def segments_step(model: PitchModel, robots: np.ndarray, obs: Observation, s: Co
         return seg[greedy(acts.effect, lo, hi, n, s.greedy_full)]
 
     complete, best = True, np.inf
+    if near and s.selection == "exact":
+        # the cheapest placement of the robots themselves that meets everything, if there is one
+        cost, how = _near_cost(segs, model, robots, None, mine, s)
+        goal = aim(rep, n, s.aim)
+        pl = cheapest(segs.effect, cost, lo, hi, goal, s.aim_weight * model.pitch.length / 2.2, soft=soft,
+                      soft_weight=s.lookahead_weight * model.pitch.length / 2.2)
+        if pl is not None:
+            r = np.arange(n)
+            return _place(segs, model, robots, pl.segment, cost[r, pl.segment], how[r, pl.segment], mine, s) + (
+                segs.best, segs.vertices, True, pl.distance)
+        if soft is not None:  # nothing meets this frame's representative: the look-ahead is dropped
+            segs = replace(segs, effect=segs.effect[:, : model.n_regions])
     if s.selection == "greedy":
         per = np.bincount(by_greedy(), minlength=len(segs))
     else:
@@ -107,9 +135,12 @@ def segments_step(model: PitchModel, robots: np.ndarray, obs: Observation, s: Co
         plans, complete = exact(segs.effect, np.full(len(segs), n), n, lo, hi, goal, top=s.top,
                                 incumbent=by_greedy, max_states=s.max_states)
         kept = _kept_plan(segs, prev, plans, n, lo, hi, goal, s.keep_band) if prev is not None else None
-        per = _by_movement(plans, lambda used: _segment_cost(segs, model, robots, used, s), kept).per_segment
+        cost = (lambda used: _near_cost(segs, model, robots, used, mine, s)[0]) if near else \
+            (lambda used: _segment_cost(segs, model, robots, used, s))
+        per = _by_movement(plans, cost, kept).per_segment
         best = plans[0].distance if plans else np.inf
-    return _segment_targets(segs, model, robots, per, mine, s) + (segs.best, segs.vertices, complete, best)
+    place = _near_targets if near else _segment_targets
+    return place(segs, model, robots, per, mine, s) + (segs.best, segs.vertices, complete, best)
 
 
 def still_good(model: PitchModel, robots: np.ndarray, obs: Observation, s: ControllerSettings, prev):
@@ -201,3 +232,74 @@ def _segment_targets(segs: Segments, model: PitchModel, robots: np.ndarray, per:
         bonus = np.where(own, s.keep_bonus * scale, 0.0)
     idx = assign_grouped(robots, cols, group, per, bonus)
     return cols[idx], segs.keys[group[idx]]
+
+
+def _near_need(segs: Segments, model: PitchModel, s: ControllerSettings) -> np.ndarray:
+    """(S,) m how deep a new target must lie in each segment: ``place_depth``, or half as deep
+    as the segment's deepest point when that is less."""
+    return np.minimum(s.place_depth * model.pitch.length / 2.2, 0.5 * segs.depth)
+
+
+def _near_cost(segs: Segments, model: PitchModel, robots: np.ndarray, used: np.ndarray | None,
+               mine: np.ndarray | None, s: ControllerSettings):
+    """(n, k) m each robot travels if sent to each of the segments ``used`` (all when None)
+    under the "near" placement, and (n, k) how it would be placed there: 1 its kept previous
+    target (cost its distance less ``keep_bonus``), 2 where it stands (cost 0), 3 the nearest
+    point of the segment ``place_depth`` deep (cost its distance)."""
+    n = len(robots)
+    scale = model.pitch.length / 2.2
+    need = _near_need(segs, model, s)
+    cost = segs.reach(robots, need)
+    used = np.arange(len(segs)) if used is None else np.asarray(used, dtype=np.int64)
+    cost = cost[:, used]
+    how = np.full(cost.shape, 3, dtype=np.int8)
+    col = np.full(len(segs) + 1, -1, dtype=np.int64)  # segment -> column (index -1: not found)
+    col[used] = np.arange(len(used))
+    k = 0 if mine is None else n
+    here, depth = segs.extra_segment[k:], segs.extra_margin[k:]
+    j = col[here]
+    stand = (j >= 0) & (depth >= need[np.maximum(here, 0)])
+    cost[stand, j[stand]], how[stand, j[stand]] = 0.0, 2
+    if mine is not None:
+        seg = segs.extra_segment[:n]
+        floor = np.minimum(s.keep_margin * scale, 0.5 * segs.depth[np.maximum(seg, 0)])
+        j = col[seg]
+        keep = (seg >= 0) & (segs.extra_margin[:n] >= floor) & (j >= 0)
+        d = np.sqrt(((robots - mine) ** 2).sum(axis=1)) - s.keep_bonus * scale
+        cost[keep, j[keep]], how[keep, j[keep]] = d[keep], 1
+    return cost, how
+
+
+def _near_targets(segs: Segments, model: PitchModel, robots: np.ndarray, per: np.ndarray, mine: np.ndarray | None,
+                  s: ControllerSettings):
+    """Targets for a plan (robots per segment) that move the robots least: robots matched to
+    the plan's segments by the cost of :func:`_near_cost`, then placed by :func:`_place`."""
+    used = np.flatnonzero(per)
+    cost, how = _near_cost(segs, model, robots, used, mine, s)
+    slots = np.repeat(np.arange(len(used)), per[used])
+    rows, cols = linear_sum_assignment(cost[:, slots])
+    col_of = np.empty(len(robots), dtype=np.int64)
+    col_of[rows] = slots[cols]
+    return _place(segs, model, robots, used[col_of], cost[np.arange(len(robots)), col_of],
+                  how[np.arange(len(robots)), col_of], mine, s)
+
+
+def _place(segs: Segments, model: PitchModel, robots: np.ndarray, segment: np.ndarray, cost: np.ndarray,
+           how: np.ndarray, mine: np.ndarray | None, s: ControllerSettings):
+    """(n, 2) targets and (n,) segment keys for robots given their segments (n,), the cost (n,)
+    and way (n,) of :func:`_near_cost`: each keeps its previous target, stays where it stands,
+    or goes to the nearest point ``place_depth`` deep in its segment at least ``spacing`` from
+    the targets already given (the cheapest first)."""
+    need = _near_need(segs, model, s)
+    out = np.empty((len(robots), 2))
+    for r in np.flatnonzero(how == 1):
+        out[r] = mine[r]
+    for r in np.flatnonzero(how == 2):
+        out[r] = robots[r]
+    taken = [out[r] for r in np.flatnonzero(how < 3)]
+    rest = np.flatnonzero(how == 3)
+    for r in rest[np.argsort(cost[rest], kind="stable")]:
+        g = int(segment[r])
+        out[r] = segs.nearest(g, robots[r], float(need[g]), np.asarray(taken).reshape(-1, 2))
+        taken.append(out[r])
+    return out, segs.keys[segment]
