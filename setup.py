@@ -1,9 +1,10 @@
 """Builds the optional C kernels; everything else is configured in pyproject.toml.
 
-Four hot loops have C twins: the text-log token scanner (matchlab/io/_scan.c), the bounded
+Five hot loops have C twins: the text-log token scanner (matchlab/io/_scan.c), the bounded
 Voronoi edges (matchlab/spatial/_voronoi.c), the closed-hub enumeration (LCM over bitsets,
-matchlab/concepts/mining/_lcm.c) and the ranked exact hub search
-(matchlab/concepts/mining/_ranked.c). If no C compiler is available the build carries on without
+matchlab/concepts/mining/_lcm.c), the ranked exact hub search
+(matchlab/concepts/mining/_ranked.c) and the controller's exact selection
+(matchlab/control/_selection.c). If no C compiler is available the build carries on without
 them and matchlab uses the numpy/Python versions they are tested against (same results,
 several times slower).
 """
@@ -32,6 +33,7 @@ setup(
         Extension("matchlab.spatial._voronoi", ["backend/matchlab/spatial/_voronoi.c"], extra_compile_args=["-O2"]),
         Extension("matchlab.concepts.mining._lcm", ["backend/matchlab/concepts/mining/_lcm.c"], extra_compile_args=["-O2"]),
         Extension("matchlab.concepts.mining._ranked", ["backend/matchlab/concepts/mining/_ranked.c"], extra_compile_args=["-O2"]),
+        Extension("matchlab.control._selection", ["backend/matchlab/control/_selection.c"], extra_compile_args=["-O2"]),
     ],
     cmdclass={"build_ext": OptionalBuildExt},
 )

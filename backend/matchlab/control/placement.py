@@ -26,6 +26,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+try:  # pragma: no cover - which branch runs depends on the build
+    from matchlab.control import _selection as _kernel
+except ImportError:  # pragma: no cover
+    _kernel = None
+
 
 @dataclass(frozen=True)
 class Placement:
@@ -79,6 +84,38 @@ def cheapest(signatures: np.ndarray, cost: np.ndarray, lo: np.ndarray, hi: np.nd
     width = sig.shape[1]
     if width * bits > 62:
         raise ValueError(f"{width} variables of {n} robots do not pack into 62 bits")
+    if _kernel is not None:
+        got = _kernel.cheapest(np.ascontiguousarray(sig), len(cols), width, np.ascontiguousarray(cost), n,
+                               np.ascontiguousarray(lo), np.ascontiguousarray(hi),
+                               np.ascontiguousarray(reach, dtype=np.int16), bits, int(max_states))
+        if got is None:
+            return None
+        counts, total, path, k = got
+        counts = np.frombuffer(counts, dtype=np.int16).reshape(k, width)
+        total = np.frombuffer(total, dtype=np.float64)
+        path = np.frombuffer(path, dtype=np.int64).reshape(k, n)
+    else:
+        found = _levels(sig, cost, lo, hi, reach, bits, max_states)
+        if found is None:
+            return None
+        counts, total, path = found
+    gap = np.abs(counts[:, :R] - np.asarray(aim, dtype=np.float64))
+    dist = np.zeros(len(counts))
+    for j in range(R):  # in column order, as the kernel's twin would (ties fall alike)
+        dist += gap[:, j]
+    score = total + weight * dist
+    if soft_lo is not None:
+        later = counts[:, R:]
+        score = score + soft_weight * ((later < soft_lo) | (later > soft_hi)).sum(axis=1)
+    best = int(np.argmin(score))
+    return Placement(cols[path[best]], counts[best, :R].astype(np.int64), float(total[best]), float(dist[best]))
+
+
+def _levels(sig, cost, lo, hi, reach, bits, max_states):
+    """The levels of the programme in numpy (the reference of ``_selection.c``'s ``cheapest``):
+    the last level's (K, W) counts, (K,) least totals and (K, n) paths, or None."""
+    n = cost.shape[0]
+    width = sig.shape[1]
     shift = (np.arange(width, dtype=np.int64) * bits)
     counts = np.zeros((1, width), dtype=np.int16)
     total = np.zeros(1)
@@ -101,10 +138,4 @@ def cheapest(signatures: np.ndarray, cost: np.ndarray, lo: np.ndarray, hi: np.nd
             first = first[np.argsort(t[first], kind="stable")[:max_states]]
         counts, total = c[first], t[first]
         path = np.concatenate([path[k[first]], s[first, None]], axis=1)
-    dist = np.abs(counts[:, :R] - np.asarray(aim, dtype=np.float64)).sum(axis=1)
-    score = total + weight * dist
-    if soft_lo is not None:
-        later = counts[:, R:]
-        score = score + soft_weight * ((later < soft_lo) | (later > soft_hi)).sum(axis=1)
-    best = int(np.argmin(score))
-    return Placement(cols[path[best]], counts[best, :R].astype(np.int64), float(total[best]), float(dist[best]))
+    return counts, total, path

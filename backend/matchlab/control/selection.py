@@ -17,7 +17,9 @@ representative"). It is a dynamic programme over the segments whose states are t
 (robots placed, count vector) pairs, packed into one integer each, so the search is exhaustive
 yet visits each distinct count vector once: tens of segments and 5 robots give a few thousand
 states. The ``top`` best distinct count vectors are returned with one way of reaching each, for
-the assignment to break the remaining ties by movement.
+the assignment to break the remaining ties by movement. The branch and bound has a C twin
+(``_selection.c``, the same states in the same order) used when it is built: the per-frame
+budget is a couple of milliseconds and the numpy version spends most of one in array overhead.
 """
 
 from __future__ import annotations
@@ -26,12 +28,28 @@ from dataclasses import dataclass
 
 import numpy as np
 
+try:  # pragma: no cover - which branch runs depends on the build
+    from matchlab.control import _selection as _kernel
+except ImportError:  # pragma: no cover
+    _kernel = None
+
 
 def greedy(effect: np.ndarray, lo: np.ndarray, hi: np.ndarray, n: int, full: bool = False) -> np.ndarray:
     """Listing 5.4: (n,) indices into the (A, R) effect matrix (fewer when there are fewer actions).
 
     ``full``: count a variable at its maximum as overvalued too (one more robot would exceed
     it) -- a reading of lines 7 and 11 the listing's words do not give, kept to compare."""
+    if _kernel is None:
+        return _greedy_numpy(effect, lo, hi, n, full)
+    E = np.ascontiguousarray(effect, dtype=np.int64)
+    A, R = E.shape
+    taken = _kernel.greedy(E, A, R, np.ascontiguousarray(lo, dtype=np.int64), np.ascontiguousarray(hi, dtype=np.int64),
+                           int(max(n, 0)), bool(full))
+    return np.frombuffer(taken, dtype=np.int64).copy()
+
+
+def _greedy_numpy(effect: np.ndarray, lo: np.ndarray, hi: np.ndarray, n: int, full: bool = False) -> np.ndarray:
+    """:func:`greedy` in numpy (the reference of ``_selection.c``)."""
     E = np.asarray(effect, dtype=np.int64)
     A = E.shape[0]
     alive = np.ones(A, dtype=bool)
@@ -134,6 +152,19 @@ def exact(signatures: np.ndarray, capacity: np.ndarray, n: int, lo: np.ndarray, 
 
 
 def _branch(sig, cap, n, lo, hi, values, best_met, best_dist, max_states):
+    """:func:`_branch_numpy` in C when the kernel is built (the same arrays)."""
+    if _kernel is None:
+        return _branch_numpy(sig, cap, n, lo, hi, values, best_met, best_dist, max_states)
+    S, R = sig.shape
+    counts, paths, k, complete = _kernel.branch(
+        np.ascontiguousarray(sig, dtype=np.int16), S, R, np.ascontiguousarray(cap, dtype=np.int64), int(n),
+        np.ascontiguousarray(lo, dtype=np.int16), np.ascontiguousarray(hi, dtype=np.int16),
+        np.ascontiguousarray(values, dtype=np.float64), int(min(best_met, R + 1)), float(best_dist), int(max_states))
+    return (np.frombuffer(counts, dtype=np.int16).reshape(k, R),
+            np.frombuffer(paths, dtype=np.int64).reshape(k, n)), bool(complete)
+
+
+def _branch_numpy(sig, cap, n, lo, hi, values, best_met, best_dist, max_states):
     """Branch and bound over placements taken in non-decreasing segment order, level by level
     (one robot per level), keeping the partial placements whose bounds can still reach
     (best_met, best_dist): at most the requirements whose counts can still end in range, at
@@ -172,7 +203,10 @@ def _branch(sig, cap, n, lo, hi, values, best_met, best_dist, max_states):
         high = c + r * any_after[s]
         met_ub = ((low <= hi) & (high >= lo)).sum(axis=1)
         if use_dist:
-            dist_lb = np.abs(np.clip(nearest, low, high) - values).sum(axis=1)  # the best integer count in reach
+            gap = np.abs(np.clip(nearest, low, high) - values)  # the best integer count in reach
+            dist_lb = np.zeros(len(k))
+            for j in range(R):  # summed in column order, as _selection.c does (ties cut alike)
+                dist_lb += gap[:, j]
             keep = (met_ub > best_met) | ((met_ub == best_met) & (dist_lb <= best_dist + _TIE))
         else:
             dist_lb = np.zeros(len(k))
@@ -197,6 +231,18 @@ def improve(sig: np.ndarray, cap: np.ndarray, placed: np.ndarray, lo: np.ndarray
     """Local search from a placement (n,) of segment indices: move one robot to another segment
     while that meets more requirements or, meeting as many, comes closer to the values. A good
     incumbent lets :func:`exact` prune nearly everything."""
+    if _kernel is None:
+        return _improve_numpy(sig, cap, placed, lo, hi, values, rounds)
+    S, R = sig.shape
+    out = _kernel.improve(np.ascontiguousarray(sig, dtype=np.int16), S, R, np.ascontiguousarray(cap, dtype=np.int64),
+                          np.ascontiguousarray(placed, dtype=np.int64), np.ascontiguousarray(lo, dtype=np.int16),
+                          np.ascontiguousarray(hi, dtype=np.int16), np.ascontiguousarray(values, dtype=np.float64),
+                          int(rounds))
+    return np.frombuffer(out, dtype=np.int64).copy()
+
+
+def _improve_numpy(sig, cap, placed, lo, hi, values, rounds: int = 20) -> np.ndarray:
+    """:func:`improve` in numpy (the reference of ``_selection.c``; distances summed in column order as there)."""
     placed = placed.copy()
     S = len(sig)
     for _ in range(rounds):
@@ -206,10 +252,15 @@ def improve(sig: np.ndarray, cap: np.ndarray, placed: np.ndarray, lo: np.ndarray
         used = np.bincount(placed, minlength=S)
         room = (used[None, :] < cap[None, :]) | (placed[:, None] == np.arange(S)[None, :])
         met = ((moved >= lo) & (moved <= hi)).sum(axis=2)
-        dist = np.abs(moved - values).sum(axis=2)
+        gap = np.abs(moved - values)
+        dist = np.zeros(gap.shape[:2])
+        for j in range(gap.shape[2]):
+            dist += gap[:, :, j]
         met = np.where(room, met, -1)
         cur_met = int(((c >= lo) & (c <= hi)).sum())
-        cur_dist = float(np.abs(c - values).sum())
+        cur_dist = 0.0
+        for g in np.abs(c - values):
+            cur_dist += float(g)
         flat = np.lexsort((dist.ravel(), -met.ravel()))[0]
         i, s_new = divmod(int(flat), S)
         if (met[i, s_new], -dist[i, s_new]) <= (cur_met, -cur_dist + _TIE):
