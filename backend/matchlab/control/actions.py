@@ -223,9 +223,8 @@ def clearance(model: PitchModel, xy: np.ndarray, region_margin: np.ndarray, s: S
     m = np.minimum(region_margin, model.pitch.half_length - s.robot_half - np.abs(x))
     np.minimum(m, model.pitch.half_width - s.robot_half - np.abs(y), out=m)
     if len(model.opponents):
-        d2 = np.full(len(xy), np.inf)
-        for ox, oy in model.opponents:
-            np.minimum(d2, (x - ox) ** 2 + (y - oy) ** 2, out=d2)
+        o = model.opponents
+        d2 = ((x[:, None] - o[None, :, 0]) ** 2 + (y[:, None] - o[None, :, 1]) ** 2).min(axis=1)  # (P, m) at once
         np.minimum(m, np.sqrt(d2) - s.opponent_gap, out=m)
     if np.isfinite(model.ball).all():
         bd = ball_distance if ball_distance is not None else _dist(xy, model.ball[0], model.ball[1])

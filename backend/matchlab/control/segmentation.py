@@ -13,6 +13,7 @@ variable (Table 5.4: "every target within a particular segment will give the sam
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -67,6 +68,8 @@ class PitchModel:
         xy = np.asarray(xy).reshape(-1, 2)
         if xy.dtype.kind != "f":
             xy = xy.astype(np.float64)
+        if len(xy) <= 16 and not known and xy.dtype == np.float64:
+            return self._evaluate_few(xy)
         sig = np.empty((len(xy), len(self.shapes)), dtype=bool)
         margin = np.full(len(xy), np.inf, dtype=xy.dtype)
         dist = dict(known or {})
@@ -82,6 +85,29 @@ class PitchModel:
                 if s.bounded:
                     np.minimum(margin, np.abs(d - s.radius), out=margin)
             else:
+                sig[:, j] = s.contains(xy)
+                np.minimum(margin, s.boundary_distance(xy), out=margin)
+        return sig, margin
+
+    @cached_property
+    def _discs(self):
+        """The discs as arrays: (D,) region index, (D, 2) centres, (D,) radii, outside, bounded."""
+        idx = np.array([j for j, s in enumerate(self.shapes) if isinstance(s, Disc)], dtype=np.int64)
+        c = np.array([self.shapes[j].centre for j in idx], dtype=np.float64).reshape(-1, 2)
+        r = np.array([self.shapes[j].radius for j in idx], dtype=np.float64)
+        out = np.array([self.shapes[j].outside for j in idx], dtype=bool)
+        return idx, c, r, out, np.isfinite(r)
+
+    def _evaluate_few(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`evaluate` for a few points (the robots, their targets): every disc at once, as
+        a (P, D) array, rather than one call per region (the same values)."""
+        idx, c, r, out, bounded = self._discs
+        sig = np.empty((len(xy), len(self.shapes)), dtype=bool)
+        d = np.sqrt((xy[:, None, 0] - c[None, :, 0]) ** 2 + (xy[:, None, 1] - c[None, :, 1]) ** 2)
+        sig[:, idx] = np.where(out, d > r, d < r)
+        margin = np.abs(d[:, bounded] - r[bounded]).min(axis=1, initial=np.inf)
+        for j, s in enumerate(self.shapes):
+            if not isinstance(s, Disc):
                 sig[:, j] = s.contains(xy)
                 np.minimum(margin, s.boundary_distance(xy), out=margin)
         return sig, margin
@@ -135,6 +161,8 @@ def pack(signatures: np.ndarray) -> np.ndarray:
     P, R = sig.shape
     if R > 62:
         raise ValueError("at most 62 regions per representative")
+    if R <= 52:  # a float64 dot with the powers of two is exact up to 2**53 and 7x faster than packbits
+        return (sig @ (2.0 ** np.arange(R))).astype(np.int64)
     packed = np.packbits(sig, axis=1, bitorder="little")  # (P, ceil(R / 8)) bytes, low bits first
     out = np.zeros((P, 8), dtype=np.uint8)
     out[:, : packed.shape[1]] = packed

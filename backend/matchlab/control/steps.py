@@ -156,17 +156,17 @@ def still_good(model: PitchModel, robots: np.ndarray, obs: Observation, s: Contr
     if len(mine) != len(robots) or not np.isfinite(mine).all():
         return None
     sig, rm = model.evaluate(mine)
-    scale = model.pitch.length / 2.2
-    # deep enough: keep_margin, or half as deep as when it was chosen if that was less
-    chosen = prev.depth[obs.usable] if prev.depth is not None else np.full(len(mine), np.inf)
-    floor = np.minimum(s.keep_margin * scale, 0.5 * np.nan_to_num(chosen, nan=np.inf))
-    if (clearance(model, mine, rm, s.segments.scaled(model.pitch.length)) < floor).any():
-        return None
     counts = sig.sum(axis=0)
     n = len(robots)
     if not model.representative.met(counts, n).all():
         return None
     if float(np.abs(counts - aim(model.representative, n, s.aim)).sum()) > prev.best + s.keep_band:
+        return None
+    scale = model.pitch.length / 2.2
+    # deep enough: keep_margin, or half as deep as when it was chosen if that was less
+    chosen = prev.depth[obs.usable] if prev.depth is not None else np.full(len(mine), np.inf)
+    floor = np.minimum(s.keep_margin * scale, 0.5 * np.nan_to_num(chosen, nan=np.inf))
+    if (clearance(model, mine, rm, s.segments.scaled(model.pitch.length)) < floor).any():
         return None
     return mine, pack(sig)
 
