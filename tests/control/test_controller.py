@@ -19,6 +19,9 @@ METHODS = {
     "thesis": ControllerSettings.thesis(),
     "exact+delaunay": ControllerSettings(targets="delaunay"),
     "greedy+segments": ControllerSettings(selection="greedy"),
+    "deep placement": ControllerSettings(place="deep"),
+    "near placement": ControllerSettings(place="near"),
+    "near + look-ahead": ControllerSettings(place="near", lookahead=0.3, switch_zone=0.25),
 }
 
 
@@ -44,6 +47,25 @@ def test_ours_meets_at_least_as_much_as_the_thesis_method():
         ours, _ = decide(strategy, f.pitch, f.ball[t], f.home[t], f.away[t])
         thesis, _ = decide(strategy, f.pitch, f.ball[t], f.home[t], f.away[t], settings=ControllerSettings.thesis())
         assert ours.met.sum() >= thesis.met.sum(), t
+
+
+def test_the_least_movement_placement_reproduces_what_the_deep_one_does_moving_less():
+    # alone (each frame answered on its own): every frame the deepest-points placement
+    # reproduces, the least-movement one reproduces too, and its robots travel less in all
+    f = random_frames(40, seed=33)
+    travel = {}
+    for place in ("deep", "near"):
+        st = ControllerSettings(place=place)
+        ok, moved = [], 0.0
+        for number in (1, 4, 5):
+            for t in range(len(f)):
+                d, _ = decide(builtin(number), f.pitch, f.ball[t], f.home[t], f.away[t], settings=st)
+                ok.append(d.reproduced)
+                moved += float(np.linalg.norm(d.targets - f.home[t], axis=1).sum())
+        travel[place] = (np.array(ok), moved)
+    deep_ok, near_ok = travel["deep"][0], travel["near"][0]
+    assert deep_ok.mean() > 0.8 and (near_ok | ~deep_ok).all()
+    assert travel["near"][1] < 0.6 * travel["deep"][1]
 
 
 def test_bad_frames_hold_instead_of_raising():

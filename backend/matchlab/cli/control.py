@@ -8,7 +8,7 @@
 
 ``--method ours`` (exact selection on segment targets with hysteresis) or ``thesis`` (Listing
 5.4's greedy on Listing 5.2's Delaunay targets); ``--selection``, ``--targets``,
-``--hysteresis/--no-hysteresis``, ``--predict`` and ``--aim`` change one part of it.
+``--hysteresis/--no-hysteresis``, ``--predict``, ``--aim`` and ``--place`` change one part of it.
 """
 
 from __future__ import annotations
@@ -32,15 +32,16 @@ Targets = Annotated[Optional[str], typer.Option(help="delaunay (Listing 5.2) or 
 Hysteresis = Annotated[Optional[bool], typer.Option("--hysteresis/--no-hysteresis", help="keep plans and targets")]
 Predict = Annotated[Optional[float], typer.Option(help="s of ball prediction (0: off)")]
 Aim = Annotated[Optional[str], typer.Option(help="exact selection stays close to: slack or values")]
+Place = Annotated[Optional[str], typer.Option(help="where in its segment a robot goes: near (least movement) or deep")]
 
 
-def _settings(method: str, selection, targets, hysteresis, predict, aim, team: int = 0):
+def _settings(method: str, selection, targets, hysteresis, predict, aim, team: int = 0, place=None):
     from matchlab.services.control import METHODS
 
     if method not in METHODS:
         raise AnalysisError(f"unknown method {method!r} ({', '.join(METHODS)})")
     changes = {k: v for k, v in (("selection", selection), ("targets", targets), ("hysteresis", hysteresis),
-                                 ("predict", predict), ("aim", aim)) if v is not None}
+                                 ("predict", predict), ("aim", aim), ("place", place)) if v is not None}
     return replace(METHODS[method], team=team, **changes)
 
 
@@ -110,6 +111,7 @@ def targets(
     hysteresis: Hysteresis = None,
     predict: Predict = None,
     aim: Aim = None,
+    place: Place = None,
     team: Annotated[int, typer.Option(help="0: home defends the goal at x = -length/2; 1: the other")] = 0,
     as_json: Json = False,
 ):
@@ -119,7 +121,7 @@ def targets(
     from matchlab.model.pitch import MIROSOT_PITCH
 
     st = _strategy(strategy)
-    ctl = Controller(st, MIROSOT_PITCH, _settings(method, selection, targets_, hysteresis, predict, aim, team))
+    ctl = Controller(st, MIROSOT_PITCH, _settings(method, selection, targets_, hysteresis, predict, aim, team, place))
     for k, d in enumerate(_read_frames(frames)):
         dec = ctl(d.get("ball"), d.get("home"), d.get("away"), t=d.get("t") if isinstance(d.get("t"), (int, float))
                   else None)
@@ -143,6 +145,7 @@ def match(
     hysteresis: Hysteresis = None,
     predict: Predict = None,
     aim: Aim = None,
+    place: Place = None,
     store: Annotated[bool, typer.Option("--store", help="store the match and the controller's track")] = False,
     out: Annotated[Optional[Path], typer.Option(help="write the tracking log (F.jsonl)")] = None,
     live: Annotated[Optional[str], typer.Option(help="publish to this live channel of the running service")] = None,
@@ -154,7 +157,7 @@ def match(
     from matchlab.sim.match import MatchConfig
 
     st = _strategy(strategy)
-    settings = _settings(method, selection, targets_, hysteresis, predict, aim)
+    settings = _settings(method, selection, targets_, hysteresis, predict, aim, place=place)
     cfg = MatchConfig(home="role", away=opponent, minutes=minutes, seed=seed).checked()
     pub = None
     if live:
