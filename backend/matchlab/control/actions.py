@@ -332,9 +332,11 @@ class Segments:
         furthest from them."""
         sl = self.members(s)
         p = self.points[sl.start : sl.start + self._deep(sl, need)]
-        gap = np.full(len(p), np.inf)
-        for q in taken:
-            np.minimum(gap, _dist(p, q[0], q[1]), out=gap)
+        if len(taken):  # (P, k) at once: the distance to the nearest target already given
+            q = np.asarray(taken, dtype=np.float64)
+            gap = np.sqrt(((p[:, None, 0] - q[None, :, 0]) ** 2 + (p[:, None, 1] - q[None, :, 1]) ** 2).min(axis=1))
+        else:
+            gap = np.full(len(p), np.inf)
         ok = gap >= self.settings.spacing
         if ok.any():
             d = _dist(p, float(xy[0]), float(xy[1]))

@@ -28,12 +28,7 @@ def aim(rep: PlayRepresentative, n: int, how: str) -> np.ndarray:
     close to those stated in the representative"), or one robot inside each bound that can be
     crossed ("slack": at most hi - 1 for '<', at least lo + 1 for '>'), so that one robot out of
     place -- late, pushed, or a region moving past it -- does not break the requirement."""
-    if how == "values":
-        return rep.values
-    lo, hi = rep.bounds(n)
-    rel = np.array([r.relation for r in rep.requirements])
-    out = np.where(rel == "<", np.maximum(hi - 1, lo), np.where(rel == ">", np.minimum(lo + 1, hi), lo))
-    return out.astype(np.float64)
+    return rep.values if how == "values" else rep.slack(n)
 
 
 def delaunay_step(model: PitchModel, robots: np.ndarray, obs: Observation, s: ControllerSettings, prev):

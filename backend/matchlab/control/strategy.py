@@ -98,6 +98,20 @@ class PlayRepresentative:
             got = self._bounds[n] = (lo, hi)
         return got
 
+    def slack(self, n: int) -> np.ndarray:
+        """(R,) one robot inside each bound that can be crossed: at most hi - 1 for '<', at
+        least lo + 1 for '>', the count itself for '=' (read-only; kept per team size, the
+        exact selection's default aim, :func:`matchlab.control.steps.aim`)."""
+        got = self._bounds.get(("slack", n))
+        if got is None:
+            lo, hi = self.bounds(n)
+            rel = np.array([r.relation for r in self.requirements])
+            got = np.where(rel == "<", np.maximum(hi - 1, lo), np.where(rel == ">", np.minimum(lo + 1, hi), lo))
+            got = got.astype(np.float64)
+            got.setflags(write=False)
+            self._bounds[("slack", n)] = got
+        return got
+
     @cached_property
     def _bounds(self) -> dict:
         return {}
