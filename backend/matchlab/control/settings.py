@@ -36,7 +36,7 @@ class ControllerSettings:
     keep_margin: float = 0.03  # m a kept target must lie inside its segment (half as deep as its deepest point if less)
     keep_bonus: float = 0.15  # m a robot travels further to keep its previous target
     research: int = 10  # frames at most between two full searches while the kept targets meet everything
-    place: str = "deep"  # where in its segment a robot goes: "near" (least movement) or "deep" (its deepest points)
+    place: str = "near"  # where in its segment a robot goes: "near" (least movement) or "deep" (its deepest points)
     place_depth: float = 0.08  # m a "near" target lies inside its segment (half as deep as its deepest point if less)
     aim_weight: float = 0.2  # m of travel ("near" placement) worth one robot closer to the aim
     aim: str = "slack"  # what the exact selection stays close to: "values" or "slack" (see aim())
