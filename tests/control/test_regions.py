@@ -72,3 +72,24 @@ def test_signatures_of_a_frame_are_the_effect_of_a_robot_there():
     for j, r in enumerate(rep.requirements):
         geom = r.variable.region(state)
         assert (shapely.contains_xy(geom, pts[far, 0], pts[far, 1]) == sig[far, j]).all(), r.label
+
+
+def test_a_few_points_get_the_same_signatures_and_margins_as_many():
+    # PitchModel.evaluate answers up to 16 points with every region at once; the same points
+    # among many take the per-region path: both must agree exactly, polygons (x10) and a robot
+    # without a position included
+    f = random_frames(60, seed=61)
+    rng = np.random.default_rng(61)
+    polygons = 0
+    for t in range(len(f)):
+        for number in (2, 3, 4):
+            for rep in (builtin(number).play("IN HOME"), builtin(number).play("IN AWAY")):
+                model = pitch_model(rep, f.pitch, 0, f.ball[t], f.home[t], f.away[t])
+                polygons += bool(model._polygons)
+                xy = np.concatenate([f.home[t], f.away[t], rng.uniform(-1.2, 1.2, (6, 2))])[: rng.integers(1, 17)]
+                xy[0] = np.nan if t % 5 == 0 else xy[0]
+                few = model.evaluate(xy)
+                many = model.evaluate(np.concatenate([xy, np.zeros((20, 2))]))
+                assert few[0].tolist() == many[0][: len(xy)].tolist()
+                assert np.array_equal(few[1], many[1][: len(xy)], equal_nan=True)
+    assert polygons > 50

@@ -106,11 +106,27 @@ class PitchModel:
         d = np.sqrt((xy[:, None, 0] - c[None, :, 0]) ** 2 + (xy[:, None, 1] - c[None, :, 1]) ** 2)
         sig[:, idx] = np.where(out, d > r, d < r)
         margin = np.abs(d[:, bounded] - r[bounded]).min(axis=1, initial=np.inf)
+        x, y = xy[:, 0:1], xy[:, 1:2]
+        finite = np.isfinite(xy).all(axis=1)
+        for j, (ax, ay, dx, dy, L2) in self._polygons:
+            # ConvexPolygon.contains and .boundary_distance with every side at once (P, k)
+            cross = dx * (y - ay) - dy * (x - ax)
+            sig[:, j] = ~((cross < 0).any(axis=1) & (cross > 0).any(axis=1)) & finite
+            with np.errstate(invalid="ignore", divide="ignore"):
+                u = np.where(L2 > 0, np.clip(((x - ax) * dx + (y - ay) * dy) / L2, 0.0, 1.0), 0.0)
+            np.minimum(margin, np.sqrt((x - ax - u * dx) ** 2 + (y - ay - u * dy) ** 2).min(axis=1), out=margin)
+        return sig, margin
+
+    @cached_property
+    def _polygons(self) -> list:
+        """[(region index, (start x, start y, side x, side y, side length squared) as (k,) arrays)]."""
+        out = []
         for j, s in enumerate(self.shapes):
             if not isinstance(s, Disc):
-                sig[:, j] = s.contains(xy)
-                np.minimum(margin, s.boundary_distance(xy), out=margin)
-        return sig, margin
+                a, b = s.edges()
+                dx, dy = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+                out.append((j, (a[:, 0], a[:, 1], dx, dy, dx * dx + dy * dy)))
+        return out
 
     def joined(self, later: "PitchModel") -> "PitchModel":
         """This frame's model with the regions of ``later`` (the same frame, the ball a moment

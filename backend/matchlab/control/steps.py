@@ -160,7 +160,7 @@ def still_good(model: PitchModel, robots: np.ndarray, obs: Observation, s: Contr
     scale = model.pitch.length / 2.2
     # deep enough: keep_margin, or half as deep as when it was chosen if that was less
     chosen = prev.depth[obs.usable] if prev.depth is not None else np.full(len(mine), np.inf)
-    floor = np.minimum(s.keep_margin * scale, 0.5 * np.nan_to_num(chosen, nan=np.inf))
+    floor = np.minimum(s.keep_margin * scale, 0.5 * np.where(np.isnan(chosen), np.inf, chosen))
     if (clearance(model, mine, rm, s.segments.scaled(model.pitch.length)) < floor).any():
         return None
     return mine, pack(sig)
