@@ -318,6 +318,16 @@ typedef struct {
     double t;
 } Step;
 
+static inline uint64_t mix(int64_t key) {
+    /* splitmix64's finaliser: every bit of the packed counts reaches the table's low bits */
+    uint64_t x = (uint64_t)key;
+    x ^= x >> 30;
+    x *= 0xbf58476d1ce4e5b9ULL;
+    x ^= x >> 27;
+    x *= 0x94d049bb133111ebULL;
+    return x ^ (x >> 31);
+}
+
 static int step_key_cmp(const void *a, const void *b) {
     /* np.lexsort((t, key)): key, then cost, then candidate order */
     const Step *x = (const Step *)a, *y = (const Step *)b;
@@ -367,8 +377,8 @@ static PyObject *cheapest(PyObject *self, PyObject *args) {
         /* the cheapest way to each count vector: an open-addressing table keyed by the packed
            counts; among equal costs the first candidate (parent, then segment order) stays, as
            np.lexsort((t, key)) keeps it */
-        Py_ssize_t need = 2 * K * S + 16, size = 64;
-        while (size < need) size <<= 1;
+        Py_ssize_t size = 64;  /* grown (and rehashed) while more than half full */
+        while (size < 4 * K) size <<= 1;
         if (size > table_alloc) {
             Py_ssize_t *grown = realloc(table, sizeof(Py_ssize_t) * size);
             if (!grown) { failed = 1; break; }
@@ -389,8 +399,7 @@ static PyObject *cheapest(PyObject *self, PyObject *args) {
                 }
                 if (!fine) continue;
                 double tk = total[k] + cs;
-                uint64_t h = ((uint64_t)key * 0x9E3779B97F4A7C15ULL) >> 7;
-                Py_ssize_t slot = (Py_ssize_t)(h & (uint64_t)(size - 1));
+                Py_ssize_t slot = (Py_ssize_t)(mix(key) & (uint64_t)(size - 1));
                 while (table[slot] >= 0 && cand[table[slot]].key != key) slot = (slot + 1) & (size - 1);
                 if (table[slot] >= 0) {
                     Step *old = cand + table[slot];
@@ -405,6 +414,21 @@ static PyObject *cheapest(PyObject *self, PyObject *args) {
                 }
                 cand[nc].key = key; cand[nc].k = k; cand[nc].s = s; cand[nc].t = tk;
                 table[slot] = nc++;
+                if (2 * nc > size) {
+                    size <<= 1;
+                    if (size > table_alloc) {
+                        Py_ssize_t *grown = realloc(table, sizeof(Py_ssize_t) * size);
+                        if (!grown) { failed = 1; break; }
+                        table = grown;
+                        table_alloc = size;
+                    }
+                    for (Py_ssize_t i = 0; i < size; i++) table[i] = -1;
+                    for (Py_ssize_t i = 0; i < nc; i++) {
+                        Py_ssize_t q = (Py_ssize_t)(mix(cand[i].key) & (uint64_t)(size - 1));
+                        while (table[q] >= 0) q = (q + 1) & (size - 1);
+                        table[q] = i;
+                    }
+                }
             }
         }
         if (failed) break;
