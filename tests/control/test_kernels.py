@@ -65,10 +65,14 @@ def test_placement_kernel_equals_numpy(monkeypatch):
         cost = rng.random((n, len(sig))) * 2
         cost[rng.random(cost.shape) < 0.1] = np.inf
         max_states = int(rng.choice([50_000, int(rng.integers(1, 8))]))
-        a = placement.cheapest(sig, cost, lo, hi, aim, 0.3, max_states=max_states)
+        soft = None
+        if rng.random() < 0.5 and sig.shape[1] > 1:  # the last columns as soft requirements
+            k = int(rng.integers(1, sig.shape[1]))
+            soft, lo, hi, aim = (lo[-k:], hi[-k:]), lo[:-k], hi[:-k], aim[:-k]
+        a = placement.cheapest(sig, cost, lo, hi, aim, 0.3, soft=soft, soft_weight=0.5, max_states=max_states)
         with monkeypatch.context() as m:
             m.setattr(placement, "_kernel", None)
-            b = placement.cheapest(sig, cost, lo, hi, aim, 0.3, max_states=max_states)
+            b = placement.cheapest(sig, cost, lo, hi, aim, 0.3, soft=soft, soft_weight=0.5, max_states=max_states)
         assert (a is None) == (b is None)
         if a is not None:
             seen += 1

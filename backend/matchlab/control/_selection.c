@@ -306,11 +306,12 @@ release:
 }
 
 /*
- * cheapest(sig, S, W, cost, n, lo, hi, reach, bits, max_states) -> (counts, total, path, K) or None:
+ * cheapest(sig, S, W, cost, n, lo, hi, reach, top, bits, max_states) -> (counts, total, path, K) or None:
  * the levels of placement.cheapest's dynamic programme (robot r placed at level r), returning the
  * last level's states (count vectors in key order, or cheapest first once a level was capped),
  * each with the least total cost reaching it and one path. sig: S * W int16; cost: n * S float64
- * (inf: not allowed); lo, hi, reach: W int16; bits: bits per count in the packed key.
+ * (inf: not allowed); lo, hi, reach, top: W int16 (a count is kept at most top: placement.py says why);
+ * bits: bits per count in the packed key.
  * counts: K * W int16, total: K float64, path: K * n int64. None when a level empties.
  */
 typedef struct {
@@ -352,16 +353,18 @@ static PyObject *cheapest(PyObject *self, PyObject *args) {
     Py_buffer bsig, bcost, blo, bhi, breach;
     Py_ssize_t S, W, n, max_states;
     int bits;
-    if (!PyArg_ParseTuple(args, "y*nny*ny*y*y*in", &bsig, &S, &W, &bcost, &n, &blo, &bhi, &breach, &bits, &max_states))
+    Py_buffer btop;
+    if (!PyArg_ParseTuple(args, "y*nny*ny*y*y*y*in", &bsig, &S, &W, &bcost, &n, &blo, &bhi, &breach, &btop, &bits,
+                          &max_states))
         return NULL;
     PyObject *out = NULL;
     if (bsig.len != S * W * 2 || bcost.len != n * S * 8 || blo.len != W * 2 || bhi.len != W * 2 ||
-        breach.len != W * 2 || n < 1 || S < 1 || W * bits > 62 || max_states < 1) {
+        breach.len != W * 2 || btop.len != W * 2 || n < 1 || S < 1 || W * bits > 62 || max_states < 1) {
         PyErr_SetString(PyExc_ValueError, "cheapest: inconsistent sizes");
         goto release;
     }
     const int16_t *sig = (const int16_t *)bsig.buf, *lo = (const int16_t *)blo.buf, *hi = (const int16_t *)bhi.buf,
-                  *reach = (const int16_t *)breach.buf;
+                  *reach = (const int16_t *)breach.buf, *top = (const int16_t *)btop.buf;
     const double *cost = (const double *)bcost.buf;
     Py_ssize_t K = 1;
     int16_t *counts = calloc(W + 1, sizeof(int16_t));
@@ -395,6 +398,7 @@ static PyObject *cheapest(PyObject *self, PyObject *args) {
                 for (Py_ssize_t j = 0; j < W; j++) {
                     int c = counts[k * W + j] + sig[s * W + j];
                     if (c > hi[j] || c + left * reach[j] < lo[j]) { fine = 0; break; }
+                    if (c > top[j]) c = top[j];
                     key += (int64_t)c << (j * bits);
                 }
                 if (!fine) continue;
@@ -454,7 +458,10 @@ static PyObject *cheapest(PyObject *self, PyObject *args) {
         }
         for (Py_ssize_t q = 0; q < keep; q++) {
             Step *c = cand + rank[q].i;
-            for (Py_ssize_t j = 0; j < W; j++) counts2[q * W + j] = (int16_t)(counts[c->k * W + j] + sig[c->s * W + j]);
+            for (Py_ssize_t j = 0; j < W; j++) {
+                int v = counts[c->k * W + j] + sig[c->s * W + j];
+                counts2[q * W + j] = (int16_t)(v > top[j] ? top[j] : v);
+            }
             total2[q] = c->t;
             memcpy(path2 + q * (r + 1), path + c->k * r, sizeof(int64_t) * r);
             path2[q * (r + 1) + r] = c->s;
@@ -475,7 +482,7 @@ static PyObject *cheapest(PyObject *self, PyObject *args) {
     free(cand); free(rank); free(table); free(counts); free(total); free(path);
 release:
     PyBuffer_Release(&bsig); PyBuffer_Release(&bcost); PyBuffer_Release(&blo); PyBuffer_Release(&bhi);
-    PyBuffer_Release(&breach);
+    PyBuffer_Release(&breach); PyBuffer_Release(&btop);
     return out;
 }
 

@@ -70,6 +70,12 @@ def cheapest(signatures: np.ndarray, cost: np.ndarray, lo: np.ndarray, hi: np.nd
         # a soft requirement never prunes: as bounds it is "anything from 0 to n"
         lo = np.concatenate([lo, np.zeros(len(soft_lo), dtype=np.int16)])
         hi = np.concatenate([hi, np.full(len(soft_lo), n, dtype=np.int16)])
+    # a soft count is kept at most one over its bound (or at its lower bound when it cannot go
+    # over): counts only grow, so whether it ends broken is the same, and placements that differ
+    # only there share a state -- without this the look-ahead's states run to tens of thousands
+    top = hi.copy()
+    if soft is not None:
+        top[R:] = np.where(soft_hi < n, soft_hi + 1, soft_lo)
     if sig.shape[1] != len(lo):
         raise ValueError(f"signatures have {sig.shape[1]} columns for {len(lo)} requirements")
     # a segment that breaks a requirement by itself (a robot where none may stand, or outside a
@@ -87,7 +93,8 @@ def cheapest(signatures: np.ndarray, cost: np.ndarray, lo: np.ndarray, hi: np.nd
     if _kernel is not None:
         got = _kernel.cheapest(np.ascontiguousarray(sig), len(cols), width, np.ascontiguousarray(cost), n,
                                np.ascontiguousarray(lo), np.ascontiguousarray(hi),
-                               np.ascontiguousarray(reach, dtype=np.int16), bits, int(max_states))
+                               np.ascontiguousarray(reach, dtype=np.int16), np.ascontiguousarray(top), bits,
+                               int(max_states))
         if got is None:
             return None
         counts, total, path, k = got
@@ -95,7 +102,7 @@ def cheapest(signatures: np.ndarray, cost: np.ndarray, lo: np.ndarray, hi: np.nd
         total = np.frombuffer(total, dtype=np.float64)
         path = np.frombuffer(path, dtype=np.int64).reshape(k, n)
     else:
-        found = _levels(sig, cost, lo, hi, reach, bits, max_states)
+        found = _levels(sig, cost, lo, hi, reach, top, bits, max_states)
         if found is None:
             return None
         counts, total, path = found
@@ -111,7 +118,7 @@ def cheapest(signatures: np.ndarray, cost: np.ndarray, lo: np.ndarray, hi: np.nd
     return Placement(cols[path[best]], counts[best, :R].astype(np.int64), float(total[best]), float(dist[best]))
 
 
-def _levels(sig, cost, lo, hi, reach, bits, max_states):
+def _levels(sig, cost, lo, hi, reach, top, bits, max_states):
     """The levels of the programme in numpy (the reference of ``_selection.c``'s ``cheapest``):
     the last level's (K, W) counts, (K,) least totals and (K, n) paths, or None."""
     n = cost.shape[0]
@@ -128,7 +135,7 @@ def _levels(sig, cost, lo, hi, reach, bits, max_states):
         k, s = np.nonzero(fine)
         if not len(k):
             return None
-        c = c[k, s]
+        c = np.minimum(c[k, s], top)
         t = total[k] + cost[r, s]
         key = (c.astype(np.int64) << shift).sum(axis=1)
         order = np.lexsort((t, key))
