@@ -39,6 +39,7 @@ class ControllerSettings:
     place: str = "near"  # where in its segment a robot goes: "near" (least movement) or "deep" (its deepest points)
     place_depth: float = 0.08  # m a "near" target lies inside its segment (half as deep as its deepest point if less)
     aim_weight: float = 0.2  # m of travel ("near" placement) worth one robot closer to the aim
+    place_states: int = 50_000  # count vectors the "near" placement keeps per robot placed (the cheapest)
     aim: str = "slack"  # what the exact selection stays close to: "values" or "slack" (see aim())
     greedy_full: bool = False  # Listing 5.4 with "at its maximum" counted as overvalued (see selection.greedy)
     top: int = 8  # plans compared by movement

@@ -111,12 +111,13 @@ def segments_step(model: PitchModel, robots: np.ndarray, obs: Observation, s: Co
         return seg[greedy(acts.effect, lo, hi, n, s.greedy_full)]
 
     complete, best = True, np.inf
+    full = _near_cost(segs, model, robots, None, mine, s) if near else None  # every segment's, sliced per plan
     if near and s.selection == "exact":
         # the cheapest placement of the robots themselves that meets everything, if there is one
-        cost, how = _near_cost(segs, model, robots, None, mine, s)
+        cost, how = full
         goal = aim(rep, n, s.aim)
         pl = cheapest(segs.effect, cost, lo, hi, goal, s.aim_weight * model.pitch.length / 2.2, soft=soft,
-                      soft_weight=s.lookahead_weight * model.pitch.length / 2.2)
+                      soft_weight=s.lookahead_weight * model.pitch.length / 2.2, max_states=s.place_states)
         if pl is not None:
             r = np.arange(n)
             return _place(segs, model, robots, pl.segment, cost[r, pl.segment], how[r, pl.segment], mine, s) + (
@@ -130,12 +131,12 @@ def segments_step(model: PitchModel, robots: np.ndarray, obs: Observation, s: Co
         plans, complete = exact(segs.effect, np.full(len(segs), n), n, lo, hi, goal, top=s.top,
                                 incumbent=by_greedy, max_states=s.max_states)
         kept = _kept_plan(segs, prev, plans, n, lo, hi, goal, s.keep_band) if prev is not None else None
-        cost = (lambda used: _near_cost(segs, model, robots, used, mine, s)[0]) if near else \
-            (lambda used: _segment_cost(segs, model, robots, used, s))
+        cost = (lambda used: full[0][:, used]) if near else (lambda used: _segment_cost(segs, model, robots, used, s))
         per = _by_movement(plans, cost, kept).per_segment
         best = plans[0].distance if plans else np.inf
-    place = _near_targets if near else _segment_targets
-    return place(segs, model, robots, per, mine, s) + (segs.best, segs.vertices, complete, best)
+    if near:
+        return _near_targets(segs, model, robots, per, mine, s, full) + (segs.best, segs.vertices, complete, best)
+    return _segment_targets(segs, model, robots, per, mine, s) + (segs.best, segs.vertices, complete, best)
 
 
 def still_good(model: PitchModel, robots: np.ndarray, obs: Observation, s: ControllerSettings, prev):
@@ -266,11 +267,15 @@ def _near_cost(segs: Segments, model: PitchModel, robots: np.ndarray, used: np.n
 
 
 def _near_targets(segs: Segments, model: PitchModel, robots: np.ndarray, per: np.ndarray, mine: np.ndarray | None,
-                  s: ControllerSettings):
+                  s: ControllerSettings, full=None):
     """Targets for a plan (robots per segment) that move the robots least: robots matched to
-    the plan's segments by the cost of :func:`_near_cost`, then placed by :func:`_place`."""
+    the plan's segments by the cost of :func:`_near_cost` (``full``: already computed for every
+    segment), then placed by :func:`_place`."""
     used = np.flatnonzero(per)
-    cost, how = _near_cost(segs, model, robots, used, mine, s)
+    if full is None:
+        cost, how = _near_cost(segs, model, robots, used, mine, s)
+    else:
+        cost, how = full[0][:, used], full[1][:, used]
     slots = np.repeat(np.arange(len(used)), per[used])
     rows, cols = linear_sum_assignment(cost[:, slots])
     col_of = np.empty(len(robots), dtype=np.int64)
