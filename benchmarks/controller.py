@@ -2,7 +2,7 @@
 target per robot out. The thesis's budget is one 33 ms camera frame; our goal is p99 < 2 ms for
 5 v 5.
 
-    python benchmarks/controller.py [--frames 1000] [--seed 0]
+    python benchmarks/controller.py [--frames 1000] [--seed 0] [--repeat 3]
 
 5 v 5: the frames of simulated Mirosot matches of two role-based teams, in their order (so the
 controller's memory works as in a match), the strategy of each frame cycling through Table 5.1's
@@ -11,7 +11,10 @@ m, 11 a side) with Table 5.1's strategies rewritten for 11 robots (control.hubs.
 
 The anchor, measured in the same run, is the time of one small numpy call (an add of two
 8-element arrays): the controller is a few hundred of them per frame, so ``p99_in_numpy_calls``
-says how it would fare on a quieter or faster machine. Times are wall clock and thread CPU.
+says how it would fare on a quieter or faster machine. Times are wall clock and thread CPU, each
+the least of ``--repeat`` tries of the frame from the same controller state (``decide`` is pure),
+so a frame is not charged for another process taking the core; ``first_try_p99_ms`` is the p99
+of the first tries alone, what a loaded machine adds.
 """
 
 from __future__ import annotations
@@ -30,6 +33,7 @@ RCG = REPO.parent / "shared" / "data" / "rcg"
 METHODS = {
     "thesis (greedy + delaunay)": dict(selection="greedy", targets="delaunay", hysteresis=False),
     "ours (exact + segments + hysteresis)": dict(),
+    "ours, deep placement (before)": dict(place="deep"),
     "exact + segments, no memory": dict(hysteresis=False),
     "greedy + segments": dict(selection="greedy", hysteresis=False),
     "exact + delaunay": dict(targets="delaunay", hysteresis=False),
@@ -48,27 +52,38 @@ def anchor_us(repeats: int = 20000) -> float:
     return float(np.median(out)) * 1e6
 
 
-def timed(strategies, frames, pitch, settings) -> tuple[np.ndarray, np.ndarray, float]:
-    """(wall s, thread CPU s) per frame, and the share of frames whose targets met everything."""
-    from matchlab.control import Controller
+def timed(strategies, frames, pitch, settings, repeat: int = 1) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """(wall s, thread CPU s, wall s of the first try) per frame, and the share of frames whose
+    targets met everything.
+    With ``repeat`` > 1 each frame is decided that many times from the same state (``decide`` is
+    a pure function of the frame and the state) and the least times are kept: the frame's own
+    cost, without the interruptions of a shared machine."""
+    from matchlab.control import ControlState, decide
 
-    ctls = [Controller(s, pitch, settings) for s in strategies]
-    block = max(1, len(frames) // len(ctls))  # each strategy on a run of consecutive frames
-    wall, cpu, ok = np.zeros(len(frames)), np.zeros(len(frames)), 0
+    states = [ControlState() for _ in strategies]
+    block = max(1, len(frames) // len(strategies))  # each strategy on a run of consecutive frames
+    wall, cpu, first, ok = np.full(len(frames), np.inf), np.full(len(frames), np.inf), np.zeros(len(frames)), 0
     for i, (ball, home, away) in enumerate(frames):
-        c = ctls[min(i // block, len(ctls) - 1)]
-        t0, c0 = time.perf_counter(), time.thread_time()
-        d = c(ball, home, away)
-        wall[i], cpu[i] = time.perf_counter() - t0, time.thread_time() - c0
+        j = min(i // block, len(strategies) - 1)
+        for k in range(repeat):
+            c0 = time.thread_time()
+            t0 = time.perf_counter()
+            d, state = decide(strategies[j], pitch, ball, home, away, settings=settings, state=states[j])
+            w = time.perf_counter() - t0
+            wall[i], cpu[i] = min(wall[i], w), min(cpu[i], time.thread_time() - c0)
+            if k == 0:
+                first[i] = w
+        states[j] = state
         ok += d.reproduced
-    return wall, cpu, ok / len(frames)
+    return wall, cpu, first, ok / len(frames)
 
 
-def report(label: str, wall: np.ndarray, cpu: np.ndarray, ok: float, anchor: float) -> None:
+def report(label: str, wall: np.ndarray, cpu: np.ndarray, first: np.ndarray, ok: float, anchor: float) -> None:
     p50, p99 = np.percentile(wall, 50) * 1e3, np.percentile(wall, 99) * 1e3
     c50, c99 = np.percentile(cpu, 50) * 1e3, np.percentile(cpu, 99) * 1e3
+    f99 = np.percentile(first, 99) * 1e3
     print(f"  {label:<38} p50_ms {p50:6.2f}  p99_ms {p99:6.2f}  cpu_p50_ms {c50:6.2f}  cpu_p99_ms {c99:6.2f}  "
-          f"p99_in_numpy_calls {p99 * 1e3 / anchor:6.0f}  targets_met {100 * ok:5.1f} %")
+          f"first_try_p99_ms {f99:6.2f}  p99_in_numpy_calls {p99 * 1e3 / anchor:6.0f}  targets_met {100 * ok:5.1f} %")
 
 
 def mirosot_frames(n: int, seed: int):
@@ -101,21 +116,24 @@ def main(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--frames", type=int, default=1000)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--repeat", type=int, default=3, help="tries per frame from the same state; the least is kept")
     ap.add_argument("--no-11", action="store_true", help="skip the 11 v 11 part")
     a = ap.parse_args(argv[1:])
 
-    from matchlab.control import ControllerSettings, builtin_strategies
+    from matchlab.control import ControllerSettings, builtin_strategies, selection
     from matchlab.control.hubs import rescaled
 
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     anchor = anchor_us()
     print(f"anchor: one small numpy call {anchor:.2f} us  (load average {load:.1f} on {os.cpu_count()} cores)")
+    print(f"selection kernel: {'C (matchlab/control/_selection.c)' if selection._kernel is not None else 'numpy (C not built)'}; "
+          f"times are the least of {a.repeat} tries per frame (first_try: the first alone)")
     frames, pitch = mirosot_frames(a.frames, a.seed)
     strategies = builtin_strategies()
     print(f"5 v 5: {len(frames)} consecutive frames in play of simulated Mirosot matches, strategies 1-5 "
           f"({len(frames) // 5} frames each in turn)")
     for label, kw in METHODS.items():
-        report(label, *timed(strategies, frames, pitch, ControllerSettings(**kw)), anchor)
+        report(label, *timed(strategies, frames, pitch, ControllerSettings(**kw), a.repeat), anchor)
     if not a.no_11:
         frames, pitch, source = robocup_frames(max(50, a.frames // 5))
         if frames is None:
@@ -124,7 +142,7 @@ def main(argv: list[str]) -> int:
             big = [rescaled(s, 11) for s in strategies]
             print(f"11 v 11: {len(frames)} frames of {source} (105 x 68 m), strategies 1-5 rewritten for 11 robots")
             for label in ("thesis (greedy + delaunay)", "exact + segments, no memory", "greedy + segments"):
-                report(label, *timed(big, frames, pitch, ControllerSettings(**METHODS[label])), anchor)
+                report(label, *timed(big, frames, pitch, ControllerSettings(**METHODS[label]), a.repeat), anchor)
     return 0
 
 

@@ -203,6 +203,7 @@ def evaluate(
     methods: Annotated[str, typer.Option(help="comma-separated: thesis, thesis-full, ours")] = "thesis,ours",
     simulate: Annotated[bool, typer.Option("--simulate", help="also one match per strategy and method")] = False,
     minutes: Annotated[float, typer.Option(help="length of each simulated match")] = 10.0,
+    place: Place = None,
     as_json: Json = False,
 ):
     """Table 5.6: % of frames reproducing the representative and % of variables met, the
@@ -216,7 +217,9 @@ def evaluate(
     if unknown:
         raise AnalysisError(f"unknown method {', '.join(unknown)} ({', '.join(control.METHODS)})")
     with progress_bar("Table 5.6", enabled=not as_json) as update:
-        table = control.table_5_6(numbers, {m: control.METHODS[m] for m in names}, frames=frames, seed=seed,
+        chosen = {m: replace(control.METHODS[m], place=place) if place and m == "ours" else control.METHODS[m]
+                  for m in names}  # --place changes ours only (the thesis's methods place no robot in a segment)
+        table = control.table_5_6(numbers, chosen, frames=frames, seed=seed,
                                   simulate=simulate, minutes=minutes, progress=lambda f, _m: update(f))
     if as_json:
         echo_json(table)

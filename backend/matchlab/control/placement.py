@@ -18,6 +18,9 @@ one it breaks costs ``soft_weight``; they never rule a placement out.
 
 Where every placement breaks some requirement, it returns None and the controller falls back
 on :func:`matchlab.control.selection.exact` (most requirements met first).
+
+The levels run in C (``_selection.c``'s ``cheapest``) when it is built, :func:`_levels` otherwise:
+the same states in the same order (``tests/control/test_kernels.py``).
 """
 
 from __future__ import annotations
