@@ -223,9 +223,8 @@ def clearance(model: PitchModel, xy: np.ndarray, region_margin: np.ndarray, s: S
     m = np.minimum(region_margin, model.pitch.half_length - s.robot_half - np.abs(x))
     np.minimum(m, model.pitch.half_width - s.robot_half - np.abs(y), out=m)
     if len(model.opponents):
-        d2 = np.full(len(xy), np.inf)
-        for ox, oy in model.opponents:
-            np.minimum(d2, (x - ox) ** 2 + (y - oy) ** 2, out=d2)
+        o = model.opponents
+        d2 = ((x[:, None] - o[None, :, 0]) ** 2 + (y[:, None] - o[None, :, 1]) ** 2).min(axis=1)  # (P, m) at once
         np.minimum(m, np.sqrt(d2) - s.opponent_gap, out=m)
     if np.isfinite(model.ball).all():
         bd = ball_distance if ball_distance is not None else _dist(xy, model.ball[0], model.ball[1])
@@ -294,17 +293,55 @@ class Segments:
         seg = np.where(self.keys[i] == keys, i, -1)
         return seg, clearance(model, xy, rm, self.settings)
 
-    def distances(self, xy: np.ndarray, segments: np.ndarray, deepest: int = 64) -> np.ndarray:
+    def distances(self, xy: np.ndarray, segments: np.ndarray, deepest: int = 64,
+                  need: np.ndarray | None = None) -> np.ndarray:
         """(k, len(segments)) m from each point to the nearest of the ``deepest`` points of each
-        of the given segments (where a robot would be sent in it)."""
+        of the given segments (where a robot would be sent in it), or with ``need`` (S,) m to
+        the nearest point at least that deep in it (its deepest if none is)."""
         xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
         out = np.empty((len(xy), len(segments)))
         for j, s in enumerate(segments):
             sl = self.members(int(s))
-            p = self.points[sl.start : min(sl.stop, sl.start + deepest)]
+            stop = min(sl.stop, sl.start + deepest) if need is None else sl.start + self._deep(sl, need[int(s)])
+            p = self.points[sl.start : stop]
             d2 = (xy[:, None, 0] - p[None, :, 0]) ** 2 + (xy[:, None, 1] - p[None, :, 1]) ** 2
             out[:, j] = np.sqrt(d2.min(axis=1))
         return out
+
+
+    def reach(self, xy: np.ndarray, need: np.ndarray) -> np.ndarray:
+        """(k, S) m from each point to the nearest point of each segment at least ``need`` (S,)
+        m deep (its deepest point if none is)."""
+        xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+        owner = np.repeat(np.arange(len(self)), np.diff(self.starts))
+        deep = self.margin >= need[owner]
+        deep[self.starts[:-1]] = True  # every segment's deepest point
+        p = self.points[deep].astype(np.float64)
+        d = np.sqrt((xy[:, None, 0] - p[None, :, 0]) ** 2 + (xy[:, None, 1] - p[None, :, 1]) ** 2)
+        first = np.searchsorted(np.flatnonzero(deep), self.starts[:-1])
+        return np.minimum.reduceat(d, first, axis=1)
+
+    def _deep(self, sl: slice, need: float) -> int:
+        """How many of a segment's points (deepest first) lie at least ``need`` deep (at least 1)."""
+        m = self.margin[sl]
+        return max(1, int(np.searchsorted(-m, -need, side="right")))
+
+    def nearest(self, s: int, xy: np.ndarray, need: float, taken: np.ndarray) -> np.ndarray:
+        """(2,) the point of segment ``s`` nearest ``xy`` that lies ``need`` deep and at least
+        ``spacing`` from every point of ``taken`` (k, 2); failing that, the deepest point
+        furthest from them."""
+        sl = self.members(s)
+        p = self.points[sl.start : sl.start + self._deep(sl, need)]
+        if len(taken):  # (P, k) at once: the distance to the nearest target already given
+            q = np.asarray(taken, dtype=np.float64)
+            gap = np.sqrt(((p[:, None, 0] - q[None, :, 0]) ** 2 + (p[:, None, 1] - q[None, :, 1]) ** 2).min(axis=1))
+        else:
+            gap = np.full(len(p), np.inf)
+        ok = gap >= self.settings.spacing
+        if ok.any():
+            d = _dist(p, float(xy[0]), float(xy[1]))
+            return p[int(np.argmin(np.where(ok, d, np.inf)))].astype(np.float64)
+        return self.targets(s, len(taken) + 1, taken)[-1]
 
 
 def _dist(xy: np.ndarray, cx: float, cy: float) -> np.ndarray:

@@ -13,6 +13,7 @@ variable (Table 5.4: "every target within a particular segment will give the sam
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -67,6 +68,8 @@ class PitchModel:
         xy = np.asarray(xy).reshape(-1, 2)
         if xy.dtype.kind != "f":
             xy = xy.astype(np.float64)
+        if len(xy) <= 16 and not known and xy.dtype == np.float64:
+            return self._evaluate_few(xy)
         sig = np.empty((len(xy), len(self.shapes)), dtype=bool)
         margin = np.full(len(xy), np.inf, dtype=xy.dtype)
         dist = dict(known or {})
@@ -85,6 +88,52 @@ class PitchModel:
                 sig[:, j] = s.contains(xy)
                 np.minimum(margin, s.boundary_distance(xy), out=margin)
         return sig, margin
+
+    @cached_property
+    def _discs(self):
+        """The discs as arrays: (D,) region index, (D, 2) centres, (D,) radii, outside, bounded."""
+        idx = np.array([j for j, s in enumerate(self.shapes) if isinstance(s, Disc)], dtype=np.int64)
+        c = np.array([self.shapes[j].centre for j in idx], dtype=np.float64).reshape(-1, 2)
+        r = np.array([self.shapes[j].radius for j in idx], dtype=np.float64)
+        out = np.array([self.shapes[j].outside for j in idx], dtype=bool)
+        return idx, c, r, out, np.isfinite(r)
+
+    def _evaluate_few(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`evaluate` for a few points (the robots, their targets): every disc at once, as
+        a (P, D) array, rather than one call per region (the same values)."""
+        idx, c, r, out, bounded = self._discs
+        sig = np.empty((len(xy), len(self.shapes)), dtype=bool)
+        d = np.sqrt((xy[:, None, 0] - c[None, :, 0]) ** 2 + (xy[:, None, 1] - c[None, :, 1]) ** 2)
+        sig[:, idx] = np.where(out, d > r, d < r)
+        margin = np.abs(d[:, bounded] - r[bounded]).min(axis=1, initial=np.inf)
+        x, y = xy[:, 0:1], xy[:, 1:2]
+        finite = np.isfinite(xy).all(axis=1)
+        for j, (ax, ay, dx, dy, L2) in self._polygons:
+            # ConvexPolygon.contains and .boundary_distance with every side at once (P, k)
+            cross = dx * (y - ay) - dy * (x - ax)
+            sig[:, j] = ~((cross < 0).any(axis=1) & (cross > 0).any(axis=1)) & finite
+            with np.errstate(invalid="ignore", divide="ignore"):
+                u = np.where(L2 > 0, np.clip(((x - ax) * dx + (y - ay) * dy) / L2, 0.0, 1.0), 0.0)
+            np.minimum(margin, np.sqrt((x - ax - u * dx) ** 2 + (y - ay - u * dy) ** 2).min(axis=1), out=margin)
+        return sig, margin
+
+    @cached_property
+    def _polygons(self) -> list:
+        """[(region index, (start x, start y, side x, side y, side length squared) as (k,) arrays)]."""
+        out = []
+        for j, s in enumerate(self.shapes):
+            if not isinstance(s, Disc):
+                a, b = s.edges()
+                dx, dy = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+                out.append((j, (a[:, 0], a[:, 1], dx, dy, dx * dx + dy * dy)))
+        return out
+
+    def joined(self, later: "PitchModel") -> "PitchModel":
+        """This frame's model with the regions of ``later`` (the same frame, the ball a moment
+        ahead) added after its own: a point's signature is then (R + R') long, its margin the
+        distance to the nearest boundary of either. The representative stays this one's."""
+        return PitchModel(self.pitch, self.team, self.representative, self.ball, self.opponents,
+                          self.shapes + later.shapes)
 
     def centres(self) -> set[tuple[float, float]]:
         return {s.centre for s in self.shapes if isinstance(s, Disc)}
@@ -128,6 +177,8 @@ def pack(signatures: np.ndarray) -> np.ndarray:
     P, R = sig.shape
     if R > 62:
         raise ValueError("at most 62 regions per representative")
+    if R <= 52:  # a float64 dot with the powers of two is exact up to 2**53 and 7x faster than packbits
+        return (sig @ (2.0 ** np.arange(R))).astype(np.int64)
     packed = np.packbits(sig, axis=1, bitorder="little")  # (P, ceil(R / 8)) bytes, low bits first
     out = np.zeros((P, 8), dtype=np.uint8)
     out[:, : packed.shape[1]] = packed
