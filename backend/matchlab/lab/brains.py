@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Protocol
 
 import numpy as np
@@ -37,12 +38,19 @@ BUILTIN = {
 @dataclass(frozen=True, eq=False)
 class Plan:
     """One frame's answer: ``pulses`` (n, 2) int; ``targets`` (n, 2) m in the team's own frame
-    (None when the brain does not work by targets); ``overlay`` the controller's (own frame)."""
+    (None when the brain does not work by targets); ``overlay`` the controller's (own frame),
+    given as a dict or as the function that describes it."""
 
     pulses: np.ndarray
     targets: np.ndarray | None = None
-    overlay: dict | None = None
+    overlay_of: dict | Callable[[], dict | None] | None = None
     error: str | None = None
+
+    @cached_property
+    def overlay(self) -> dict | None:
+        # described when first asked (the live pitch at 30 Hz, the status at 10 Hz), after the
+        # commands went out: describing a decision took ~0.15 ms of the loop's 60 Hz budget
+        return self.overlay_of() if callable(self.overlay_of) else self.overlay_of
 
 
 class Brain(Protocol):
@@ -72,13 +80,14 @@ class TeamBrain:
 
 
 class TargetBrain:
-    """``decide(snapshot) -> targets`` or ``(targets, overlay)``; driven by the shared motion control."""
+    """``decide(snapshot) -> targets`` or ``(targets, overlay)`` (a dict or a function giving it);
+    driven by the shared motion control."""
 
     def __init__(self, decide: Callable[[Snapshot], object], name: str, on_reset: Callable[[], None] | None = None):
         self.decide = decide
         self.name = name
         self._on_reset = on_reset
-        self._last: tuple[np.ndarray | None, dict | None] = (None, None)
+        self._last: tuple[np.ndarray | None, object] = (None, None)
         self.team = TargetTeam(self._targets, name=name)
 
     def _targets(self, snap: Snapshot):

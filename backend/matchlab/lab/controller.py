@@ -42,7 +42,7 @@ class ControllerBrain:
         from matchlab.control.overlay import describe
 
         d = self.controller(snap.ball, snap.own[:, :2], snap.opp[:, :2], t=snap.t)
-        return d.targets, describe(d, self.strategy.name)
+        return d.targets, lambda: describe(d, self.strategy.name)  # described only if looked at
 
     def plan(self, snap):
         return self._inner.plan(snap)
