@@ -12,8 +12,8 @@ Starts `matchlab serve` (its own process, a worker pool of 2, temp SQLite, free 
 3. **load**: an ``abstract`` job over the stored RoboCup matches and a long replay export (an
    ``export-clip`` job) are started, and 20 clients read for 60 s paced, then 30 s back to back:
    match list and details, frames, events, timeline, team space, one frame's cells, jobs and
-   their progress, analyses, health. Prints errors (goal 0), reads/s, p50/p99/max latency (goal
-   p99 < 100 ms) and p99 as a ratio to the anchor's, and whether the jobs finished.
+   their progress, analyses, health. Prints errors (goal 0), reads/s, p50/p99/max latency (goal:
+   paced p99 < 100 ms) and p99 as a ratio to the anchor's, and whether the jobs finished.
    ``MATCHLAB_BENCH_DETAIL=1`` adds the latencies of each kind of read. Back to back, 20 clients
    wait on one another's reads on the service's one core (FastAPI answers a read in ~2-3 ms of
    CPU here), so that p99 is throughput, not stalls: compare it with its anchor.
