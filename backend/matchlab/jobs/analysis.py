@@ -3,7 +3,9 @@ concept over stored matches, and the multilevel comparison of the eight plays (�
 
 from __future__ import annotations
 
-from pydantic import BaseModel, Field, field_validator
+from typing import Annotated
+
+from pydantic import AfterValidator, BaseModel, Field
 
 from matchlab.concepts.measure.primitives import get_concept
 from matchlab.errors import AnalysisError
@@ -27,14 +29,18 @@ def unique_ids(ids: list[int]) -> list[int]:
 
 MAX_CORPUS = 1000  # matches in one job's corpus
 
+# A job's corpus: stored match ids, each once; a concept named as the registry spells it.
+Corpus = Annotated[list[int], Field(min_length=1, max_length=MAX_CORPUS), AfterValidator(unique_ids)]
+ConceptName = Annotated[str, AfterValidator(_concept_name)]
+
 
 class AbstractParams(BaseModel):
-    concept: str = Field("PASS", description="PASS, WINNING STRATEGY, IN HOME, IN AWAY, IN POSSESSION, "
+    concept: ConceptName = Field("PASS", description="PASS, WINNING STRATEGY, IN HOME, IN AWAY, IN POSSESSION, "
                                              "OUT OF POSSESSION, IHIP, IAIP, IHOP or IAOP")
-    match_ids: list[int] = Field(min_length=1, max_length=MAX_CORPUS, description="the corpus: stored matches")
+    match_ids: Corpus = Field(description="the corpus: stored matches")
     desirable: str | None = Field(None, description="criterion over the outcome columns, e.g. 'goal_difference > 0'")
     undesirable: str | None = None
-    compare_with: str | None = Field(None, description="classify against this bipolar opposite concept (§4.6)")
+    compare_with: ConceptName | None = Field(None, description="classify against this bipolar opposite concept (§4.6)")
     common_tolerance: float = Field(0.05, gt=0, lt=1)
     min_broadness: float = Field(0.2, ge=0, le=1)
     top: int = Field(20, ge=1, le=200)
@@ -50,16 +56,6 @@ class AbstractParams(BaseModel):
     min_test: int = Field(30, ge=1, description="smallest test half (primitives per class) the nested held-out "
                                                 "accuracy is given for")
 
-    @field_validator("concept", "compare_with")
-    @classmethod
-    def _known(cls, v):
-        return _concept_name(v)
-
-    @field_validator("match_ids")
-    @classmethod
-    def _once_each(cls, v):
-        return unique_ids(v)
-
     def settings(self):
         from matchlab.services.abstraction import AbstractionSettings
 
@@ -71,30 +67,15 @@ class AbstractParams(BaseModel):
 
 
 class MultilevelParams(BaseModel):
-    match_ids: list[int] = Field(min_length=1, max_length=MAX_CORPUS)
-
-    @field_validator("match_ids")
-    @classmethod
-    def _once_each(cls, v):
-        return unique_ids(v)
+    match_ids: Corpus
 
 
 class MeasureParams(BaseModel):
     """What ``GET /api/primitives`` hands to a job when the measurement is large."""
 
-    match_ids: list[int] = Field(min_length=1, max_length=MAX_CORPUS)
-    concept: str = "PASS"
+    match_ids: Corpus
+    concept: ConceptName = "PASS"
     each: bool | None = None
-
-    @field_validator("match_ids")
-    @classmethod
-    def _once_each(cls, v):
-        return unique_ids(v)
-
-    @field_validator("concept")
-    @classmethod
-    def _known(cls, v):
-        return _concept_name(v)
 
 
 def _corpus_inputs(session, p) -> list[str]:
