@@ -40,11 +40,7 @@ class LRU(Generic[V]):
                 return value  # type: ignore[return-value]
             try:
                 value = load()
-                with self._lock:
-                    self._items[key] = value
-                    self._items.move_to_end(key)
-                    while len(self._items) > self.size:
-                        self._items.popitem(last=False)
+                self.put(key, value)
             finally:
                 with self._lock:
                     self._gates.pop(key, None)
