@@ -277,10 +277,11 @@ def _numbers(values: list, *, optional: bool) -> np.ndarray | None:
     return None if bad.any() else a
 
 
-def _integers(values: list) -> np.ndarray | None:
-    if not all(type(v) is int and -MAX_INTEGER <= v <= MAX_INTEGER for v in values):
+def _integers(values: list, lo: int = -MAX_INTEGER, hi: int = MAX_INTEGER, dtype=np.int64) -> np.ndarray | None:
+    """``dtype`` of JSON integers from ``lo`` to ``hi``, None for anything else (a float, a bool...)."""
+    if not all(type(v) is int and lo <= v <= hi for v in values):
         return None
-    return np.array(values, dtype=np.int64)
+    return np.array(values, dtype=dtype)
 
 
 def _rows_jsonl_columns(src: LogSource) -> tuple[_Meta, _Rows] | None:
@@ -379,7 +380,8 @@ def _add_columns(rows: _Rows, objs: list[dict]) -> bool:
     score_r = score_l.copy()
     if any(given):
         at = [i for i, g in enumerate(given) if g]
-        left, right = _scores([sl[i] for i in at]), _scores([sr[i] for i in at])
+        left = _integers([sl[i] for i in at], 0, MAX_SCORE, np.int32)
+        right = _integers([sr[i] for i in at], 0, MAX_SCORE, np.int32)
         if left is None or right is None:
             return False
         score_l[at], score_r[at] = left, right
@@ -393,12 +395,6 @@ def _add_columns(rows: _Rows, objs: list[dict]) -> bool:
     rows.score_l.frombytes(score_l.tobytes())
     rows.score_r.frombytes(score_r.tobytes())
     return True
-
-
-def _scores(values: list) -> np.ndarray | None:
-    if not all(type(v) is int and 0 <= v <= MAX_SCORE for v in values):
-        return None
-    return np.array(values, dtype=np.int32)
 
 
 def _rows_jsonl_by_row(src: LogSource) -> tuple[_Meta, _Rows]:
