@@ -144,3 +144,12 @@ def test_stored_analyses_are_answered_from_their_first_answer_until_the_match_go
     assert client.delete(f"/api/matches/{mid}", headers=AUTH).status_code == 204
     assert not [k for k in client.app.state.response_cache._items if k[1] == mid]
     assert client.get(f"/api/matches/{mid}/events").status_code == 404
+
+
+def test_frames_use_a_full_match_already_in_memory_rather_than_loading_positions(client):
+    mid = upload(client, rcg_gz(), "tiny.rcg.gz").json()["match"]["id"]
+    client.get(f"/api/matches/{mid}/events")  # computing the events loads the full match
+    assert client.app.state.match_cache.peek(mid) is not None
+    fr = client.get(f"/api/matches/{mid}/frames", params={"start": 0, "stop": 7}).json()
+    assert fr["frame"] == read_match(rcg_gz(), name="tiny.rcg.gz").frame.tolist()
+    assert client.app.state.position_cache.peek(mid) is None  # not loaded a second time

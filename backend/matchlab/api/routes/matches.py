@@ -29,7 +29,11 @@ def cached_match(request: Request, session, match_id: int):
 def cached_positions(request: Request, session, match_id: int):
     """A match with only its positions, clock and score (``load_match(..., POSITIONS)``):
     what the frames and cells of a viewer need, kept for many more matches than the full ones
-    (a RoboCup match is 2.7 of its 23 MB, loaded in ~11 of ~55 ms)."""
+    (a RoboCup match is 2.7 of its 23 MB, loaded in ~11 of ~55 ms). A full match already in
+    memory serves as it is, rather than being loaded a second time."""
+    full = request.app.state.match_cache.peek(match_id)
+    if full is not None:
+        return full
     return request.app.state.position_cache.get(match_id, lambda: match_store.load_match(session, match_id, POSITIONS))
 
 
