@@ -66,3 +66,23 @@ def test_failed_transaction_leaves_nothing(sqlite_url):
     with session_scope(sqlite_url) as s:
         assert s.scalar(select(func.count()).select_from(MatchRow)) == 0
         assert s.scalar(select(func.count()).select_from(MatchFramesRow)) == 0
+
+
+def test_a_match_compressed_before_the_transaction_is_stored_as_given(sqlite_url, monkeypatch):
+    # every writer compresses first (add_match(blob=...)): nothing CPU-heavy inside the write lock
+    from matchlab.model.match import Match
+
+    upgrade(sqlite_url)
+    m = read_match(rcg_bytes(), name="tiny.rcg")
+    blob = m.to_npz_bytes()
+
+    def refuse(self):
+        raise AssertionError("compressed inside the write transaction")
+
+    monkeypatch.setattr(Match, "to_npz_bytes", refuse)
+    with session_scope(sqlite_url) as s:
+        row, created = match_store.add_match(s, m, name="tiny.rcg", blob=blob)
+        mid = row.id
+    assert created
+    with session_scope(sqlite_url) as s:
+        assert s.get(MatchFramesRow, mid).npz == blob and s.get(MatchRow, mid).size_bytes == len(blob)

@@ -178,8 +178,9 @@ def match(
         out.write_bytes(cm.sim.data)
         result["out"] = str(out)
     if store:
+        forms = control.stored_forms(cm)  # before the write transaction: a running service shares the database
         with _session() as s:
-            result["match_id"], result["created"] = control.store(s, cm)
+            result["match_id"], result["created"] = control.store(s, cm, forms)
     if as_json:
         echo_json(result)
         return

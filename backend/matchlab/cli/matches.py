@@ -194,8 +194,9 @@ def _import_paths(paths: list[Path], *, as_json: bool, quiet: bool) -> None:
     for f in progress(files, "importing", enabled=not (as_json or quiet)):
         try:
             match = read_match(f)
+            blob = match.to_npz_bytes()  # before the write transaction: a running service shares the database
             with session_scope(url) as session:
-                row, created = match_store.add_match(session, match, name=f.name)
+                row, created = match_store.add_match(session, match, name=f.name, blob=blob)
                 results.append({"file": str(f), "id": row.id, "created": created,
                                 "teams": [row.team_left, row.team_right], "score": [row.score_left, row.score_right],
                                 "frames": row.n_frames})

@@ -114,8 +114,9 @@ def _store(sim) -> tuple[int, bool]:
     settings.ensure_dirs()
     url = settings.resolved_database_url
     upgrade(url)
+    blob = sim.match.to_npz_bytes()  # before the write transaction: a running service shares the database
     with session_scope(url) as session:
-        return simulation.store(session, sim)
+        return simulation.store(session, sim, blob)
 
 
 def tournament(

@@ -87,9 +87,10 @@ def _run(ctx, p: ControlMatchParams) -> JobOutput:
         if pub is not None:
             pub.close()
     summary = cm.summary()
+    forms = control.stored_forms(cm)  # compressed here: write() runs in the job's final transaction
 
     def write(session) -> dict:
-        match_id, created = control.store(session, cm)
+        match_id, created = control.store(session, cm, forms)
         return {"match_id": match_id, "created": created}
 
     return JobOutput(summary=summary, write=write)

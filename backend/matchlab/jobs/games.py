@@ -106,8 +106,10 @@ class RoundsParams(BaseModel):
 
 
 def _store_run(game: str, params: BaseModel, results: dict, match=None):
+    blob = None if match is None else match.to_npz_bytes()  # here: write() runs in the job's final transaction
+
     def write(session) -> dict:
-        return game_service.store_game_run(session, game, params.model_dump(mode="json"), results, match)
+        return game_service.store_game_run(session, game, params.model_dump(mode="json"), results, match, blob)
 
     return write
 

@@ -84,9 +84,10 @@ def _run_match(ctx, p: SimMatchParams) -> JobOutput:
         if pub is not None:
             pub.close()
     summary = simulation.summary(sim)
+    blob = sim.match.to_npz_bytes()  # compressed here: write() runs in the job's final transaction
 
     def write(session) -> dict:
-        match_id, created = simulation.store(session, sim)
+        match_id, created = simulation.store(session, sim, blob)
         return {"match_id": match_id, "created": created}
 
     return JobOutput(summary=summary, write=write)

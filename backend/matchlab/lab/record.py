@@ -91,6 +91,7 @@ def store_session(rec: SessionRecorder, database_url: str, *, extra: dict | None
     name = f"lab-{rec.league.name}-{rec.team_names[0]}-v-{rec.team_names[1]}-{stamp}.jsonl".replace(" ", "")
     match, _data = rec.match(name=name, extra=extra)
     upgrade(database_url)
+    blob = match.to_npz_bytes()  # before the write transaction, not inside it
     with session_scope(database_url) as session:
-        row, created = matches.add_match(session, match, name=name)
+        row, created = matches.add_match(session, match, name=name, blob=blob)
         return {"match_id": row.id, "created": created, "frames": match.n_frames, "name": name}

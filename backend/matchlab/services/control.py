@@ -160,13 +160,20 @@ def play(strategy: Strategy, settings: ControllerSettings, cfg: MatchConfig, *,
     return ControlledMatch(sim, strategy, settings, track, evaluate(strategy, sim.match), team.errors)
 
 
-def store(session, cm: ControlledMatch) -> tuple[int, bool]:
-    """(match id, created): the match and its control track (kept by the match's sha256)."""
+def stored_forms(cm: ControlledMatch) -> tuple[bytes, bytes]:
+    """The compressed match and control track, made before the write transaction :func:`store` runs in."""
+    return cm.match.to_npz_bytes(), cm.track.to_npz_bytes()
+
+
+def store(session, cm: ControlledMatch, forms: tuple[bytes, bytes] | None = None) -> tuple[int, bool]:
+    """(match id, created): the match and its control track (kept by the match's sha256);
+    ``forms`` from :func:`stored_forms` (made here when not given)."""
     from matchlab.store.artifacts import put_artifact
 
-    match_id, created = simulation.store(session, cm.sim)
+    match_blob, track_blob = stored_forms(cm) if forms is None else forms
+    match_id, created = simulation.store(session, cm.sim, match_blob)
     payload = {"strategy": cm.strategy.to_dict(), "settings": cm.settings.to_dict(), "summary": cm.summary()}
-    put_artifact(session, TRACK_KIND, cm.match.meta.source_sha256, payload=payload, blob=cm.track.to_npz_bytes(),
+    put_artifact(session, TRACK_KIND, cm.match.meta.source_sha256, payload=payload, blob=track_blob,
                  match_id=match_id)
     return match_id, created
 

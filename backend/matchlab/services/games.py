@@ -92,13 +92,15 @@ def voronoi_rounds(strategies: Sequence[str], opponents: Sequence[str] | None, g
     return compare_rounds(strategies, opponents, games, seed, config, map=map, progress=progress)
 
 
-def store_game_run(session, game: str, params: dict, results: dict, match: Match | None = None) -> dict:
-    """Keep a game's results (and the replayable match of a single game); returns their ids."""
+def store_game_run(session, game: str, params: dict, results: dict, match: Match | None = None,
+                   match_blob: bytes | None = None) -> dict:
+    """Keep a game's results (and the replayable match of a single game, ``match_blob`` its
+    ``to_npz_bytes()`` made before the transaction); returns their ids."""
     from matchlab.store import games as game_store, matches
 
     match_id = None
     if match is not None:
-        row, _ = matches.add_match(session, match, name=match.meta.source_name)
+        row, _ = matches.add_match(session, match, name=match.meta.source_name, blob=match_blob)
         match_id = row.id
     text = json.dumps(params, sort_keys=True)
     run = game_store.add_game_run(session, game=game, params_json=text,

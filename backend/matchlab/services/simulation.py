@@ -74,11 +74,12 @@ def summary(sim: SimulatedMatch) -> dict:
             "events": [ev.team_summary(0), ev.team_summary(1)]}
 
 
-def store(session, sim: SimulatedMatch) -> tuple[int, bool]:
-    """(match id, created) of the stored match."""
+def store(session, sim: SimulatedMatch, blob: bytes | None = None) -> tuple[int, bool]:
+    """(match id, created) of the stored match; ``blob`` its ``to_npz_bytes()``, made before the
+    transaction (:func:`matchlab.store.matches.add_match`)."""
     from matchlab.store import matches
 
-    row, created = matches.add_match(session, sim.match, name=sim.name)
+    row, created = matches.add_match(session, sim.match, name=sim.name, blob=blob)
     return row.id, created
 
 

@@ -27,17 +27,21 @@ def find_by_sha(session: Session, sha256: str) -> MatchRow | None:
     return session.scalar(select(MatchRow).where(MatchRow.sha256 == sha256))
 
 
-def add_match(session: Session, match: Match, *, name: str | None = None) -> tuple[MatchRow, bool]:
+def add_match(session: Session, match: Match, *, name: str | None = None,
+              blob: bytes | None = None) -> tuple[MatchRow, bool]:
     """Store a parsed match (metadata row + compressed frames) unless its sha256 is known.
 
     Returns (row, created). The caller's transaction covers both rows, so a failure leaves
     nothing behind; a concurrent insert of the same file resolves to the existing row.
+    ``blob`` is ``match.to_npz_bytes()`` made before the transaction began: compressing a
+    RoboCup match takes ~0.7 s, and a write transaction must not hold the database that long
+    (it is made here when not given).
     """
     meta = match.meta
     existing = find_by_sha(session, meta.source_sha256)
     if existing is not None:
         return existing, False
-    blob = match.to_npz_bytes()
+    blob = match.to_npz_bytes() if blob is None else blob
     row = MatchRow(
         sha256=meta.source_sha256,
         name=(name or meta.source_name or "match")[:255],

@@ -63,8 +63,9 @@ async def upload_match(request: Request, settings: SettingsDep, file: Annotated[
 
 def _store_upload(settings, parsed, name: str) -> tuple[dict, bool]:
     """One short write transaction: nothing is computed while it holds the database."""
+    blob = parsed.to_npz_bytes()
     with write_scope(settings.resolved_database_url) as session:
-        row, created = match_store.add_match(session, parsed, name=name)
+        row, created = match_store.add_match(session, parsed, name=name, blob=blob)
         return UploadResult(match=MatchSummary.from_row(row), created=created).model_dump(mode="json"), created
 
 
