@@ -329,13 +329,35 @@ static inline uint64_t mix(int64_t key) {
     return x ^ (x >> 31);
 }
 
-static int step_key_cmp(const void *a, const void *b) {
-    /* np.lexsort((t, key)): key, then cost, then candidate order */
-    const Step *x = (const Step *)a, *y = (const Step *)b;
-    if (x->key != y->key) return x->key < y->key ? -1 : 1;
-    if (x->t != y->t) return x->t < y->t ? -1 : 1;
-    if (x->k != y->k) return x->k < y->k ? -1 : 1;
-    return x->s < y->s ? -1 : (x->s > y->s);
+/* The states of a level in key order (their keys are distinct): a bottom-up merge sort with the
+   comparison inlined -- qsort's call per comparison was a third of the kernel's time. */
+static int sort_steps(Step *a, Py_ssize_t n) {
+    Step *b = malloc(sizeof(Step) * (n + 1));
+    if (!b) return -1;
+    const Py_ssize_t RUN = 16;
+    for (Py_ssize_t lo = 0; lo < n; lo += RUN) {  /* insertion sort of runs of 16 */
+        Py_ssize_t hi = lo + RUN < n ? lo + RUN : n;
+        for (Py_ssize_t i = lo + 1; i < hi; i++) {
+            Step x = a[i];
+            Py_ssize_t j = i;
+            while (j > lo && a[j - 1].key > x.key) { a[j] = a[j - 1]; j--; }
+            a[j] = x;
+        }
+    }
+    Step *src = a, *dst = b;
+    for (Py_ssize_t w = RUN; w < n; w *= 2) {
+        for (Py_ssize_t lo = 0; lo < n; lo += 2 * w) {
+            Py_ssize_t mid = lo + w < n ? lo + w : n, hi = lo + 2 * w < n ? lo + 2 * w : n;
+            Py_ssize_t i = lo, j = mid, k = lo;
+            while (i < mid && j < hi) dst[k++] = src[j].key < src[i].key ? src[j++] : src[i++];
+            while (i < mid) dst[k++] = src[i++];
+            while (j < hi) dst[k++] = src[j++];
+        }
+        Step *t = src; src = dst; dst = t;
+    }
+    if (src != a) memcpy(a, src, sizeof(Step) * n);
+    free(b);
+    return 0;
 }
 
 typedef struct {
@@ -375,8 +397,43 @@ static PyObject *cheapest(PyObject *self, PyObject *args) {
     Py_ssize_t *table = NULL, table_alloc = 0;
     Py_ssize_t alloc = 0;
     int failed = 0, empty = 0;
+    /* The packed (SWAR) form of the bound checks, used when it fits: every count vector as one
+       uint64 of fields fw = bits + 2 wide (a count plus left * reach is at most 2n - 1 < 2^(bits+1),
+       and one guard bit on top), so "c <= hi and c + left * reach >= lo for every variable" is two
+       subtractions and two masks instead of a branch per variable -- the per-variable loop
+       mispredicted its early exits on most of the 10-20 thousand (state, segment) pairs of a
+       frame. The packed value orders count vectors as the key below does (both put variable j at
+       a higher place than j - 1, every count below its field's size), so the states come out in
+       the same order. Not used where a count is clamped (top < hi: soft requirements), where
+       the fields do not fit, or for signatures other than 0/1. */
+    int fw = bits + 2, swar = W * fw <= 64;
+    for (Py_ssize_t j = 0; j < W && swar; j++) {
+        int h = hi[j] < n ? hi[j] : (int)n;
+        swar = top[j] >= h && reach[j] >= 0 && reach[j] <= 1;
+    }
+    for (Py_ssize_t i = 0; i < S * W && swar; i++) swar = sig[i] == 0 || sig[i] == 1;
+    uint64_t G = 0, PHI = 0, PLO = 0, PREACH = 0;
+    uint64_t *psig = malloc(sizeof(uint64_t) * (S + 1)), *pk = calloc(1, sizeof(uint64_t));
+    if (!psig || !pk) failed = 1;
+    if (swar && !failed) {
+        for (Py_ssize_t j = 0; j < W; j++) {
+            int sh = (int)j * fw;
+            int h = hi[j] < n ? hi[j] : (int)n, l = lo[j] < 0 ? 0 : (lo[j] > 2 * n ? 2 * (int)n : lo[j]);
+            G |= (uint64_t)1 << (sh + fw - 1);
+            PHI |= (uint64_t)h << sh;
+            PLO |= (uint64_t)l << sh;
+            PREACH |= (uint64_t)reach[j] << sh;
+        }
+        PHI |= G;
+        for (Py_ssize_t s = 0; s < S; s++) {
+            uint64_t v = 0;
+            for (Py_ssize_t j = 0; j < W; j++) v |= (uint64_t)sig[s * W + j] << (j * fw);
+            psig[s] = v;
+        }
+    }
     for (Py_ssize_t r = 0; r < n && !failed; r++) {
         Py_ssize_t nc = 0, left = n - r - 1;
+        uint64_t LR = (uint64_t)left * PREACH;
         /* the cheapest way to each count vector: an open-addressing table keyed by the packed
            counts; among equal costs the first candidate (parent, then segment order) stays, as
            np.lexsort((t, key)) keeps it */
@@ -393,15 +450,21 @@ static PyObject *cheapest(PyObject *self, PyObject *args) {
             for (Py_ssize_t s = 0; s < S; s++) {
                 double cs = cost[r * S + s];
                 if (!isfinite(cs)) continue;
-                int fine = 1;
                 int64_t key = 0;
-                for (Py_ssize_t j = 0; j < W; j++) {
-                    int c = counts[k * W + j] + sig[s * W + j];
-                    if (c > hi[j] || c + left * reach[j] < lo[j]) { fine = 0; break; }
-                    if (c > top[j]) c = top[j];
-                    key += (int64_t)c << (j * bits);
+                if (swar) {
+                    uint64_t c = pk[k] + psig[s];
+                    if (((PHI - c) & G) != G || ((((c + LR) | G) - PLO) & G) != G) continue;
+                    key = (int64_t)c;
+                } else {
+                    int fine = 1;
+                    for (Py_ssize_t j = 0; j < W; j++) {
+                        int c = counts[k * W + j] + sig[s * W + j];
+                        if (c > hi[j] || c + left * reach[j] < lo[j]) { fine = 0; break; }
+                        if (c > top[j]) c = top[j];
+                        key += (int64_t)c << (j * bits);
+                    }
+                    if (!fine) continue;
                 }
-                if (!fine) continue;
                 double tk = total[k] + cs;
                 Py_ssize_t slot = (Py_ssize_t)(mix(key) & (uint64_t)(size - 1));
                 while (table[slot] >= 0 && cand[table[slot]].key != key) slot = (slot + 1) & (size - 1);
@@ -437,7 +500,7 @@ static PyObject *cheapest(PyObject *self, PyObject *args) {
         }
         if (failed) break;
         if (nc == 0) { empty = 1; break; }
-        qsort(cand, nc, sizeof(Step), step_key_cmp);  /* distinct keys: key order */
+        if (sort_steps(cand, nc) < 0) { failed = 1; break; }
         Py_ssize_t m = nc;
         Py_ssize_t keep = m;
         Rank *grown = realloc(rank, sizeof(Rank) * (m + 1));
@@ -451,13 +514,15 @@ static PyObject *cheapest(PyObject *self, PyObject *args) {
         int16_t *counts2 = malloc(sizeof(int16_t) * (keep * W + 1));
         double *total2 = malloc(sizeof(double) * (keep + 1));
         int64_t *path2 = malloc(sizeof(int64_t) * (keep * (r + 1) + 1));
-        if (!counts2 || !total2 || !path2) {
-            free(counts2); free(total2); free(path2);
+        uint64_t *pk2 = malloc(sizeof(uint64_t) * (keep + 1));
+        if (!counts2 || !total2 || !path2 || !pk2) {
+            free(counts2); free(total2); free(path2); free(pk2);
             failed = 1;
             break;
         }
         for (Py_ssize_t q = 0; q < keep; q++) {
             Step *c = cand + rank[q].i;
+            pk2[q] = (uint64_t)c->key;
             for (Py_ssize_t j = 0; j < W; j++) {
                 int v = counts[c->k * W + j] + sig[c->s * W + j];
                 counts2[q * W + j] = (int16_t)(v > top[j] ? top[j] : v);
@@ -466,8 +531,8 @@ static PyObject *cheapest(PyObject *self, PyObject *args) {
             memcpy(path2 + q * (r + 1), path + c->k * r, sizeof(int64_t) * r);
             path2[q * (r + 1) + r] = c->s;
         }
-        free(counts); free(total); free(path);
-        counts = counts2; total = total2; path = path2;
+        free(counts); free(total); free(path); free(pk);
+        counts = counts2; total = total2; path = path2; pk = pk2;
         K = keep;
     }
     if (failed) {
@@ -479,7 +544,7 @@ static PyObject *cheapest(PyObject *self, PyObject *args) {
         out = Py_BuildValue("(y#y#y#n)", (const char *)counts, K * W * 2, (const char *)total, K * 8,
                             (const char *)path, K * n * 8, K);
     }
-    free(cand); free(rank); free(table); free(counts); free(total); free(path);
+    free(cand); free(rank); free(table); free(counts); free(total); free(path); free(psig); free(pk);
 release:
     PyBuffer_Release(&bsig); PyBuffer_Release(&bcost); PyBuffer_Release(&blo); PyBuffer_Release(&bhi);
     PyBuffer_Release(&breach); PyBuffer_Release(&btop);
