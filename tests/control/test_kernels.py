@@ -1,12 +1,18 @@
 """The C twins of the selection (``matchlab/control/_selection.c``) return what their numpy
-references return, state for state, on random cases -- capped levels included."""
+references return, state for state, on random cases -- capped levels included; the point
+classification (``_segments.c``) returns the same bits."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+from control_frames import random_frames
 
-from matchlab.control import placement, selection
+from matchlab.concepts.catalogue.shapes import ConvexPolygon, Disc
+from matchlab.control import builtin, placement, segmentation, selection
+from matchlab.control.actions import SegmentSettings, classify, classify_numpy, probe_points, segment_actions
+from matchlab.control.segmentation import PitchModel, pitch_model
+from matchlab.model.pitch import MIROSOT_PITCH
 
 pytestmark = pytest.mark.skipif(selection._kernel is None, reason="the C kernel matchlab.control._selection is not built")
 
@@ -78,3 +84,109 @@ def test_placement_kernel_equals_numpy(monkeypatch):
             seen += 1
             assert a.segment.tolist() == b.segment.tolist() and a.cost == b.cost and a.distance == b.distance
     assert seen > 100
+
+
+_segments = pytest.mark.skipif(segmentation._kernel is None, reason="the C kernel matchlab.control._segments is not built")
+
+
+@_segments
+def test_point_classification_kernel_equals_numpy():
+    """Keys, region margins and clearances of the segment search's own points (grid, probes)
+    and of points right on the boundaries, every built-in representative, bit for bit."""
+    f = random_frames(40, seed=11)
+    s = SegmentSettings().scaled(f.pitch.length)
+    rng = np.random.default_rng(3)
+    checked = set()
+    for t in range(len(f)):
+        for rep in builtin(1 + t % 5).plays:
+            model = pitch_model(rep, f.pitch, t % 2, f.ball[t], f.home[t], f.away[t][: 1 + t % 5])
+            probes, crossings = probe_points(model, s.probe)
+            near = f.ball[t] + rng.normal(0, 0.3, (200, 2))
+            xy = np.concatenate([probes, crossings, near, f.home[t]])
+            xy = xy[model.on_field(xy)]
+            assert model.kernel_shapes is not None
+            for got, want in zip(classify(model, xy, s), classify_numpy(model, xy, s)):
+                assert got.dtype == want.dtype and got.tobytes() == want.tobytes()
+            few = xy[:: max(1, len(xy) // 7)]  # a few points: the robots, their targets
+            for got, want in zip(model.evaluate(few), model.evaluate_numpy(few)):
+                assert got.dtype == want.dtype and got.tobytes() == want.tobytes()
+            checked.add(len(model.shapes))
+    assert len(checked) > 3  # representatives of several sizes
+
+
+@_segments
+def test_point_classification_handles_complements_and_the_whole_plane():
+    rep = builtin(1).play("IN AWAY")
+    shapes = (Disc((0.0, 0.0), 0.5, outside=True), Disc((0.3, 0.1), np.inf), Disc((0.0, 0.0), np.inf, outside=True),
+              ConvexPolygon(((-1.0, -0.5), (0.0, 0.5), (-1.0, 0.5))))
+    model = PitchModel(MIROSOT_PITCH, 0, rep, np.array([np.nan, np.nan]), np.zeros((0, 2)), shapes)
+    xy = np.array([[0.0, 0.0], [0.7, 0.0], [-0.8, 0.4], [0.5, 0.0]])
+    s = SegmentSettings()
+    keys, margin, clear = classify(model, xy, s)
+    assert keys.tolist() == [0b0010, 0b0011, 0b1011, 0b0010]  # 0.5 from the centre: not strictly outside
+    # nearest boundaries: the triangle's long side, the circle, the triangle's top, the circle
+    assert margin.tolist() == pytest.approx([0.5 / 2**0.5, 0.2, 0.1, 0.0])
+    assert clear.tolist() == pytest.approx([0.5 / 2**0.5, 0.2, 0.1, 0.0])  # no ball, no opponents, lines further
+    for got, want in zip((keys, margin, clear), classify_numpy(model, xy, s)):
+        assert got.tobytes() == want.tobytes()
+
+
+@_segments
+def test_reach_and_place_kernels_equal_numpy():
+    """Segments.reach and Segments.place (the "near" placement's distances and targets) in C
+    against their numpy twins on the segments of random frames, spacing fallbacks included."""
+    f = random_frames(30, seed=21)
+    rng = np.random.default_rng(5)
+    fallbacks = 0
+    for t in range(len(f)):
+        rep = builtin(1 + t % 5).plays[t % 2]
+        model = pitch_model(rep, f.pitch, 0, f.ball[t], f.home[t], f.away[t])
+        segs = segment_actions(model, extra=f.home[t])
+        need = rng.uniform(0, 0.12, len(segs))
+        xy = np.concatenate([f.home[t], rng.uniform(-1, 1, (3, 2))])
+        assert segs.reach(xy, need).tobytes() == segs.reach_numpy(xy, need).tobytes()
+        k = int(rng.integers(1, 6))
+        chosen = rng.integers(0, len(segs), k)
+        chosen[: k // 2] = int(np.argmin(np.diff(segs.starts)))  # robots crowding a small segment
+        taken = f.home[t][: int(rng.integers(0, 3))]
+        a = segs.place(chosen, xy[:k], need[chosen], taken)
+        b = segs.place_numpy(chosen, xy[:k], need[chosen], taken)
+        assert a.tobytes() == b.tobytes()
+        given = np.concatenate([taken, a])
+        d = np.hypot(*(given[:, None, :] - given[None, :, :]).transpose(2, 0, 1))[np.triu_indices(len(given), 1)]
+        fallbacks += bool((d < segs.settings.spacing).any())
+    assert fallbacks > 3  # the too-small-to-space-out branch ran
+
+
+@_segments
+def test_controller_decides_the_same_without_its_c_kernels(monkeypatch):
+    """Whole decisions, frame after frame (the memory between frames included), with every C
+    kernel and with none: the same targets to the bit, for ours, the deep placement and the
+    thesis's method."""
+    from matchlab.control import ControllerSettings, ControlState, decide
+    from matchlab.control import actions
+
+    rng = np.random.default_rng(8)
+    f = random_frames(1, seed=9)
+    ball, home, away = f.ball[0], f.home[0], f.away[0]
+    frames = []
+    for _ in range(80):  # a drifting frame: the kept targets and plans get used
+        ball = np.clip(ball + rng.normal(0, 0.03, 2), -1.0, 1.0)
+        home = np.clip(home + rng.normal(0, 0.01, home.shape), -1.0, 0.8)
+        away = np.clip(away + rng.normal(0, 0.01, away.shape), -1.0, 0.8)
+        frames.append((ball, home, away))
+
+    def run():
+        out = []
+        for settings in (ControllerSettings(), ControllerSettings(place="deep"), ControllerSettings.thesis()):
+            for k in (1, 4):
+                state = ControlState()
+                for b, h, a in frames:
+                    d, state = decide(builtin(k), f.pitch, b, h, a, settings=settings, state=state)
+                    out.append(d.targets.tobytes())
+        return out
+
+    with_c = run()
+    for mod in (segmentation, actions, placement, selection):
+        monkeypatch.setattr(mod, "_kernel", None)
+    assert run() == with_c

@@ -28,7 +28,12 @@ from functools import lru_cache
 import numpy as np
 from scipy.spatial import Delaunay, QhullError
 
-from matchlab.control.segmentation import PitchModel, circles, pack, polygons
+from matchlab.control.segmentation import PitchModel, circles, pack, polygons, unpack
+
+try:  # pragma: no cover - which branch runs depends on the build
+    from matchlab.control import _segments as _kernel
+except ImportError:  # pragma: no cover
+    _kernel = None
 
 MIROSOT_LENGTH = 2.2  # m: the lengths of SegmentSettings are given for this pitch and scale with it
 
@@ -178,7 +183,7 @@ def _grid(half_length: float, half_width: float, step: float, inset: float) -> n
     xs = np.arange(-half_length + inset, half_length - inset + 1e-12, step)
     ys = np.arange(-half_width + inset, half_width - inset + 1e-12, step)
     gx, gy = np.meshgrid(xs, ys)
-    g = np.stack([gx.ravel(), gy.ravel()], axis=1).astype(np.float32)
+    g = np.stack([gx.ravel(), gy.ravel()], axis=1)
     g.setflags(write=False)
     return g
 
@@ -213,8 +218,7 @@ def probe_points(model: PitchModel, distance: float) -> tuple[np.ndarray, np.nda
     return np.concatenate(parts), crossings
 
 
-def clearance(model: PitchModel, xy: np.ndarray, region_margin: np.ndarray, s: SegmentSettings,
-              ball_distance: np.ndarray | None = None) -> np.ndarray:
+def clearance(model: PitchModel, xy: np.ndarray, region_margin: np.ndarray, s: SegmentSettings) -> np.ndarray:
     """(P,) m how deep each point lies: the least of its ``region_margin`` (distance to a
     region boundary), its distance to the field lines less half a robot, to an opponent less
     ``opponent_gap`` and to the ball less ``ball_gap`` (negative where a robot cannot stand or
@@ -227,9 +231,27 @@ def clearance(model: PitchModel, xy: np.ndarray, region_margin: np.ndarray, s: S
         d2 = ((x[:, None] - o[None, :, 0]) ** 2 + (y[:, None] - o[None, :, 1]) ** 2).min(axis=1)  # (P, m) at once
         np.minimum(m, np.sqrt(d2) - s.opponent_gap, out=m)
     if np.isfinite(model.ball).all():
-        bd = ball_distance if ball_distance is not None else _dist(xy, model.ball[0], model.ball[1])
-        np.minimum(m, bd - s.ball_gap, out=m)
+        np.minimum(m, _dist(xy, model.ball[0], model.ball[1]) - s.ball_gap, out=m)
     return m
+
+
+def classify(model: PitchModel, xy: np.ndarray, s: SegmentSettings) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(P,) int64 packed signatures, (P,) m region margins and (P,) m clearances of the points
+    ``xy`` (P, 2) in one pass: the segment search asks this of some 1700 points a frame
+    (the grid, the probes, the robots, last frame's targets), the largest part of a frame after
+    the search itself. In C (``_segments.c``) when it is built, else :func:`classify_numpy`:
+    the same operations in the same order, the same bits (``tests/control/test_kernels.py``)."""
+    xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+    if model.kernel_shapes is None or not np.isfinite(xy).all():
+        return classify_numpy(model, xy, s)
+    return model.classify(xy, (s.robot_half, s.opponent_gap, s.ball_gap))
+
+
+def classify_numpy(model: PitchModel, xy: np.ndarray, s: SegmentSettings):
+    """:func:`classify` in numpy (the reference of ``_segments.c``)."""
+    xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+    sig, rm = model.evaluate_numpy(xy)
+    return pack(sig), rm, clearance(model, xy, rm, s)
 
 
 @dataclass(frozen=True, eq=False)
@@ -286,12 +308,10 @@ class Segments:
 
     def locate(self, xy: np.ndarray, model: PitchModel) -> tuple[np.ndarray, np.ndarray]:
         """(k,) segment index (-1: a segment not found this frame) and (k,) clearance of points."""
-        xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
-        sig, rm = model.evaluate(xy)
-        keys = pack(sig)
+        keys, _, clear = classify(model, xy, self.settings)
         i = np.minimum(np.searchsorted(self.keys, keys), len(self.keys) - 1)
         seg = np.where(self.keys[i] == keys, i, -1)
-        return seg, clearance(model, xy, rm, self.settings)
+        return seg, clear
 
     def distances(self, xy: np.ndarray, segments: np.ndarray, deepest: int = 64,
                   need: np.ndarray | None = None) -> np.ndarray:
@@ -311,7 +331,18 @@ class Segments:
 
     def reach(self, xy: np.ndarray, need: np.ndarray) -> np.ndarray:
         """(k, S) m from each point to the nearest point of each segment at least ``need`` (S,)
-        m deep (its deepest point if none is)."""
+        m deep (its deepest point if none is); in C when it is built, else :meth:`reach_numpy`."""
+        xy = np.ascontiguousarray(xy, dtype=np.float64).reshape(-1, 2)
+        if _kernel is None:
+            return self.reach_numpy(xy, need)
+        need = np.ascontiguousarray(need, dtype=np.float64)
+        got = _kernel.reach(np.ascontiguousarray(self.points, dtype=np.float64),
+                            np.ascontiguousarray(self.margin, dtype=np.float64), len(self.points),
+                            np.ascontiguousarray(self.starts, dtype=np.int64), need, len(self), xy, len(xy))
+        return np.frombuffer(got, dtype=np.float64).reshape(len(xy), len(self))
+
+    def reach_numpy(self, xy: np.ndarray, need: np.ndarray) -> np.ndarray:
+        """:meth:`reach` in numpy (the reference of ``_segments.c``)."""
         xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
         owner = np.repeat(np.arange(len(self)), np.diff(self.starts))
         deep = self.margin >= need[owner]
@@ -322,9 +353,34 @@ class Segments:
         return np.minimum.reduceat(d, first, axis=1)
 
     def _deep(self, sl: slice, need: float) -> int:
-        """How many of a segment's points (deepest first) lie at least ``need`` deep (at least 1)."""
-        m = self.margin[sl]
-        return max(1, int(np.searchsorted(-m, -need, side="right")))
+        """How many of a segment's points (deepest first) lie at least ``need`` deep (at least 1;
+        counted, not bisected: the points are in depth order only to the sort key's resolution)."""
+        return max(1, int(np.count_nonzero(self.margin[sl] >= need)))
+
+    def place(self, segments: np.ndarray, xy: np.ndarray, need: np.ndarray, taken: np.ndarray) -> np.ndarray:
+        """(k, 2) targets for k robots in turn: robot r at ``xy[r]`` gets :meth:`nearest` in
+        segment ``segments[r]``, ``need[r]`` deep, away from ``taken`` (T, 2) and the targets
+        given before it. In C when it is built (one call instead of k), else in numpy."""
+        segments = np.ascontiguousarray(segments, dtype=np.int64)
+        xy = np.ascontiguousarray(xy, dtype=np.float64).reshape(-1, 2)
+        need = np.ascontiguousarray(need, dtype=np.float64)
+        taken = np.ascontiguousarray(taken, dtype=np.float64).reshape(-1, 2)
+        if _kernel is None:
+            return self.place_numpy(segments, xy, need, taken)
+        got = _kernel.place(np.ascontiguousarray(self.points, dtype=np.float64),
+                            np.ascontiguousarray(self.margin, dtype=np.float64), len(self.points),
+                            np.ascontiguousarray(self.starts, dtype=np.int64), len(self), float(self.settings.spacing),
+                            segments, xy, need, len(segments), taken, len(taken))
+        return np.frombuffer(got, dtype=np.float64).reshape(-1, 2)
+
+    def place_numpy(self, segments: np.ndarray, xy: np.ndarray, need: np.ndarray, taken: np.ndarray) -> np.ndarray:
+        """:meth:`place` in numpy (the reference of ``_segments.c``)."""
+        given = [q for q in np.asarray(taken, dtype=np.float64).reshape(-1, 2)]
+        out = np.empty((len(segments), 2))
+        for r, g in enumerate(segments):
+            out[r] = self.nearest(int(g), xy[r], float(need[r]), np.asarray(given).reshape(-1, 2))
+            given.append(out[r])
+        return out
 
     def nearest(self, s: int, xy: np.ndarray, need: float, taken: np.ndarray) -> np.ndarray:
         """(2,) the point of segment ``s`` nearest ``xy`` that lies ``need`` deep and at least
@@ -349,16 +405,6 @@ def _dist(xy: np.ndarray, cx: float, cy: float) -> np.ndarray:
     return np.sqrt((xy[:, 0] - cx) ** 2 + (xy[:, 1] - cy) ** 2)
 
 
-@lru_cache(maxsize=16)
-def _grid_distances(half_length: float, half_width: float, step: float, inset: float) -> dict:
-    """Distances from the grid points to both goal centres, which every frame reuses."""
-    g = _grid(half_length, half_width, step, inset)
-    out = {(x, 0.0): _dist(g, x, 0.0) for x in (-half_length, half_length)}
-    for d in out.values():
-        d.setflags(write=False)
-    return out
-
-
 def _sort_key(keys: np.ndarray, margin: np.ndarray, length: float) -> np.ndarray:
     """One int64 per point ordering by signature, then deepest first (signatures of <= 41 bits)."""
     q = np.clip((length - margin) / (2 * length) * (1 << 21), 0, (1 << 21) - 1).astype(np.int64)
@@ -376,23 +422,16 @@ def segment_actions(model: PitchModel, settings: SegmentSettings = SegmentSettin
     probes = probes[model.on_field(probes)]
     extra = np.zeros((0, 2)) if extra is None else np.asarray(extra, dtype=np.float64).reshape(-1, 2)
     extra_ok = model.on_field(extra)
-    more = np.concatenate([probes, extra[extra_ok]]).astype(np.float32)
-    pts = np.concatenate([grid, more])
-    cached = _grid_distances(pitch.half_length, pitch.half_width, s.grid, s.robot_half)
-    known = {c: np.concatenate([cached[c], _dist(more, *c)]) for c in model.centres() if c in cached}
-    ball = (float(model.ball[0]), float(model.ball[1]))
-    if ball not in known:
-        known[ball] = _dist(pts, *ball)
-    sig, rm = model.evaluate(pts, known)
-    keys = pack(sig)
+    pts = np.concatenate([grid, probes, extra[extra_ok]])
+    keys, rm, margin = classify(model, pts, s)
     # a point on a boundary (a probe at the ball, which is a corner of the goal triangle) has a
     # signature no robot could hold; such degenerate "segments" are not offered
     solid = rm > s.boundary
     tail = len(pts) - int(extra_ok.sum())
     extra_solid = solid[tail:]
-    pts, keys, rm = pts[solid], keys[solid], rm[solid]
-    margin = clearance(model, pts, rm, s, known[ball][solid])
-    if sig.shape[1] <= 41:
+    pts, keys, margin = pts[solid], keys[solid], margin[solid]
+    R = model.n_regions
+    if R <= 41:
         order = np.argsort(_sort_key(keys, margin, pitch.length))
     else:
         order = np.lexsort((-margin, keys))
@@ -408,6 +447,6 @@ def segment_actions(model: PitchModel, settings: SegmentSettings = SegmentSettin
     if n_kept:
         extra_segment[kept] = np.searchsorted(seg_keys, keys[len(keys) - n_kept:])
         extra_margin[kept] = margin[len(keys) - n_kept:]
-    effect = ((seg_keys[:, None] >> np.arange(sig.shape[1], dtype=np.int64)) & 1).astype(bool)
-    return Segments(seg_keys, effect, pts[heads].astype(np.float64), margin[heads], pts[order], margin[order],
+    effect = unpack(seg_keys, R)
+    return Segments(seg_keys, effect, pts[heads], margin[heads], pts[order], margin[order],
                     starts, vertices, s, extra_segment, extra_margin)

@@ -34,9 +34,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from matchlab.control.actions import clearance
+from matchlab.control.actions import classify
 from matchlab.control.inputs import Observation, observe, track
-from matchlab.control.segmentation import PitchModel, pitch_model
+from matchlab.control.segmentation import PitchModel, pitch_model, unpack
 from matchlab.control.settings import AIMS, SELECTIONS, TARGETS, ControllerSettings, ControlState
 from matchlab.control.steps import aim, delaunay_step, segments_step, still_good
 from matchlab.control.strategy import PlayRepresentative, Strategy
@@ -134,8 +134,9 @@ def decide(strategy: Strategy, pitch: Pitch, ball, home, away, *, t: float | Non
     slots = np.flatnonzero(obs.usable)[: len(points)]
     targets[slots] = points
     placed[slots] = True
-    sig, rm = model.evaluate(points)
-    counts = sig.sum(axis=0).astype(np.int64)
+    seg_settings = settings.segments.scaled(pitch.length)
+    point_keys, _, clear = classify(model, points, seg_settings)
+    counts = unpack(point_keys, model.n_regions).sum(axis=0).astype(np.int64)
     met = rep.met(counts, len(points))
     decision = Decision(rep.play, rep, targets, placed, counts, met, candidates, vertices, model, used,
                         settings.method, None, obs.problems, complete, kept is not None)
@@ -143,7 +144,7 @@ def decide(strategy: Strategy, pitch: Pitch, ball, home, away, *, t: float | Non
     if kept is not None and state.depth is not None:
         depth = state.depth  # a kept target keeps the depth it was chosen with
     elif settings.hysteresis:
-        depth[slots] = clearance(model, points, rm, settings.segments.scaled(pitch.length))
+        depth[slots] = clear
     return decision, ControlState(state.frame + 1, rep.play, targets, tuple(sorted(keys)), ball_track, searched, best,
                                   depth)
 

@@ -22,6 +22,11 @@ from matchlab.concepts.catalogue.shapes import ConvexPolygon, Disc, Shape, box
 from matchlab.control.strategy import PlayRepresentative
 from matchlab.model.pitch import Pitch
 
+try:  # pragma: no cover - which branch runs depends on the build
+    from matchlab.control import _segments as _kernel
+except ImportError:  # pragma: no cover
+    _kernel = None
+
 
 @dataclass(frozen=True, eq=False)
 class PitchModel:
@@ -61,18 +66,67 @@ class PitchModel:
             out = np.minimum(out, s.boundary_distance(xy))
         return out
 
-    def evaluate(self, xy: np.ndarray, known: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """(P, R) signatures and (P,) region margins of the points (P, 2) in one pass: the
-        distance to each distinct disc centre (ball, goals) is computed once, not per region;
-        ``known`` maps a centre to distances already computed for these points."""
+    def evaluate(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(P, R) signatures and (P,) region margins of the points (P, 2), in C
+        (``_segments.c``) when it is built, else :meth:`evaluate_numpy` (the same bits)."""
+        xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+        if self.kernel_shapes is None or not np.isfinite(xy).all():
+            return self.evaluate_numpy(xy)
+        keys, margin, _ = self.classify(xy, (0.0, 0.0, 0.0))
+        return unpack(keys, self.n_regions), margin
+
+    def classify(self, xy: np.ndarray, gaps: tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(P,) int64 packed signatures (:func:`pack`), (P,) region margins and (P,) clearances
+        of the finite points ``xy`` (P, 2) in one pass of the C kernel (callers check
+        :attr:`kernel_shapes` first; :func:`matchlab.control.actions.classify` is the numpy
+        twin's side). ``gaps``: half a robot kept off the field lines, the opponent gap and
+        the ball gap of :func:`matchlab.control.actions.clearance`, m."""
+        discs, column, outside, edges, owner = self.kernel_shapes
+        xy = np.ascontiguousarray(xy, dtype=np.float64).reshape(-1, 2)
+        lines = np.array([self.pitch.half_length, self.pitch.half_width, *gaps], dtype=np.float64)
+        opp = np.ascontiguousarray(self.opponents, dtype=np.float64).reshape(-1, 2)
+        ball = np.ascontiguousarray(self.ball, dtype=np.float64).reshape(2)
+        keys, margin, clear = _kernel.classify(xy, len(xy), discs, column, outside, len(column), edges, owner,
+                                               len(owner), self.n_regions, lines, opp, len(opp), ball)
+        return (np.frombuffer(keys, dtype=np.int64), np.frombuffer(margin, dtype=np.float64),
+                np.frombuffer(clear, dtype=np.float64))
+
+    @cached_property
+    def kernel_shapes(self):
+        """The regions as ``_segments.c`` takes them: (D, 3) discs (centre, radius), (D,) their
+        regions, (D,) uint8 complements; (Q, 4) polygon sides (start, end), (Q,) their regions.
+        None when the kernel is not built or cannot take them (more than 62 regions, a polygon
+        without vertices, which holds every point)."""
+        if _kernel is None or self.n_regions > 62:
+            return None
+        discs, column, outside, edges, owner = [], [], [], [], []
+        for j, sh in enumerate(self.shapes):
+            if isinstance(sh, Disc):
+                discs.append((sh.centre[0], sh.centre[1], sh.radius))
+                column.append(j)
+                outside.append(sh.outside)
+            else:
+                if not sh.vertices:
+                    return None
+                a, b = sh.edges()
+                edges.append(np.concatenate([a, b], axis=1))
+                owner.extend([j] * len(a))
+        return (np.array(discs, dtype=np.float64).reshape(-1, 3), np.array(column, dtype=np.int64),
+                np.array(outside, dtype=np.uint8),
+                np.ascontiguousarray(np.concatenate(edges) if edges else np.zeros((0, 4)), dtype=np.float64),
+                np.array(owner, dtype=np.int64))
+
+    def evaluate_numpy(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`evaluate` in numpy (the reference of ``_segments.c``), in one pass: the
+        distance to each distinct disc centre (ball, goals) is computed once, not per region."""
         xy = np.asarray(xy).reshape(-1, 2)
         if xy.dtype.kind != "f":
             xy = xy.astype(np.float64)
-        if len(xy) <= 16 and not known and xy.dtype == np.float64:
+        if len(xy) <= 16 and xy.dtype == np.float64:
             return self._evaluate_few(xy)
         sig = np.empty((len(xy), len(self.shapes)), dtype=bool)
         margin = np.full(len(xy), np.inf, dtype=xy.dtype)
-        dist = dict(known or {})
+        dist = {}
         for j, s in enumerate(self.shapes):
             if isinstance(s, Disc):
                 d = dist.get(s.centre)
@@ -135,9 +189,6 @@ class PitchModel:
         return PitchModel(self.pitch, self.team, self.representative, self.ball, self.opponents,
                           self.shapes + later.shapes)
 
-    def centres(self) -> set[tuple[float, float]]:
-        return {s.centre for s in self.shapes if isinstance(s, Disc)}
-
     def on_field(self, xy: np.ndarray, inset: float = 0.0) -> np.ndarray:
         """(P,) bool: inside the field lines shrunk by ``inset`` m."""
         xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
@@ -169,6 +220,11 @@ def circles(shapes: tuple[Shape, ...]) -> tuple[np.ndarray, np.ndarray]:
 
 def polygons(shapes: tuple[Shape, ...]) -> list[ConvexPolygon]:
     return [s for s in shapes if isinstance(s, ConvexPolygon)]
+
+
+def unpack(keys: np.ndarray, R: int) -> np.ndarray:
+    """(P,) int64 keys -> (P, R) bool signatures (the inverse of :func:`pack`)."""
+    return ((np.asarray(keys, dtype=np.int64)[:, None] >> np.arange(R, dtype=np.int64)) & 1).astype(bool)
 
 
 def pack(signatures: np.ndarray) -> np.ndarray:

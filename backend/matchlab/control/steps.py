@@ -12,11 +12,11 @@ from dataclasses import replace
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from matchlab.control.actions import Actions, Segments, clearance, delaunay_actions, segment_actions
+from matchlab.control.actions import Actions, Segments, classify, delaunay_actions, segment_actions
 from matchlab.control.assignment import assign, assign_grouped, distances, movement
 from matchlab.control.inputs import Observation
 from matchlab.control.placement import cheapest
-from matchlab.control.segmentation import PitchModel, pack
+from matchlab.control.segmentation import PitchModel, unpack
 from matchlab.control.selection import Plan, exact, greedy
 from matchlab.control.settings import ControllerSettings, ControlState
 from matchlab.control.strategy import PlayRepresentative
@@ -151,8 +151,9 @@ def still_good(model: PitchModel, robots: np.ndarray, obs: Observation, s: Contr
     mine = prev.targets[obs.usable]
     if len(mine) != len(robots) or not np.isfinite(mine).all():
         return None
-    sig, rm = model.evaluate(mine)
-    counts = sig.sum(axis=0)
+    s_seg = s.segments.scaled(model.pitch.length)
+    keys, _, clear = classify(model, mine, s_seg)
+    counts = unpack(keys, model.n_regions).sum(axis=0)
     n = len(robots)
     if not model.representative.met(counts, n).all():
         return None
@@ -162,9 +163,9 @@ def still_good(model: PitchModel, robots: np.ndarray, obs: Observation, s: Contr
     # deep enough: keep_margin, or half as deep as when it was chosen if that was less
     chosen = prev.depth[obs.usable] if prev.depth is not None else np.full(len(mine), np.inf)
     floor = np.minimum(s.keep_margin * scale, 0.5 * np.where(np.isnan(chosen), np.inf, chosen))
-    if (clearance(model, mine, rm, s.segments.scaled(model.pitch.length)) < floor).any():
+    if (clear < floor).any():
         return None
-    return mine, pack(sig)
+    return mine, keys
 
 
 def _segment_cost(segs: Segments, model: PitchModel, robots: np.ndarray, used: np.ndarray,
@@ -292,14 +293,11 @@ def _place(segs: Segments, model: PitchModel, robots: np.ndarray, segment: np.nd
     the targets already given (the cheapest first)."""
     need = _near_need(segs, model, s)
     out = np.empty((len(robots), 2))
-    for r in np.flatnonzero(how == 1):
-        out[r] = mine[r]
-    for r in np.flatnonzero(how == 2):
-        out[r] = robots[r]
-    taken = [out[r] for r in np.flatnonzero(how < 3)]
+    if (how == 1).any():
+        out[how == 1] = mine[how == 1]
+    out[how == 2] = robots[how == 2]
     rest = np.flatnonzero(how == 3)
-    for r in rest[np.argsort(cost[rest], kind="stable")]:
-        g = int(segment[r])
-        out[r] = segs.nearest(g, robots[r], float(need[g]), np.asarray(taken).reshape(-1, 2))
-        taken.append(out[r])
+    if len(rest):
+        order = rest[np.argsort(cost[rest], kind="stable")]
+        out[order] = segs.place(segment[order], robots[order], need[segment[order]], out[how < 3])
     return out, segs.keys[segment]

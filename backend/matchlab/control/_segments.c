@@ -1,0 +1,264 @@
+/*
+ * The point classification of matchlab/control/actions.py (classify) and segmentation.py
+ * (PitchModel.evaluate) in C: for every point the controller's segment search looks at (about
+ * 1700 a frame: the grid, the probes, the robots and last frame's targets), its signature (which
+ * regions hold it, packed into an int64 key as segmentation.pack packs it), its distance to the
+ * nearest region boundary, and its clearance (actions.clearance: that distance, the field lines
+ * less half a robot, the opponents and the ball less their gaps). It exists for the per-frame
+ * budget: numpy spent a third of a segment search on these few passes over the points, one
+ * temporary array per region and opponent, and a tenth of a millisecond on each few points.
+ *
+ * Each value is computed with the same operations in the same order as the numpy twins
+ * (actions.classify_numpy, PitchModel.evaluate_numpy), so they agree bit for bit
+ * (tests/control/test_kernels.py); setup.py builds this file with -ffp-contract=off so that no
+ * multiply-add is fused.
+ *
+ * classify(xy, P, discs, column, outside, D, edges, owner, Q, R, lines, opponents, M, ball)
+ *   xy:        bytes of P * 2 float64, the points;
+ *   discs:     bytes of D * 3 float64 (centre x, centre y, radius; an infinite radius is the
+ *              whole plane), column: D int64 the region of each disc, outside: D uint8 (the
+ *              disc's complement);
+ *   edges:     bytes of Q * 4 float64 (ax, ay, bx, by) the sides of the convex polygons,
+ *              owner: Q int64 the region of each side (a polygon's sides are consecutive);
+ *   R:         regions (at most 62);
+ *   lines:     bytes of 5 float64 (half length, half width, robot half width, opponent gap,
+ *              ball gap);
+ *   opponents: bytes of M * 2 float64; ball: bytes of 2 float64 (NaN: no ball).
+ * -> (keys: bytes of P int64, region margin: bytes of P float64, clearance: bytes of P float64)
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+
+static PyObject *classify(PyObject *self, PyObject *args) {
+    Py_buffer bxy, bdisc, bcol, bout, bedge, bown, blines, bopp, bball;
+    Py_ssize_t P, D, Q, R, M;
+    if (!PyArg_ParseTuple(args, "y*ny*y*y*ny*y*nny*y*ny*", &bxy, &P, &bdisc, &bcol, &bout, &D, &bedge, &bown, &Q, &R,
+                          &blines, &bopp, &M, &bball))
+        return NULL;
+    PyObject *out = NULL, *kb = NULL, *mb = NULL, *cb = NULL;
+    if (bxy.len != P * 16 || bdisc.len != D * 24 || bcol.len != D * 8 || bout.len != D || bedge.len != Q * 32 ||
+        bown.len != Q * 8 || blines.len != 40 || bopp.len != M * 16 || bball.len != 16 || R < 0 || R > 62 || P < 0) {
+        PyErr_SetString(PyExc_ValueError, "classify: inconsistent sizes");
+        goto release;
+    }
+    const double *xy = bxy.buf, *disc = bdisc.buf, *edge = bedge.buf, *lines = blines.buf, *opp = bopp.buf,
+                 *ball = bball.buf;
+    const int64_t *col = bcol.buf, *own = bown.buf;
+    const uint8_t *outside = bout.buf;
+    for (Py_ssize_t i = 0; i < D; i++)
+        if (col[i] < 0 || col[i] >= R) { PyErr_SetString(PyExc_ValueError, "classify: disc region out of range"); goto release; }
+    for (Py_ssize_t i = 0; i < Q; i++)
+        if (own[i] < 0 || own[i] >= R) { PyErr_SetString(PyExc_ValueError, "classify: side region out of range"); goto release; }
+    kb = PyBytes_FromStringAndSize(NULL, P * 8);
+    mb = PyBytes_FromStringAndSize(NULL, P * 8);
+    cb = PyBytes_FromStringAndSize(NULL, P * 8);
+    if (!kb || !mb || !cb) goto release;
+    int64_t *keys = (int64_t *)PyBytes_AS_STRING(kb);
+    double *margin = (double *)PyBytes_AS_STRING(mb), *clear = (double *)PyBytes_AS_STRING(cb);
+    const double hl = lines[0], hw = lines[1], rh = lines[2], og = lines[3], bg = lines[4];
+    const int has_ball = isfinite(ball[0]) && isfinite(ball[1]);
+    for (Py_ssize_t p = 0; p < P; p++) {
+        const double x = xy[2 * p], y = xy[2 * p + 1];
+        int64_t key = 0;
+        double m = INFINITY;
+        for (Py_ssize_t i = 0; i < D; i++) {
+            const double cx = disc[3 * i], cy = disc[3 * i + 1], r = disc[3 * i + 2];
+            const double d = sqrt((x - cx) * (x - cx) + (y - cy) * (y - cy));
+            const int in = outside[i] ? d > r : d < r;
+            key |= (int64_t)in << col[i];
+            if (isfinite(r)) {
+                const double b = fabs(d - r);
+                if (b < m) m = b;
+            }
+        }
+        for (Py_ssize_t q0 = 0; q0 < Q;) {  /* one polygon: its run of sides */
+            Py_ssize_t q1 = q0;
+            while (q1 < Q && own[q1] == own[q0]) q1++;
+            int neg = 0, pos = 0;
+            for (Py_ssize_t q = q0; q < q1; q++) {
+                const double ax = edge[4 * q], ay = edge[4 * q + 1], dx = edge[4 * q + 2] - ax, dy = edge[4 * q + 3] - ay;
+                const double cross = dx * (y - ay) - dy * (x - ax);
+                neg |= cross < 0;
+                pos |= cross > 0;
+                const double L2 = dx * dx + dy * dy;
+                double u = 0.0;
+                if (L2 > 0) {
+                    u = ((x - ax) * dx + (y - ay) * dy) / L2;
+                    u = u < 0.0 ? 0.0 : (u > 1.0 ? 1.0 : u);
+                }
+                const double ex = x - ax - u * dx, ey = y - ay - u * dy;
+                const double b = sqrt(ex * ex + ey * ey);
+                if (b < m) m = b;
+            }
+            key |= (int64_t)(!(neg && pos)) << own[q0];
+            q0 = q1;
+        }
+        keys[p] = key;
+        margin[p] = m;
+        double c = m, v = hl - rh - fabs(x);
+        if (v < c) c = v;
+        v = hw - rh - fabs(y);
+        if (v < c) c = v;
+        if (M > 0) {
+            double d2 = INFINITY;
+            for (Py_ssize_t o = 0; o < M; o++) {
+                const double ox = x - opp[2 * o], oy = y - opp[2 * o + 1];
+                const double e = ox * ox + oy * oy;
+                if (e < d2) d2 = e;
+            }
+            v = sqrt(d2) - og;
+            if (v < c) c = v;
+        }
+        if (has_ball) {
+            const double bx = x - ball[0], by = y - ball[1];
+            v = sqrt(bx * bx + by * by) - bg;
+            if (v < c) c = v;
+        }
+        clear[p] = c;
+    }
+    out = PyTuple_Pack(3, kb, mb, cb);
+release:
+    Py_XDECREF(kb); Py_XDECREF(mb); Py_XDECREF(cb);
+    PyBuffer_Release(&bxy); PyBuffer_Release(&bdisc); PyBuffer_Release(&bcol); PyBuffer_Release(&bout);
+    PyBuffer_Release(&bedge); PyBuffer_Release(&bown); PyBuffer_Release(&blines); PyBuffer_Release(&bopp);
+    PyBuffer_Release(&bball);
+    return out;
+}
+
+/*
+ * reach(points, margin, P, starts, need, S, xy, k) -> bytes of k * S float64: actions.Segments.reach,
+ * from each of the k points xy to the nearest point of each segment lying need[s] deep (its
+ * deepest, the first of its run, whatever its depth). points: P * 2 float64 grouped by segment
+ * (starts: S + 1 int64), margin: P float64; need: S float64.
+ */
+static PyObject *reach(PyObject *self, PyObject *args) {
+    Py_buffer bp, bm, bs, bn, bx;
+    Py_ssize_t P, S, k;
+    if (!PyArg_ParseTuple(args, "y*y*ny*y*ny*n", &bp, &bm, &P, &bs, &bn, &S, &bx, &k)) return NULL;
+    PyObject *out = NULL;
+    const double *pts = bp.buf, *margin = bm.buf, *need = bn.buf, *xy = bx.buf;
+    const int64_t *starts = bs.buf;
+    if (bp.len != P * 16 || bm.len != P * 8 || bs.len != (S + 1) * 8 || bn.len != S * 8 || bx.len != k * 16 || S < 0 ||
+        k < 0 || (S > 0 && (starts[0] < 0 || starts[S] > P))) {
+        PyErr_SetString(PyExc_ValueError, "reach: inconsistent sizes");
+        goto release;
+    }
+    for (Py_ssize_t s = 0; s < S; s++)
+        if (starts[s + 1] <= starts[s]) { PyErr_SetString(PyExc_ValueError, "reach: an empty segment"); goto release; }
+    out = PyBytes_FromStringAndSize(NULL, k * S * 8);
+    if (!out) goto release;
+    double *d = (double *)PyBytes_AS_STRING(out);
+    for (Py_ssize_t r = 0; r < k; r++) {
+        const double x = xy[2 * r], y = xy[2 * r + 1];
+        for (Py_ssize_t s = 0; s < S; s++) {
+            double best = INFINITY;
+            for (Py_ssize_t i = starts[s]; i < starts[s + 1]; i++) {
+                if (i > starts[s] && !(margin[i] >= need[s])) continue;
+                const double dx = x - pts[2 * i], dy = y - pts[2 * i + 1];
+                const double e = sqrt(dx * dx + dy * dy);
+                if (e < best) best = e;
+            }
+            d[r * S + s] = best;
+        }
+    }
+release:
+    PyBuffer_Release(&bp); PyBuffer_Release(&bm); PyBuffer_Release(&bs); PyBuffer_Release(&bn); PyBuffer_Release(&bx);
+    return out;
+}
+
+/*
+ * place(points, margin, P, starts, S, spacing, segment, xy, need, k, taken, T) -> bytes of k * 2 float64:
+ * steps._place's loop over the robots sent to the nearest deep point of their segment (in the
+ * order given), each Segments.nearest with the targets given so far (taken: T * 2 float64 first,
+ * then those placed here): the point of segment[r] nearest xy[r] among its first points lying
+ * need[r] deep (at least its deepest) that is spacing or more from every target given; failing
+ * that, its first point (deepest first) that far from them, else the one furthest from them.
+ */
+static PyObject *place(PyObject *self, PyObject *args) {
+    Py_buffer bp, bm, bs, bg, bx, bn, bt;
+    Py_ssize_t P, S, k, T;
+    double spacing;
+    if (!PyArg_ParseTuple(args, "y*y*ny*ndy*y*y*ny*n", &bp, &bm, &P, &bs, &S, &spacing, &bg, &bx, &bn, &k, &bt, &T))
+        return NULL;
+    PyObject *out = NULL;
+    double *given = NULL;
+    const double *pts = bp.buf, *margin = bm.buf, *xy = bx.buf, *need = bn.buf, *taken0 = bt.buf;
+    const int64_t *starts = bs.buf, *segment = bg.buf;
+    if (bp.len != P * 16 || bm.len != P * 8 || bs.len != (S + 1) * 8 || bg.len != k * 8 || bx.len != k * 16 ||
+        bn.len != k * 8 || bt.len != T * 16 || S < 0 || k < 0 || T < 0) {
+        PyErr_SetString(PyExc_ValueError, "place: inconsistent sizes");
+        goto release;
+    }
+    for (Py_ssize_t r = 0; r < k; r++) {
+        int64_t g = segment[r];
+        if (g < 0 || g >= S || starts[g] < 0 || starts[g + 1] > P || starts[g + 1] <= starts[g]) {
+            PyErr_SetString(PyExc_ValueError, "place: a segment out of range or empty");
+            goto release;
+        }
+    }
+    given = malloc(sizeof(double) * 2 * (T + k + 1));
+    out = PyBytes_FromStringAndSize(NULL, k * 16);
+    if (!given || !out) { Py_CLEAR(out); PyErr_NoMemory(); goto release; }
+    double *res = (double *)PyBytes_AS_STRING(out);
+    Py_ssize_t n = T;
+    for (Py_ssize_t i = 0; i < 2 * T; i++) given[i] = taken0[i];
+    for (Py_ssize_t r = 0; r < k; r++) {
+        const Py_ssize_t a = starts[segment[r]], b = starts[segment[r] + 1];
+        Py_ssize_t deep = 0;
+        for (Py_ssize_t i = a; i < b; i++) deep += margin[i] >= need[r];
+        if (deep < 1) deep = 1;
+        const double x = xy[2 * r], y = xy[2 * r + 1];
+        Py_ssize_t best = -1;
+        double bestd = INFINITY;
+        for (Py_ssize_t i = a; i < a + deep; i++) {
+            double g2 = INFINITY;
+            for (Py_ssize_t t = 0; t < n; t++) {
+                const double dx = pts[2 * i] - given[2 * t], dy = pts[2 * i + 1] - given[2 * t + 1];
+                const double e = dx * dx + dy * dy;
+                if (e < g2) g2 = e;
+            }
+            if (!(sqrt(g2) >= spacing)) continue;
+            const double dx = pts[2 * i] - x, dy = pts[2 * i + 1] - y;
+            const double d = sqrt(dx * dx + dy * dy);
+            if (d < bestd) { bestd = d; best = i; }
+        }
+        if (best < 0) {  /* Segments.targets over the whole segment: deepest first, else furthest */
+            Py_ssize_t far = a;
+            double far_gap = -INFINITY;
+            for (Py_ssize_t i = a; i < b; i++) {
+                double gap = INFINITY;
+                for (Py_ssize_t t = 0; t < n; t++) {
+                    const double dx = pts[2 * i] - given[2 * t], dy = pts[2 * i + 1] - given[2 * t + 1];
+                    const double e = sqrt(dx * dx + dy * dy);
+                    if (e < gap) gap = e;
+                }
+                if (gap >= spacing) { best = i; break; }
+                if (gap > far_gap) { far_gap = gap; far = i; }
+            }
+            if (best < 0) best = far;
+        }
+        res[2 * r] = given[2 * n] = pts[2 * best];
+        res[2 * r + 1] = given[2 * n + 1] = pts[2 * best + 1];
+        n++;
+    }
+release:
+    free(given);
+    PyBuffer_Release(&bp); PyBuffer_Release(&bm); PyBuffer_Release(&bs); PyBuffer_Release(&bg); PyBuffer_Release(&bx);
+    PyBuffer_Release(&bn); PyBuffer_Release(&bt);
+    return out;
+}
+
+static PyMethodDef methods[] = {
+    {"place", place, METH_VARARGS, "the nearest deep points of their segments for robots in turn (steps._place)"},
+    {"classify", classify, METH_VARARGS, "signatures, region margins and clearances of points (actions.classify)"},
+    {"reach", reach, METH_VARARGS, "from points to the nearest deep enough point of every segment (Segments.reach)"},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_segments", "the controller's point classification", -1,
+                                    methods};
+
+PyMODINIT_FUNC PyInit__segments(void) { return PyModule_Create(&module); }
