@@ -99,6 +99,12 @@ def test_bad_settings_are_refused():
         ControllerSettings(team=2)
 
 
+def test_the_method_names_a_placement_other_than_the_default():
+    assert ControllerSettings().method == "exact+segments+hysteresis"
+    assert ControllerSettings(place="deep").method == "exact+segments+hysteresis+deep"
+    assert ControllerSettings.thesis(place="deep").method == "greedy+delaunay"  # Delaunay targets place no robot
+
+
 def _drive(settings, frames=90, seed=21):
     """Robots that move at most 3 cm a frame towards their targets while the ball rolls."""
     f = random_frames(1, seed=seed)

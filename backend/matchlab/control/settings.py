@@ -67,7 +67,11 @@ class ControllerSettings:
 
     @property
     def method(self) -> str:
-        return f"{self.selection}+{self.targets}" + ("+hysteresis" if self.hysteresis else "")
+        """What names a controlled match: selection, targets, memory, and the placement when it
+        is not the default least-movement one (the segment targets' only; the Delaunay
+        pipeline places no robot by its segment)."""
+        deep = self.targets == "segments" and self.place != "near"
+        return f"{self.selection}+{self.targets}" + ("+hysteresis" if self.hysteresis else "") + ("+deep" if deep else "")
 
     def to_dict(self) -> dict:
         return asdict(self)
