@@ -155,3 +155,11 @@ def test_cli_match_stores_a_controlled_match(tmp_path):
     assert d["method"] == "greedy+delaunay" and d["created"] and d["match_id"] == 1
     assert {r["play"] for r in d["reproduction"]} == {"IN HOME", "IN AWAY"}
     assert d["latency"]["frames"] == d["frames"] - 1  # the last frame ends the match before the teams act
+
+
+def test_cli_match_takes_the_switch_zone(tmp_path):
+    p = _cli("control", "match", "--strategy", "2", "--minutes", "0.05", "--switch-zone", "0.25", "--json")
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout)["method"] == "exact+segments+hysteresis+switch0.25"
+    bad = _cli("control", "match", "--strategy", "2", "--minutes", "0.05", "--switch-zone", "-1")
+    assert bad.returncode != 0 and "switch_zone must be >= 0" in bad.stderr

@@ -8,7 +8,7 @@
 
 ``--method ours`` (exact selection on segment targets with hysteresis) or ``thesis`` (Listing
 5.4's greedy on Listing 5.2's Delaunay targets); ``--selection``, ``--targets``,
-``--hysteresis/--no-hysteresis``, ``--predict``, ``--aim`` and ``--place`` change one part of it.
+``--hysteresis/--no-hysteresis``, ``--predict``, ``--aim``, ``--place`` and ``--switch-zone`` change one part of it.
 """
 
 from __future__ import annotations
@@ -33,15 +33,18 @@ Hysteresis = Annotated[Optional[bool], typer.Option("--hysteresis/--no-hysteresi
 Predict = Annotated[Optional[float], typer.Option(help="s of ball prediction (0: off)")]
 Aim = Annotated[Optional[str], typer.Option(help="exact selection stays close to: slack or values")]
 Place = Annotated[Optional[str], typer.Option(help="where in its segment a robot goes: near (least movement) or deep")]
+SwitchZone = Annotated[Optional[float], typer.Option(help="m: with the ball this near the halfway line, the other "
+                                                          "representative is a soft second aim (0: off)")]
 
 
-def _settings(method: str, selection, targets, hysteresis, predict, aim, team: int = 0, place=None):
+def _settings(method: str, selection, targets, hysteresis, predict, aim, team: int = 0, place=None, switch_zone=None):
     from matchlab.services.control import METHODS
 
     if method not in METHODS:
         raise AnalysisError(f"unknown method {method!r} ({', '.join(METHODS)})")
     changes = {k: v for k, v in (("selection", selection), ("targets", targets), ("hysteresis", hysteresis),
-                                 ("predict", predict), ("aim", aim), ("place", place)) if v is not None}
+                                 ("predict", predict), ("aim", aim), ("place", place), ("switch_zone", switch_zone))
+               if v is not None}
     return replace(METHODS[method], team=team, **changes)
 
 
@@ -112,6 +115,7 @@ def targets(
     predict: Predict = None,
     aim: Aim = None,
     place: Place = None,
+    switch_zone: SwitchZone = None,
     team: Annotated[int, typer.Option(help="0: home defends the goal at x = -length/2; 1: the other")] = 0,
     as_json: Json = False,
 ):
@@ -121,7 +125,8 @@ def targets(
     from matchlab.model.pitch import MIROSOT_PITCH
 
     st = _strategy(strategy)
-    ctl = Controller(st, MIROSOT_PITCH, _settings(method, selection, targets_, hysteresis, predict, aim, team, place))
+    ctl = Controller(st, MIROSOT_PITCH, _settings(method, selection, targets_, hysteresis, predict, aim, team, place,
+                                                         switch_zone))
     for k, d in enumerate(_read_frames(frames)):
         dec = ctl(d.get("ball"), d.get("home"), d.get("away"), t=d.get("t") if isinstance(d.get("t"), (int, float))
                   else None)
@@ -146,6 +151,7 @@ def match(
     predict: Predict = None,
     aim: Aim = None,
     place: Place = None,
+    switch_zone: SwitchZone = None,
     store: Annotated[bool, typer.Option("--store", help="store the match and the controller's track")] = False,
     out: Annotated[Optional[Path], typer.Option(help="write the tracking log (F.jsonl)")] = None,
     live: Annotated[Optional[str], typer.Option(help="publish to this live channel of the running service")] = None,
@@ -157,7 +163,7 @@ def match(
     from matchlab.sim.match import MatchConfig
 
     st = _strategy(strategy)
-    settings = _settings(method, selection, targets_, hysteresis, predict, aim, place=place)
+    settings = _settings(method, selection, targets_, hysteresis, predict, aim, place=place, switch_zone=switch_zone)
     cfg = MatchConfig(home="role", away=opponent, minutes=minutes, seed=seed).checked()
     pub = None
     if live:
@@ -205,6 +211,7 @@ def evaluate(
     simulate: Annotated[bool, typer.Option("--simulate", help="also one match per strategy and method")] = False,
     minutes: Annotated[float, typer.Option(help="length of each simulated match")] = 10.0,
     place: Place = None,
+    switch_zone: SwitchZone = None,
     as_json: Json = False,
 ):
     """Table 5.6: % of frames reproducing the representative and % of variables met, the
@@ -218,8 +225,9 @@ def evaluate(
     if unknown:
         raise AnalysisError(f"unknown method {', '.join(unknown)} ({', '.join(control.METHODS)})")
     with progress_bar("Table 5.6", enabled=not as_json) as update:
-        chosen = {m: replace(control.METHODS[m], place=place) if place and m == "ours" else control.METHODS[m]
-                  for m in names}  # --place changes ours only (the thesis's methods place no robot in a segment)
+        ours = {k: v for k, v in (("place", place), ("switch_zone", switch_zone)) if v is not None}
+        # --place and --switch-zone change ours only (the thesis's methods place no robot in a segment)
+        chosen = {m: replace(control.METHODS[m], **ours) if m == "ours" else control.METHODS[m] for m in names}
         table = control.table_5_6(numbers, chosen, frames=frames, seed=seed,
                                   simulate=simulate, minutes=minutes, progress=lambda f, _m: update(f))
     if as_json:

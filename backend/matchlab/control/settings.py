@@ -57,8 +57,9 @@ class ControllerSettings:
             raise AnalysisError(f"unknown target generator {self.targets!r} (expected one of {', '.join(TARGETS)})")
         if self.team not in (0, 1):
             raise AnalysisError(f"team must be 0 or 1, got {self.team!r}")
-        if not (self.predict >= 0 and self.lookahead >= 0 and self.frame_period > 0 and self.top >= 1):
-            raise AnalysisError("predict and lookahead must be >= 0, frame_period > 0 and top >= 1")
+        if not (self.predict >= 0 and self.lookahead >= 0 and self.switch_zone >= 0 and self.frame_period > 0
+                and self.top >= 1):
+            raise AnalysisError("predict, lookahead and switch_zone must be >= 0, frame_period > 0 and top >= 1")
 
     @classmethod
     def thesis(cls, **kw) -> "ControllerSettings":
@@ -69,9 +70,12 @@ class ControllerSettings:
     def method(self) -> str:
         """What names a controlled match: selection, targets, memory, and the placement when it
         is not the default least-movement one (the segment targets' only; the Delaunay
-        pipeline places no robot by its segment)."""
+        pipeline places no robot by its segment), and the soft second aims when they are on."""
         deep = self.targets == "segments" and self.place != "near"
-        return f"{self.selection}+{self.targets}" + ("+hysteresis" if self.hysteresis else "") + ("+deep" if deep else "")
+        soft = self.targets == "segments" and self.place == "near" and self.selection == "exact"  # where it works
+        return (f"{self.selection}+{self.targets}" + ("+hysteresis" if self.hysteresis else "") + ("+deep" if deep else "")
+                + (f"+lookahead{self.lookahead:g}" if soft and self.lookahead > 0 else "")
+                + (f"+switch{self.switch_zone:g}" if soft and self.switch_zone > 0 else ""))
 
     def to_dict(self) -> dict:
         return asdict(self)
