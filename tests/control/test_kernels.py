@@ -86,7 +86,8 @@ def test_placement_kernel_equals_numpy(monkeypatch):
     assert seen > 100
 
 
-_segments = pytest.mark.skipif(segmentation._kernel is None, reason="the C kernel matchlab.control._segments is not built")
+_segments = pytest.mark.skipif(segmentation._kernel is None,
+                               reason="the C kernel matchlab.control._segments is not built")
 
 
 @_segments

@@ -72,8 +72,10 @@ class ControllerSettings:
         is not the default least-movement one (the segment targets' only; the Delaunay
         pipeline places no robot by its segment), and the soft second aims when they are on."""
         deep = self.targets == "segments" and self.place != "near"
-        soft = self.targets == "segments" and self.place == "near" and self.selection == "exact"  # where it works
-        return (f"{self.selection}+{self.targets}" + ("+hysteresis" if self.hysteresis else "") + ("+deep" if deep else "")
+        # the soft aims act only in the near placement's exact search (steps.segments_step)
+        soft = self.targets == "segments" and self.place == "near" and self.selection == "exact"
+        name = f"{self.selection}+{self.targets}" + ("+hysteresis" if self.hysteresis else "")
+        return (name + ("+deep" if deep else "")
                 + (f"+lookahead{self.lookahead:g}" if soft and self.lookahead > 0 else "")
                 + (f"+switch{self.switch_zone:g}" if soft and self.switch_zone > 0 else ""))
 
