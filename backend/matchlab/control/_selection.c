@@ -405,11 +405,11 @@ static PyObject *cheapest(PyObject *self, PyObject *args) {
        frame. The packed value orders count vectors as the key below does (both put variable j at
        a higher place than j - 1, every count below its field's size), so the states come out in
        the same order. Not used where a count is clamped (top < hi: soft requirements), where
-       the fields do not fit, or for signatures other than 0/1. */
+       the fields do not fit, for a negative bound or for signatures other than 0/1. */
     int fw = bits + 2, swar = W * fw <= 64;
     for (Py_ssize_t j = 0; j < W && swar; j++) {
         int h = hi[j] < n ? hi[j] : (int)n;
-        swar = top[j] >= h && reach[j] >= 0 && reach[j] <= 1;
+        swar = hi[j] >= 0 && top[j] >= h && reach[j] >= 0 && reach[j] <= 1;
     }
     for (Py_ssize_t i = 0; i < S * W && swar; i++) swar = sig[i] == 0 || sig[i] == 1;
     uint64_t G = 0, PHI = 0, PLO = 0, PREACH = 0;
