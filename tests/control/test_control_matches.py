@@ -38,7 +38,7 @@ def test_a_controlled_match_is_scored_on_its_frames_in_play(played):
     m = played.match
     assert m.meta.team_names == ("strategy-3", "role") and m.n_frames == 470
     live = control.play_on(m)
-    assert live.sum() > 300
+    assert 150 < live.sum() < m.n_frames  # the kick-off (and any goal's pause) is the referee's, not in play
     track = played.track
     assert track.targets.shape == (m.n_frames, 5, 2) and np.isfinite(track.targets[live]).all()
     assert set(track.plays[live]) <= {"IN HOME", "IN AWAY"}
@@ -162,4 +162,4 @@ def test_cli_match_takes_the_switch_zone(tmp_path):
     assert p.returncode == 0, p.stderr
     assert json.loads(p.stdout)["method"] == "exact+segments+hysteresis+switch0.25"
     bad = _cli("control", "match", "--strategy", "2", "--minutes", "0.05", "--switch-zone", "-1")
-    assert bad.returncode != 0 and "switch_zone must be >= 0" in bad.stderr
+    assert bad.returncode != 0 and "switch_zone and long_run must be >= 0" in bad.stderr

@@ -104,8 +104,9 @@ def test_the_method_names_a_placement_other_than_the_default():
     assert ControllerSettings(place="deep").method == "exact+segments+hysteresis+deep"
     assert ControllerSettings.thesis(place="deep").method == "greedy+delaunay"  # Delaunay targets place no robot
     assert ControllerSettings(switch_zone=0.25).method == "exact+segments+hysteresis+switch0.25"
-    with pytest.raises(AnalysisError, match="switch_zone must be >= 0"):
-        ControllerSettings(switch_zone=-0.1)
+    for bad in ({"switch_zone": -0.1}, {"long_run": -1.0}):
+        with pytest.raises(AnalysisError, match="switch_zone and long_run must be >= 0"):
+            ControllerSettings(**bad)
 
 
 def _drive(settings, frames=90, seed=21):

@@ -72,3 +72,21 @@ def test_a_robot_already_in_place_stays():
     cost = np.array([[0.5, 0.0, 0.2], [0.3, 0.4, 0.0]])
     got = cheapest(sig, cost, np.array([1]), np.array([2]), np.array([1.0]), 0.01)
     assert got.segment.tolist() == [1, 2] and got.cost == 0.0 and got.distance == 0.0
+
+
+def test_a_long_run_costs_more_than_two_short_ones():
+    """Two robots, one for region A and one for region B: robot 0 stands 1 m from A and 0.55 m
+    from B, robot 1 0.55 m from A and in B. The plain sum sends robot 0 on its long run (1.0 m
+    against 1.1 m); priced c * exp(c / 0.15) (ControllerSettings.long_run) both go half as far."""
+    from matchlab.control.steps import _runs
+
+    sig = np.array([[1, 0], [0, 1]])
+    cost = np.array([[1.0, 0.55], [0.55, 0.0]])
+    bounds = np.array([1, 1])
+    plain = cheapest(sig, cost, bounds, bounds, bounds.astype(float), 0.2)
+    assert plain.segment.tolist() == [0, 1] and plain.cost == pytest.approx(1.0)
+    priced = cheapest(sig, _runs(cost, 0.15), bounds, bounds, bounds.astype(float), 0.2)
+    assert priced.segment.tolist() == [1, 0] and priced.cost == pytest.approx(2 * 0.55 * np.exp(0.55 / 0.15))
+    assert _runs(cost, 0.0) is cost
+    kept = np.array([[-0.1, np.inf, 0.0]])  # a kept target's bonus, a segment it may not take, standing: as they are
+    assert _runs(kept, 0.15).tolist() == [[-0.1, np.inf, 0.0]]

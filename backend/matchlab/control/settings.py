@@ -39,6 +39,9 @@ class ControllerSettings:
     place: str = "near"  # where in its segment a robot goes: "near" (least movement) or "deep" (its deepest points)
     place_depth: float = 0.08  # m a "near" target lies inside its segment (half as deep as its deepest point if less)
     aim_weight: float = 0.2  # m of travel ("near" placement) worth one robot closer to the aim
+    # m: the "near" placement counts a run of c m as c * exp(c / long_run) (0: as c), so one long run
+    # costs more than several short ones -- a representative is rebuilt when its slowest robot arrives
+    long_run: float = 0.15
     place_states: int = 50_000  # count vectors the "near" placement keeps per robot placed (the cheapest)
     aim: str = "slack"  # what the exact selection stays close to: "values" or "slack" (see aim())
     greedy_full: bool = False  # Listing 5.4 with "at its maximum" counted as overvalued (see selection.greedy)
@@ -57,9 +60,10 @@ class ControllerSettings:
             raise AnalysisError(f"unknown target generator {self.targets!r} (expected one of {', '.join(TARGETS)})")
         if self.team not in (0, 1):
             raise AnalysisError(f"team must be 0 or 1, got {self.team!r}")
-        if not (self.predict >= 0 and self.lookahead >= 0 and self.switch_zone >= 0 and self.frame_period > 0
-                and self.top >= 1):
-            raise AnalysisError("predict, lookahead and switch_zone must be >= 0, frame_period > 0 and top >= 1")
+        if not (self.predict >= 0 and self.lookahead >= 0 and self.switch_zone >= 0 and self.long_run >= 0
+                and self.frame_period > 0 and self.top >= 1):
+            raise AnalysisError("predict, lookahead, switch_zone and long_run must be >= 0, frame_period > 0 and "
+                                "top >= 1")
 
     @classmethod
     def thesis(cls, **kw) -> "ControllerSettings":

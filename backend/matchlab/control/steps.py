@@ -116,7 +116,8 @@ def segments_step(model: PitchModel, robots: np.ndarray, obs: Observation, s: Co
         # the cheapest placement of the robots themselves that meets everything, if there is one
         cost, how = full
         goal = aim(rep, n, s.aim)
-        pl = cheapest(segs.effect, cost, lo, hi, goal, s.aim_weight * model.pitch.length / 2.2, soft=soft,
+        pl = cheapest(segs.effect, _runs(cost, s.long_run * model.pitch.length / 2.2), lo, hi, goal,
+                      s.aim_weight * model.pitch.length / 2.2, soft=soft,
                       soft_weight=s.lookahead_weight * model.pitch.length / 2.2, max_states=s.place_states)
         if pl is not None:
             r = np.arange(n)
@@ -229,6 +230,22 @@ def _segment_targets(segs: Segments, model: PitchModel, robots: np.ndarray, per:
         bonus = np.where(own, s.keep_bonus * scale, 0.0)
     idx = assign_grouped(robots, cols, group, per, bonus)
     return cols[idx], segs.keys[group[idx]]
+
+
+def _runs(cost: np.ndarray, long_run: float) -> np.ndarray:
+    """The placement's price of each run of ``cost`` m: c * exp(c / ``long_run``) (c itself when
+    ``long_run`` is 0; a kept target's negative cost, the hysteresis bonus, and a standing robot's
+    0 stay as they are). The team rebuilds a representative when its last robot arrives, so a
+    placement sending one robot across the pitch is worse than one sending several a little way:
+    with the plain sum, robots that IN HOME 2 keeps round the ball were sent on one long run back
+    when the ball crossed the line and IN AWAY 2 waited for it (the README's Table 5.6 notes).
+    c + c^2 / L was not steep enough (IN AWAY 2 90.8, IN HOME 4 37.5); the exponent is capped at
+    20, past which every run is too long alike (the pitch's diagonal is 13 long_runs)."""
+    if long_run <= 0:
+        return cost
+    with np.errstate(over="ignore", invalid="ignore"):
+        priced = cost * np.exp(np.minimum(np.maximum(cost, 0), 20 * long_run) / long_run)
+    return np.where(np.isfinite(cost) & (cost > 0), priced, cost)
 
 
 def _near_need(segs: Segments, model: PitchModel, s: ControllerSettings) -> np.ndarray:
