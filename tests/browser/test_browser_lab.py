@@ -85,8 +85,10 @@ def test_the_lab_page_runs_the_loop_estops_and_records(served, browser, world):
         before = np.hypot(*(start - targets).T)
         time.sleep(3.0)
         after = np.hypot(*(_blue(server)[:, :2] - targets).T)
-        # the robots go where the strategy says (from kick-off places, most of the way in 3 s)
-        assert before.sum() > 0.5 and after.sum() < 0.4 * before.sum(), (before, after)
+        # the robots go where the strategy says (from kick-off places, most of the way in 3 s); the
+        # least-movement placement leaves some standing where they are, so those with somewhere to go
+        far = before > 0.03
+        assert far.any() and after[far].sum() < 0.4 * before[far].sum(), (before, after)
         # the live pitch draws them: a blue robot's pixel on the canvas
         meta_pitch = st["league"]
         assert meta_pitch == "mirosot"
