@@ -240,7 +240,7 @@ def _runs(cost: np.ndarray, long_run: float) -> np.ndarray:
     with the plain sum, robots that IN HOME 2 keeps round the ball were sent on one long run back
     when the ball crossed the line and IN AWAY 2 waited for it (the README's Table 5.6 notes).
     c + c^2 / L was not steep enough (IN AWAY 2 90.8, IN HOME 4 37.5); the exponent is capped at
-    20, past which every run is too long alike (the pitch's diagonal is 13 long_runs)."""
+    20 (3 m at 0.15 m, beyond the Mirosot pitch's 2.84 m diagonal) so that exp cannot overflow."""
     if long_run <= 0:
         return cost
     with np.errstate(over="ignore", invalid="ignore"):
