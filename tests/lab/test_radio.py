@@ -90,6 +90,21 @@ def test_firasim_stop_is_the_captured_stop_and_speeds_follow_the_speed_law(visio
         radio.close()
 
 
+def test_firasim_packets_carry_the_speed_law_of_every_pulse_count():
+    # the radio looks speeds up in a table: every count from -300 to 300 (clipped at 255) must
+    # give the float the speed law gives, bit for bit
+    radio = FiraRadio("127.0.0.1", 9, yellow=True, spec=SPEC, ids=[7, 3])
+    try:
+        for p in range(-300, 301, 3):
+            pulses = np.array([[p, -p], [p // 2, 0]])
+            cmds = fira.decode_packet(radio.packet(pulses)).commands
+            want = (pulses_to_speed(np.clip(pulses, -255, 255), SPEC) / 0.02).tolist()
+            assert [[c.wheel_left, c.wheel_right] for c in cmds] == want
+            assert [c.id for c in cmds] == [7, 3] and all(c.yellowteam for c in cmds)
+    finally:
+        radio.close()
+
+
 def test_grsim_stop_is_the_captured_stop_and_wheels_become_forward_speed_and_spin(vision_dir):
     radio = GrsimRadio("127.0.0.1", 9, yellow=True, spec=SPEC)
     try:

@@ -129,3 +129,27 @@ def test_frame_drops_and_vanished_robots():
     # a robot put down elsewhere starts a new track, no wild speed
     est = tr.update(Observation(t=77 / 60, ball=None, blue={0: (-0.8, 0.5, 1.0)}, yellow={}))
     assert est.robots[0, 0, :2] == pytest.approx((-0.8, 0.5)) and est.vel[0, 0, 0] == 0.0
+
+
+def test_the_scalar_filter_is_the_array_filter_bit_for_bit():
+    # Tracker.update works on floats for speed; update_numpy is the same filter on arrays.
+    # Random frames with drops, gaps past max_dt, jumps, unseen balls and unknown ids.
+    from matchlab.lab.vision import Observation
+
+    rng = np.random.default_rng(7)
+    scalar, array = Tracker(5), Tracker(5)
+    pos, t = rng.uniform(-0.7, 0.7, (2, 6, 3)), 0.0
+    for k in range(1500):
+        t += (1 / 60) * (int(rng.integers(1, 4)) if rng.random() < 0.1 else 1) + (0.6 if rng.random() < 0.01 else 0.0)
+        pos += rng.normal(0, 0.01, pos.shape)
+        pos[..., 2] = (pos[..., 2] + 0.3) % 7 - 3.5  # headings past +-pi too
+        if rng.random() < 0.02:
+            pos[rng.integers(2), rng.integers(6), :2] += 0.5  # picked up and put down
+        teams = [{r: tuple(pos[c, r]) for r in range(6) if rng.random() < 0.85} for c in range(2)]
+        obs = Observation(t=t, ball=None if rng.random() < 0.1 else tuple(pos[0, 0, :2]), blue=teams[0], yellow=teams[1])
+        a, b = scalar.update(obs), array.update_numpy(obs)
+        for name in ("robots", "vel", "age", "seen", "ball", "ball_vel"):
+            x, y = getattr(a, name), getattr(b, name)
+            assert x.dtype == y.dtype and np.array_equal(x, y, equal_nan=x.dtype.kind == "f"), (k, name)
+        assert (a.t, a.ball_age) == (b.t, b.ball_age)
+    assert scalar.unknown_ids == array.unknown_ids > 0

@@ -9,8 +9,8 @@ import pytest
 from matchlab.wire import WireError
 from matchlab.wire.capture import Record, read_capture, write_capture
 from matchlab.wire.fira import (VSS_FIELD, Ball, BallPlacement, Environment, Packet, Robot, RobotPlacement,
-                                WheelCommand, decode_environment, decode_packet, encode_commands,
-                                encode_environment, encode_packet)
+                                WheelCommand, decode_environment, decode_packet, decode_poses, encode_commands,
+                                encode_environment, encode_packet, encode_wheels)
 
 
 @pytest.fixture(scope="module")
@@ -43,6 +43,18 @@ def test_reencoding_every_captured_datagram_gives_its_bytes(records):
         assert encode_environment(decode_environment(r.payload)) == r.payload
 
 
+def test_the_lean_decoder_reads_what_the_full_one_reads(records):
+    for r in records[::7]:
+        env, poses = decode_environment(r.payload), decode_poses(r.payload)
+        assert poses.step == env.step and poses.ball == (env.ball.x, env.ball.y)
+        assert poses.blue == tuple((b.robot_id, b.x, b.y, b.orientation) for b in env.robots_blue)
+        assert poses.yellow == tuple((b.robot_id, b.x, b.y, b.orientation) for b in env.robots_yellow)
+        assert poses.field == (env.field.length, env.field.width) == (1.5, 1.3)
+        assert (poses.goals_blue, poses.goals_yellow) == (env.goals_blue, env.goals_yellow)
+    with pytest.raises(WireError, match="FIRASim Environment"):
+        decode_poses(b"\xff\xff\xff")
+
+
 def test_our_environment_round_trips():
     env = Environment(step=48, ball=Ball(0.1, -0.2, 0.0213, 1.5, -0.25),
                       robots_yellow=(Robot(0, -0.5, 0.1, math.pi, 0.2, 0.0, -1.0), Robot(4, 0.3, 0.2, 0.5)),
@@ -60,6 +72,14 @@ def test_command_packets_match_the_captured_bytes(vision_dir, name, left, right)
     data = (vision_dir / name).read_bytes()
     assert decode_packet(data) == Packet(commands=(WheelCommand(0, False, left, right),))
     assert encode_commands([WheelCommand(0, False, left, right)]) == data
+
+
+def test_wheel_rows_encode_as_the_commands_do(vision_dir):
+    assert encode_wheels(False, [(0, 5.0, 5.0)]) == (vision_dir / "firasim_cmd_forward_blue0_L5_R5.bin").read_bytes()
+    assert encode_wheels(False, [(0, 0.0, 0.0)]) == (vision_dir / "firasim_cmd_stop_blue0.bin").read_bytes()
+    rows = [(k, 0.25 * k - 1.0, -3.5 + k) for k in range(5)]
+    assert encode_wheels(True, rows) == encode_commands([WheelCommand(i, True, a, b) for i, a, b in rows])
+    assert encode_wheels(True, []) == encode_commands([])
 
 
 def test_placements_round_trip():

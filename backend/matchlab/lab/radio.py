@@ -38,7 +38,7 @@ import numpy as np
 from matchlab.lab import LabError
 from matchlab.lab.endpoints import Endpoint
 from matchlab.sim.constants import RobotSpec
-from matchlab.sim.motion import motion_from_wheels, pulses_to_speed
+from matchlab.sim.motion import motion_from_wheels, pulses_to_speed, speed_of
 from matchlab.wire import fira, grsim
 
 START = 0xA5
@@ -133,13 +133,17 @@ class FiraRadio(_Udp):
     def __init__(self, host: str, port: int, *, yellow: bool, spec: RobotSpec, wheel_radius: float = 0.02, ids=None):
         super().__init__(host, port, f"fira://{host}:{port}")
         self.yellow, self.spec, self.wheel_radius, self.ids = yellow, spec, wheel_radius, ids
+        # rad/s of every pulse count, looked up per wheel: ten numbers a frame were mostly
+        # numpy's per-call cost (the same floats as pulses_to_speed(p) / wheel_radius)
+        self._cap = spec.max_pulses
+        self._rad = [speed_of(p, spec) / wheel_radius for p in range(-self._cap, self._cap + 1)]
 
     def packet(self, pulses) -> bytes:
-        p = _clip(pulses, self.spec.max_pulses)
-        rad = (pulses_to_speed(p, self.spec) / self.wheel_radius).tolist()
-        ids = range(len(p)) if self.ids is None else self.ids
-        return fira.encode_commands([fira.WheelCommand(int(i), self.yellow, float(left), float(right))
-                                     for i, (left, right) in zip(ids, rad)])
+        rows = np.asarray(pulses, dtype=np.int64).reshape(-1, 2).tolist()
+        ids = range(len(rows)) if self.ids is None else self.ids
+        cap, rad = self._cap, self._rad
+        return fira.encode_wheels(self.yellow, [(int(i), rad[max(-cap, min(cap, left)) + cap],
+                                                 rad[max(-cap, min(cap, right)) + cap]) for i, (left, right) in zip(ids, rows)])
 
     def send(self, pulses) -> bytes:
         return self._send(self.packet(pulses))

@@ -73,6 +73,11 @@ def _wrap(a):
     return np.mod(np.asarray(a) + np.pi, 2 * np.pi) - np.pi
 
 
+def _wrap1(a: float) -> float:
+    """:func:`_wrap` of one float (Python's % floors as ``np.mod`` does)."""
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
 class Tracker:
     """Ball and ``n`` robots a colour; :meth:`update` once per observation."""
 
@@ -102,6 +107,62 @@ class Tracker:
         return dt
 
     def update(self, obs: Observation) -> Estimate:
+        # Scalar floats, not arrays: 2 x N tracks of three coordinates are too few for numpy,
+        # whose per-call overhead made this 0.2-0.45 ms of the loop's few-millisecond budget
+        # (:meth:`update_numpy` is the same filter on arrays, kept as the reference).
+        dt = self._dt(obs.t)
+        t = obs.t if self.t is None or obs.t > self.t else self.t + dt
+        s = self.s
+        if dt > s.max_dt:  # a long gap: start every track afresh
+            self.pose[:] = np.nan
+            self.vel[:] = 0.0
+            self.ball[:] = np.nan
+            self.ball_vel[:] = 0.0
+        a, b, a_th, b_th = self.a, self.b / dt, self.a_th, self.b_th / dt
+        pose, vel, last = self.pose.tolist(), self.vel.tolist(), self.last_seen.tolist()
+        seen = [[False] * self.n, [False] * self.n]
+        nan, jump2, n = math.nan, s.max_jump * s.max_jump, self.n
+        for c, team in enumerate((obs.blue, obs.yellow)):
+            P, V, L, S = pose[c], vel[c], last[c], seen[c]
+            for rid, z in team.items():
+                if not 0 <= rid < n:
+                    self.unknown_ids += 1
+                    continue
+                zx, zy, zt = z
+                if not (math.isfinite(zx) and math.isfinite(zy) and math.isfinite(zt)):
+                    continue
+                S[rid] = True
+                L[rid] = t
+                (x, y, th), (vx, vy, w) = P[rid], V[rid]
+                px, py = x + vx * dt, y + vy * dt
+                if not math.isfinite(px) or (zx - px) ** 2 + (zy - py) ** 2 > jump2:  # a new track
+                    P[rid], V[rid] = [zx, zy, _wrap1(zt)], [0.0, 0.0, 0.0]
+                    continue
+                pt = _wrap1(th + w * dt)
+                rx, ry, rt = zx - px, zy - py, _wrap1(zt - pt)
+                P[rid] = [px + a * rx, py + a * ry, _wrap1(pt + a_th * rt)]
+                V[rid] = [vx + b * rx, vy + b * ry, w + b_th * rt]
+        age = [[t - v for v in row] for row in last]
+        for c in (0, 1):
+            P, V, S, A = pose[c], vel[c], seen[c], age[c]
+            for k in range(n):
+                if S[k]:
+                    continue
+                if A[k] > s.lost_after:
+                    P[k], V[k] = [nan, nan, nan], [0.0, 0.0, 0.0]
+                else:  # coasting on the prediction
+                    (x, y, th), (vx, vy, w) = P[k], V[k]
+                    P[k] = [x + vx * dt, y + vy * dt, _wrap1(th + w * dt)]
+        self.pose, self.vel, self.last_seen = np.array(pose), np.array(vel), np.array(last)
+        self._ball(obs.ball, dt, t)
+        self.t = t
+        ball_age = t - self.ball_last
+        return Estimate(t=t, ball=self.ball.copy(), ball_vel=self.ball_vel.copy(), ball_seen=obs.ball is not None,
+                        ball_age=float(ball_age), robots=self.pose.copy(), vel=self.vel.copy(), seen=np.array(seen),
+                        age=np.array(age), field=obs.field, goals=obs.goals)
+
+    def update_numpy(self, obs: Observation) -> Estimate:
+        """:meth:`update` on arrays (the reference it is tested against)."""
         dt = self._dt(obs.t)
         t = obs.t if self.t is None or obs.t > self.t else self.t + dt
         if dt > self.s.max_dt:  # a long gap: start every track afresh

@@ -40,6 +40,10 @@ class FieldTransform:
     origin: tuple[float, float] = (0.0, 0.0)  # where vision's origin is, in metres of the scaled frame
     flip: bool = False
 
+    @property
+    def identity(self) -> bool:
+        return self.scale == 1.0 and self.origin == (0.0, 0.0) and not self.flip
+
     def point(self, x: float, y: float) -> tuple[float, float]:
         px, py = x * self.scale - self.origin[0], y * self.scale - self.origin[1]
         return (-px, -py) if self.flip else (px, py)
@@ -76,14 +80,18 @@ class FiraDecoder:
         self.transform = transform
 
     def feed(self, data: bytes, received_ns: int) -> Observation | None:
-        env = fira.decode_environment(data)
+        env = fira.decode_poses(data)
         tf = self.transform
-        robots = [{r.robot_id: tf.pose(r.x, r.y, r.orientation) for r in team}
-                  for team in (env.robots_blue, env.robots_yellow)]
-        field = None if env.field is None else (env.field.length * tf.scale, env.field.width * tf.scale)
-        return Observation(t=env.step / 1000.0, ball=tf.point(env.ball.x, env.ball.y), blue=robots[0],
-                           yellow=robots[1], field=field, goals=(env.goals_blue, env.goals_yellow),
-                           received_ns=received_ns, frame=env.step // fira.FRAME_MS)
+        if tf.identity:  # FIRASim's own frame: no call per robot
+            robots = [{i: (x, y, th) for i, x, y, th in team} for team in (env.blue, env.yellow)]
+            ball = env.ball
+        else:
+            robots = [{i: tf.pose(x, y, th) for i, x, y, th in team} for team in (env.blue, env.yellow)]
+            ball = tf.point(*env.ball)
+        field = None if env.field is None else (env.field[0] * tf.scale, env.field[1] * tf.scale)
+        return Observation(t=env.step / 1000.0, ball=ball, blue=robots[0], yellow=robots[1], field=field,
+                           goals=(env.goals_blue, env.goals_yellow), received_ns=received_ns,
+                           frame=env.step // fira.FRAME_MS)
 
 
 class SslDecoder:

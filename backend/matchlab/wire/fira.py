@@ -165,6 +165,31 @@ def decode_environment(data: bytes) -> Environment:
     )
 
 
+@dataclass(frozen=True)
+class Poses:
+    """What a tracking client reads of an ``Environment``: ``step`` ms, the ball's (x, y), each
+    team's robots as (id, x, y, orientation), the field's (length, width) when sent, the goals."""
+
+    step: int
+    ball: tuple[float, float]
+    blue: tuple[tuple[int, float, float, float], ...]
+    yellow: tuple[tuple[int, float, float, float], ...]
+    field: tuple[float, float] | None
+    goals_blue: int
+    goals_yellow: int
+
+
+def decode_poses(data: bytes) -> Poses:
+    """:func:`decode_environment` reduced to :class:`Poses` (the lab's every-frame path: reading
+    seven fields per robot into dataclasses cost more than the parse itself)."""
+    msg = _parse(packet_pb2.Environment, data, "Environment")
+    fr = msg.frame
+    ball = fr.ball
+    poses = [tuple((r.robot_id, r.x, r.y, r.orientation) for r in team) for team in (fr.robots_blue, fr.robots_yellow)]
+    f = (msg.field.length, msg.field.width) if msg.HasField("field") else None
+    return Poses(msg.step, (ball.x, ball.y), poses[0], poses[1], f, msg.goals_blue, msg.goals_yellow)
+
+
 # --- commands -----------------------------------------------------------------------------------
 
 def encode_packet(packet: Packet) -> bytes:
@@ -188,6 +213,18 @@ def encode_packet(packet: Packet) -> bytes:
 def encode_commands(commands: list[WheelCommand] | tuple[WheelCommand, ...]) -> bytes:
     """A ``Packet`` holding only wheel commands (what a team sends every frame)."""
     return encode_packet(Packet(commands=tuple(commands)))
+
+
+def encode_wheels(yellow: bool, wheels) -> bytes:
+    """:func:`encode_commands` from ``(id, wheel_left, wheel_right)`` rows of one team (no
+    dataclass per robot: the lab sends one every frame)."""
+    msg = packet_pb2.Packet()
+    cmds = msg.cmd.robot_commands
+    for i, left, right in wheels:
+        cmds.add(id=i, yellowteam=yellow, wheel_left=left, wheel_right=right)
+    if not len(cmds):
+        msg.cmd.SetInParent()
+    return msg.SerializeToString()
 
 
 def decode_packet(data: bytes) -> Packet:
