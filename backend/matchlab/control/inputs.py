@@ -11,6 +11,7 @@ Each problem is named in :attr:`Observation.problems` for the lab's event log.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -59,6 +60,8 @@ def on_pitch(xy: np.ndarray, pitch: Pitch) -> np.ndarray:
 def observe(ball, home, away, pitch: Pitch, n_home: int | None = None) -> Observation:
     """Check one frame (see the module docstring). ``home`` is padded or cut to ``n_home``
     robots when given (the team size the strategy was written for)."""
+    # Row by row in floats: a team is a handful of rows, and this runs every camera frame
+    # (numpy's per-call cost made it ~0.13 ms); the same tests as on_pitch, in the same order.
     problems: list[str] = []
     h = _points(home, "home", problems)
     if n_home is not None and len(h) != n_home:
@@ -68,25 +71,37 @@ def observe(ball, home, away, pitch: Pitch, n_home: int | None = None) -> Observ
         else:
             problems.append(f"home: {len(h)} robots, only the first {n_home} are controlled")
             h = h[:n_home]
-    usable = on_pitch(h, pitch)
-    for i in np.flatnonzero(~usable):
-        what = "no position" if not np.isfinite(h[i]).all() else "off the pitch"
-        problems.append(f"home robot {i}: {what}, holding")
-    home_out = np.where(np.isfinite(h).all(axis=1)[:, None], h, np.nan)
+    tol = OFF_PITCH_FRACTION * pitch.length
+    lx, ly = pitch.half_length + tol, pitch.half_width + tol
+    isfinite = math.isfinite
+
+    def inside(x: float, y: float) -> bool:
+        return isfinite(x) and isfinite(y) and abs(x) <= lx and abs(y) <= ly
+
+    rows = h.tolist()
+    finite = [isfinite(x) and isfinite(y) for x, y in rows]
+    usable = [inside(x, y) for x, y in rows]
+    for i, (f, u) in enumerate(zip(finite, usable)):
+        if not u:
+            problems.append(f"home robot {i}: {'off the pitch' if f else 'no position'}, holding")
+    home_out = h.copy() if all(finite) else np.where(np.array(finite)[:, None], h, np.nan)
     a = _points(away, "away", problems)
-    keep = on_pitch(a, pitch)
-    if (~keep).any():
-        problems.append(f"away: {int((~keep).sum())} robots without a usable position left out")
+    keep = [inside(x, y) for x, y in a.tolist()]
+    if not all(keep):
+        problems.append(f"away: {keep.count(False)} robots without a usable position left out")
+        a = a[np.array(keep, dtype=bool)]
+    else:
+        a = a.copy()
     b = None
     try:
         bb = np.asarray(ball, dtype=np.float64).reshape(2) if ball is not None else None
-        if bb is not None and on_pitch(bb, pitch)[0]:
+        if bb is not None and inside(float(bb[0]), float(bb[1])):
             b = bb
     except (TypeError, ValueError):
         pass
     if b is None:
         problems.append("ball: no usable position")
-    return Observation(b, home_out, usable, a[keep], tuple(problems))
+    return Observation(b, home_out, np.array(usable, dtype=bool), a, tuple(problems))
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,7 @@ which a controller tests candidate points against and intersects analytically (L
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -74,8 +75,11 @@ class FrameState:
         opponents, computed once per frame state (several variables ask for one target)."""
         d = self._memo.get(target)
         if d is None:
-            q = _target(self, target)
-            d = self._memo[target] = np.sort(np.sqrt(((self.opponents - q) ** 2).sum(axis=1)))
+            # floats, not arrays: a controller builds these every camera frame for a handful of
+            # opponents; dx*dx + dy*dy then sqrt is what numpy computed, bit for bit
+            qx, qy = (float(v) for v in _target(self, target))
+            d = self._memo[target] = np.array(sorted(math.sqrt((x - qx) * (x - qx) + (y - qy) * (y - qy))
+                                                     for x, y in self.opponents.tolist()))
         return d
 
     def count_inside(self, geometry, who: str = "home", *, exclude: np.ndarray | None = None) -> int:
@@ -140,7 +144,12 @@ def _target(s: FrameState, target: str) -> np.ndarray:
     if target in ("home_goal", "away_goal"):
         g = s._memo.get(target + ":at")  # the goals of a frame state, computed once
         if g is None:
-            g = s._memo[target + ":at"] = (home_goal if target == "home_goal" else away_goal)(s.pitch, s.team)
+            if isinstance(s.team, (int, np.integer)):  # geometry's home_goal / away_goal, without its array calls
+                sign = 1.0 if s.team == 0 else -1.0
+                g = np.array([(-sign if target == "home_goal" else sign) * s.pitch.half_length, 0.0])
+            else:
+                g = (home_goal if target == "home_goal" else away_goal)(s.pitch, s.team)
+            s._memo[target + ":at"] = g
         return g
     if target == "receiver" and s.receiver is not None:
         return s.receiver
@@ -152,7 +161,8 @@ def _target(s: FrameState, target: str) -> np.ndarray:
 def _ball_disc(goal: str, outside: bool = False) -> Callable[[FrameState], Disc]:
     def shape(s: FrameState) -> Disc:
         g = _target(s, goal)
-        return Disc(_xy(g), float(np.hypot(*(s.ball - g))), outside)
+        d = s.ball - g
+        return Disc(_xy(g), float(np.hypot(d[0], d[1])), outside)
 
     return shape
 
