@@ -121,7 +121,7 @@ def decide(strategy: Strategy, pitch: Pitch, ball, home, away, *, t: float | Non
     kept = still_good(model, robots, obs, settings, prev) if settings.targets == "segments" else None
     searched, best = state.searched, state.best
     if kept is not None:
-        points, keys = kept
+        points, keys, kept_clear, kept_counts = kept
         candidates, vertices, complete = np.zeros((0, 2)), np.zeros((0, 2)), True
     elif settings.targets == "delaunay":
         points, keys, candidates, vertices, complete, best = delaunay_step(model, robots, obs, settings, prev)
@@ -134,9 +134,11 @@ def decide(strategy: Strategy, pitch: Pitch, ball, home, away, *, t: float | Non
     slots = np.flatnonzero(obs.usable)[: len(points)]
     targets[slots] = points
     placed[slots] = True
-    seg_settings = settings.segments.scaled(pitch.length)
-    point_keys, _, clear = classify(model, points, seg_settings)
-    counts = unpack(point_keys, model.n_regions).sum(axis=0).astype(np.int64)
+    if kept is not None:  # still_good classified these very targets
+        point_keys, clear, counts = keys, kept_clear, kept_counts
+    else:
+        point_keys, _, clear = classify(model, points, settings.segments.scaled(pitch.length))
+        counts = unpack(point_keys, model.n_regions).sum(axis=0).astype(np.int64)
     met = rep.met(counts, len(points))
     decision = Decision(rep.play, rep, targets, placed, counts, met, candidates, vertices, model, used,
                         settings.method, None, obs.problems, complete, kept is not None)

@@ -81,15 +81,27 @@ class PitchModel:
         :attr:`kernel_shapes` first; :func:`matchlab.control.actions.classify` is the numpy
         twin's side). ``gaps``: half a robot kept off the field lines, the opponent gap and
         the ball gap of :func:`matchlab.control.actions.clearance`, m."""
-        discs, column, outside, edges, owner = self.kernel_shapes
         xy = np.ascontiguousarray(xy, dtype=np.float64).reshape(-1, 2)
-        lines = np.array([self.pitch.half_length, self.pitch.half_width, *gaps], dtype=np.float64)
-        opp = np.ascontiguousarray(self.opponents, dtype=np.float64).reshape(-1, 2)
-        ball = np.ascontiguousarray(self.ball, dtype=np.float64).reshape(2)
-        keys, margin, clear = _kernel.classify(xy, len(xy), discs, column, outside, len(column), edges, owner,
-                                               len(owner), self.n_regions, lines, opp, len(opp), ball)
+        shapes, rest = self._kernel_args
+        lines = self._lines.get(gaps)
+        if lines is None:  # a model is asked with one or two sets of gaps a frame
+            lines = self._lines[gaps] = np.array([self.pitch.half_length, self.pitch.half_width, *gaps],
+                                                 dtype=np.float64)
+        keys, margin, clear = _kernel.classify(xy, len(xy), *shapes, lines, *rest)
         return (np.frombuffer(keys, dtype=np.int64), np.frombuffer(margin, dtype=np.float64),
                 np.frombuffer(clear, dtype=np.float64))
+
+    @cached_property
+    def _kernel_args(self):
+        """The kernel's arguments but the points and the gaps, made once per model."""
+        discs, column, outside, edges, owner = self.kernel_shapes
+        opp = np.ascontiguousarray(self.opponents, dtype=np.float64).reshape(-1, 2)
+        ball = np.ascontiguousarray(self.ball, dtype=np.float64).reshape(2)
+        return ((discs, column, outside, len(column), edges, owner, len(owner), self.n_regions), (opp, len(opp), ball))
+
+    @cached_property
+    def _lines(self) -> dict:
+        return {}
 
     @cached_property
     def kernel_shapes(self):
@@ -225,6 +237,19 @@ def polygons(shapes: tuple[Shape, ...]) -> list[ConvexPolygon]:
 def unpack(keys: np.ndarray, R: int) -> np.ndarray:
     """(P,) int64 keys -> (P, R) bool signatures (the inverse of :func:`pack`)."""
     return ((np.asarray(keys, dtype=np.int64)[:, None] >> np.arange(R, dtype=np.int64)) & 1).astype(bool)
+
+
+def bit_counts(keys: np.ndarray, R: int) -> np.ndarray:
+    """(R,) int64 how many of the keys (P,) hold each region: ``unpack(keys, R).sum(axis=0)``
+    for the few keys of one frame's targets, without the (P, R) array."""
+    counts = [0] * R
+    for k in np.asarray(keys, dtype=np.int64).tolist():
+        j = 0
+        while k and j < R:
+            counts[j] += k & 1
+            k >>= 1
+            j += 1
+    return np.array(counts, dtype=np.int64)
 
 
 def pack(signatures: np.ndarray) -> np.ndarray:

@@ -7,6 +7,7 @@ features (K, 2), whether the search was complete, the best plan's closeness).
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
@@ -16,7 +17,7 @@ from matchlab.control.actions import Actions, Segments, classify, delaunay_actio
 from matchlab.control.assignment import assign, assign_grouped, distances, movement
 from matchlab.control.inputs import Observation
 from matchlab.control.placement import cheapest
-from matchlab.control.segmentation import PitchModel, unpack
+from matchlab.control.segmentation import PitchModel, bit_counts, unpack
 from matchlab.control.selection import Plan, exact, greedy
 from matchlab.control.settings import ControllerSettings, ControlState
 from matchlab.control.strategy import PlayRepresentative
@@ -141,10 +142,12 @@ def segments_step(model: PitchModel, robots: np.ndarray, obs: Observation, s: Co
 
 
 def still_good(model: PitchModel, robots: np.ndarray, obs: Observation, s: ControllerSettings, prev):
-    """(targets, keys) when last frame's targets can stand without a search: hysteresis on, the
-    same play, a full search less than ``research`` frames ago, every robot keeping a target that
-    still lies ``keep_margin`` inside its segment, and together they still meet every requirement
-    within ``keep_band`` of the best closeness found. Else None (search)."""
+    """(targets, keys, clearances, counts) when last frame's targets can stand without a
+    search: hysteresis on, the same play, a full search less than ``research`` frames ago,
+    every robot keeping a target that still lies ``keep_margin`` inside its segment, and
+    together they still meet every requirement within ``keep_band`` of the best closeness
+    found. Else None (search). Runs every frame, on a handful of targets: the tests are on
+    floats, not arrays (the same comparisons)."""
     if prev is None or prev.targets is None or s.selection != "exact" or len(prev.targets) != len(obs.usable):
         return None
     if prev.frame - prev.searched >= s.research:
@@ -154,19 +157,20 @@ def still_good(model: PitchModel, robots: np.ndarray, obs: Observation, s: Contr
         return None
     s_seg = s.segments.scaled(model.pitch.length)
     keys, _, clear = classify(model, mine, s_seg)
-    counts = unpack(keys, model.n_regions).sum(axis=0)
-    n = len(robots)
-    if not model.representative.met(counts, n).all():
-        return None
-    if float(np.abs(counts - aim(model.representative, n, s.aim)).sum()) > prev.best + s.keep_band:
-        return None
-    scale = model.pitch.length / 2.2
     # deep enough: keep_margin, or half as deep as when it was chosen if that was less
-    chosen = prev.depth[obs.usable] if prev.depth is not None else np.full(len(mine), np.inf)
-    floor = np.minimum(s.keep_margin * scale, 0.5 * np.where(np.isnan(chosen), np.inf, chosen))
-    if (clear < floor).any():
+    margin = s.keep_margin * model.pitch.length / 2.2
+    chosen = prev.depth[obs.usable].tolist() if prev.depth is not None else [math.inf] * len(mine)
+    for c, d in zip(clear.tolist(), chosen):
+        if c < min(margin, 0.5 * (math.inf if math.isnan(d) else d)):
+            return None
+    n, rep = len(robots), model.representative
+    counts = bit_counts(keys, model.n_regions)
+    lo, hi = rep.bounds(n)
+    if not all(a <= c <= b for a, c, b in zip(lo.tolist(), counts.tolist(), hi.tolist())):
         return None
-    return mine, keys
+    if float(np.abs(counts - aim(rep, n, s.aim)).sum()) > prev.best + s.keep_band:
+        return None
+    return mine, keys, clear, counts
 
 
 def _segment_cost(segs: Segments, model: PitchModel, robots: np.ndarray, used: np.ndarray,
