@@ -1,16 +1,22 @@
 """The lab's loop end to end: a vision datagram sent -> the command datagram received, 5 v 5 at 60 Hz.
 
-    python benchmarks/lab.py [--strategy 3] [--seconds 20]
+    python benchmarks/lab.py [--strategy 3] [--seconds 20] [--opponent role|stationary]
 
 The loop runs as the service runs it: in its own process (``LabProcess``), vision and commands
 on loopback UDP. This process plays the world (the simulator's 5 v 5 Mirosot world, closed loop:
-the lab's commands drive it) and sends one FIRASim ``Environment`` every 1/60 s; each command
-datagram is matched to the newest vision datagram sent before it. Printed:
+the lab's commands drive our robots; the simulator's role-based team plays the other side, or
+it stands still with ``--opponent stationary``) and sends one FIRASim ``Environment`` every
+1/60 s; each command datagram is matched to the newest vision datagram sent before it. Printed:
 
-- end-to-end latency p50 / p99 (goal p99 < 5 ms), and the lab's own figure (kernel arrival of
-  the datagram -> its command sent);
-- the anchor, measured in the same run: a child process that sends a datagram back the moment
-  it reads one (the floor of two processes and two loopback hops); ``ratio_vs_anchor``;
+- end-to-end latency p50 / p99 (goal p99 < 5 ms), on the wire: from just before the vision
+  datagram is sent to the kernel's arrival stamp of the command datagram (``SO_TIMESTAMPNS``),
+  so that it counts the lab and both loopback hops but not this process's own wake-up (which
+  waits for the interpreter lock behind the thread reading the lab's status pipe);
+  ``end_to_end_read_by_the_world_ms`` is the same to when this process read the command;
+- the lab's own figure: kernel arrival of the vision datagram -> its command sent (the issue's
+  definition of the latency, measured inside the loop);
+- the anchor, measured in the same run the same way: a child process that sends a datagram back
+  the moment it reads one (the floor of two processes and two loopback hops); ``ratio_vs_anchor``;
 - the same with the loop's process under SCHED_FIFO (``--realtime`` / ``realtime``), when allowed;
 - the watchdog's stop delay: vision stops, time from the last frame to the first all-zero
   command, over 10 stops (the watchdog waits ``vision_timeout`` = 100 ms by definition, so what
@@ -32,6 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
+from matchlab.lab.vision import kernel_stamps, recv_stamped
 from matchlab.wire import fira
 
 RATE_HZ = 60.0
@@ -49,23 +56,26 @@ def _relay(port_q) -> None:
 
 
 def anchor(frames: int, payload: bytes) -> np.ndarray:
-    """Round trips through a child that only reads and answers (ms), at the same 60 Hz."""
+    """Round trips through a child that only reads and answers (ms), at the same 60 Hz, stamped
+    as the lab's latency is: just before the datagram is sent, and the kernel's arrival stamp of
+    the answer."""
     q = mp.get_context("spawn").Queue()
     p = mp.get_context("spawn").Process(target=_relay, args=(q,), daemon=True)
     p.start()
     port = q.get(timeout=20)
     s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     s.settimeout(1.0)
+    stamped = kernel_stamps(s)
     out = []
     next_t = time.perf_counter()
     for _ in range(frames):
         next_t += 1 / RATE_HZ
         while time.perf_counter() < next_t:
             time.sleep(0.0005)
-        t0 = time.perf_counter()
+        t0 = time.time_ns()
         s.sendto(payload, ("127.0.0.1", port))
-        s.recv(65535)
-        out.append((time.perf_counter() - t0) * 1e3)
+        _data, t1 = recv_stamped(s, stamped)
+        out.append((t1 - t0) / 1e6)
     s.sendto(b"quit", ("127.0.0.1", port))
     p.join(5)
     return np.array(out[30:])
@@ -74,27 +84,32 @@ def anchor(frames: int, payload: bytes) -> np.ndarray:
 class World:
     """The simulator's world played from here: vision out to the lab, the lab's commands applied."""
 
-    def __init__(self, vision_port: int):
+    def __init__(self, vision_port: int, opponent: str = "role"):
         from matchlab.sim.clock import ManualClock
-        from matchlab.sim.serve import FiraServer, ServeConfig
+        from matchlab.sim.serve import EXTERNAL, FiraServer, ServeConfig
 
+        yellow = EXTERNAL if opponent == "stationary" else opponent  # nobody drives "external" robots
         self.server = FiraServer(ServeConfig(vision_address="127.0.0.1", vision_port=vision_port, command_port=0,
-                                             referee=True), clock=ManualClock())
+                                             referee=True, yellow=yellow), clock=ManualClock())
         self.cmd = self.server.cmd_sock
-        self.sent: list[float] = []
+        self.stamped = kernel_stamps(self.cmd)
+        self.sent: list[int] = []  # time.time_ns() just before each vision datagram is sent
         self.sent_wall: list[float] = []  # time.time() of each vision send, to compare with the lab's events
-        self.got: list[tuple[float, bool]] = []  # (time, all zero)
+        self.got: list[tuple[float, bool]] = []  # (perf_counter when read here, all zero)
+        self.got_ns: list[int] = []  # kernel arrival of each command datagram (CLOCK_REALTIME ns)
+        self.got_read_ns: list[int] = []  # when this process read it (after its own wake-up)
 
     def _drain(self) -> None:
-
         while True:
             try:
-                data, _ = self.cmd.recvfrom(65535)
+                data, arrived = recv_stamped(self.cmd, self.stamped)
             except BlockingIOError:
                 return
-            t = time.perf_counter()
+            t, read_ns = time.perf_counter(), time.time_ns()
             cmds = fira.decode_packet(data).commands
             self.got.append((t, not any(c.wheel_left or c.wheel_right for c in cmds)))
+            self.got_ns.append(arrived)
+            self.got_read_ns.append(read_ns)
             self.server.handle(data)
 
     def run(self, seconds: float, *, vision: bool = True) -> None:
@@ -102,6 +117,7 @@ class World:
 
         end = time.perf_counter() + seconds
         next_t = time.perf_counter()
+        srv = self.server
         while time.perf_counter() < end:
             next_t += 1 / RATE_HZ
             while True:
@@ -112,36 +128,35 @@ class World:
                 if ready:
                     self._drain()
             if vision:
-                self.server.world.step()
-                st = self.server.world.state()
-                if self.server.referee is not None:
-                    self.server.referee.update(st)
-                self.sent.append(time.perf_counter())
+                data = fira.encode_environment(srv.environment(srv.advance()))
                 self.sent_wall.append(time.time())
-                self.server._send(self.server.world.state())
+                self.sent.append(time.time_ns())  # the encoding is the world's time, not the lab's
+                srv.vision_sock.sendto(data, (srv.config.vision_address, srv.config.vision_port))
         self._drain()
 
 
-def latencies(sent: list[float], got: list[tuple[float, bool]], since: float) -> np.ndarray:
-    s = np.asarray(sent)
+def latencies(sent: list[int], got: list[int], since_ns: int) -> np.ndarray:
+    """(ms) each command datagram's time (ns) after the newest vision datagram sent before it,
+    when that was less than a frame before (a command answers one frame)."""
+    s = np.asarray(sent, dtype=np.int64)
     out = []
-    for t, _zero in got:
-        if t < since:
+    for t in got:
+        if t < since_ns:
             continue
         k = np.searchsorted(s, t) - 1
-        if k >= 0 and t - s[k] < 1 / RATE_HZ:
-            out.append((t - s[k]) * 1e3)
+        if k >= 0 and t - s[k] < 1e9 / RATE_HZ:
+            out.append((t - s[k]) / 1e6)
     return np.asarray(out)
 
 
-def session(strategy: str, seconds: float, *, realtime: bool, safety: bool) -> dict:
+def session(strategy: str, seconds: float, *, realtime: bool, safety: bool, opponent: str = "role") -> dict:
     from matchlab.lab.config import LabConfig
     from matchlab.lab.process import LabProcess
 
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
         s.bind(("127.0.0.1", 0))
         vport = s.getsockname()[1]
-    world = World(vport)
+    world = World(vport, opponent)
     cfg = LabConfig(vision=f"fira://127.0.0.1:{vport}", radio=f"fira://127.0.0.1:{world.server.command_address[1]}",
                     strategy=strategy, record=False, realtime=realtime)
     tmp = Path(tempfile.mkdtemp(prefix="bench-lab-"))
@@ -153,9 +168,10 @@ def session(strategy: str, seconds: float, *, realtime: bool, safety: bool) -> d
         world.run(0.5)
         lab.send("start")
         world.run(2.0)  # kick-off: warm up
-        t_measure = time.perf_counter()
+        t_measure = time.time_ns()
         world.run(seconds)
-        out["e2e"] = latencies(world.sent, world.got, t_measure)
+        out["e2e"] = latencies(world.sent, world.got_ns, t_measure)
+        out["e2e_read"] = latencies(world.sent, world.got_read_ns, t_measure)
         out["own"] = statuses[-1]["timing"] if statuses else {}
         out["priority"] = next((e["message"] for e in events if e.get("kind") == "priority"), "normal priority")
         if safety:
@@ -195,19 +211,22 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--strategy", default="3", help="1-5 (the controller, Table 5.1), role, formation")
     ap.add_argument("--seconds", type=float, default=20.0)
+    ap.add_argument("--opponent", default="role", help="the other team: role (the simulator's role-based team, "
+                                                       "a match) or stationary (standing at kick-off)")
     args = ap.parse_args(argv)
     from matchlab.lab.radio import frames_per_second
 
     strategy = args.strategy
-    normal = session(strategy, args.seconds, realtime=False, safety=True)
-    rt = session(strategy, args.seconds, realtime=True, safety=False)
+    normal = session(strategy, args.seconds, realtime=False, safety=True, opponent=args.opponent)
+    rt = session(strategy, args.seconds, realtime=True, safety=False, opponent=args.opponent)
     e2e, e2e_rt = normal["e2e"], rt["e2e"]
     base = anchor(len(e2e), normal["payload"])
     a = _pct(base)
     d = normal["watchdog"]
     out = {
-        "strategy": strategy, "frames": len(e2e), "rate_hz": RATE_HZ, "robots": "5 v 5",
+        "strategy": strategy, "opponent": args.opponent, "frames": len(e2e), "rate_hz": RATE_HZ, "robots": "5 v 5",
         "end_to_end_ms": {**_pct(e2e), "goal_p99": 5.0},
+        "end_to_end_read_by_the_world_ms": _pct(normal["e2e_read"]),
         "lab_own_end_to_end_ms": normal["own"].get("end_to_end_ms"), "controller_ms": normal["own"].get("controller_ms"),
         "end_to_end_ms_realtime": {**_pct(e2e_rt), "priority": rt["priority"]},
         "anchor_round_trip_ms": a,

@@ -10,7 +10,8 @@ from control_frames import random_frames
 
 from matchlab.concepts.catalogue.shapes import ConvexPolygon, Disc
 from matchlab.control import builtin, placement, segmentation, selection
-from matchlab.control.actions import SegmentSettings, classify, classify_numpy, probe_points, segment_actions
+from matchlab.control.actions import (SegmentSettings, classify, classify_numpy, probe_points, probe_points_numpy,
+                                      segment_actions)
 from matchlab.control.segmentation import PitchModel, pitch_model
 from matchlab.model.pitch import MIROSOT_PITCH
 
@@ -113,6 +114,26 @@ def test_point_classification_kernel_equals_numpy():
                 assert got.dtype == want.dtype and got.tobytes() == want.tobytes()
             checked.add(len(model.shapes))
     assert len(checked) > 3  # representatives of several sizes
+
+
+@_segments
+def test_probe_kernel_equals_numpy():
+    """The probe points (circle crossings, rings, polygon lines) of every built-in
+    representative on random frames -- balls at the goal line and on the field's edge, no
+    opponents or a few -- the same points in the same order, bit for bit."""
+    f = random_frames(60, seed=5)
+    s = SegmentSettings().scaled(f.pitch.length)
+    sizes = set()
+    for t in range(len(f)):
+        for rep in builtin(1 + t % 5).plays:
+            ball = f.ball[t] if t % 7 else np.array([-f.pitch.half_length, 0.05 * (t % 3)])  # on the goal line
+            model = pitch_model(rep, f.pitch, t % 2, ball, f.home[t], f.away[t][: t % 6])
+            probes, crossings = probe_points(model, s.probe * (1 + t % 3))
+            want, want_crossings = probe_points_numpy(model, s.probe * (1 + t % 3))
+            want = want[model.on_field(want)]
+            assert probes.tobytes() == want.tobytes() and crossings.tobytes() == want_crossings.tobytes()
+            sizes.add((len(crossings) > 0, len(probes)))
+    assert any(c for c, _ in sizes) and len(sizes) > 20  # crossings found, many different frames
 
 
 @_segments

@@ -251,9 +251,100 @@ release:
     return out;
 }
 
+/*
+ * probes(centres, radii, C, distance, dirs8, dirs16, vertices, counts, K, fractions, half length,
+ *        half width) -> (probes: bytes of P * 2 float64 on the field, crossings: bytes of X * 2 float64)
+ *
+ * actions.probe_points_numpy in C, point for point in its order: a little way (distance) from
+ * every crossing of two circles in the 8 directions of dirs8; every centre; just inside and just
+ * outside every circle in the 16 of dirs16; along the lines from each polygon's vertices to its
+ * centroid at the given fractions (vertices: V * 2 float64, counts: K int64 vertices per polygon);
+ * then only those on the field (|x| <= half length, |y| <= half width). The crossings come
+ * first the "+" point of every crossing pair (pairs i < j in numpy.triu_indices's order), then
+ * the "-" points, as _circle_circle returns them.
+ */
+static PyObject *probes(PyObject *self, PyObject *args) {
+    Py_buffer bc, br, b8, b16, bv, bk, bf;
+    Py_ssize_t C, K;
+    double dist, hl, hw;
+    if (!PyArg_ParseTuple(args, "y*y*ndy*y*y*y*ny*dd", &bc, &br, &C, &dist, &b8, &b16, &bv, &bk, &K, &bf, &hl, &hw))
+        return NULL;
+    PyObject *out = NULL;
+    double *cross = NULL, *pts = NULL;
+    const int64_t *counts = bk.buf;
+    Py_ssize_t V = 0;
+    for (Py_ssize_t k = 0; k < K && bk.len == K * 8; k++) V += counts[k];
+    if (bc.len != C * 16 || br.len != C * 8 || b8.len != 8 * 16 || b16.len != 16 * 16 || bk.len != K * 8 ||
+        bv.len != V * 16 || bf.len % 8 != 0 || C < 0 || K < 0) {
+        PyErr_SetString(PyExc_ValueError, "probes: inconsistent sizes");
+        goto release;
+    }
+    const double *c = bc.buf, *r = br.buf, *d8 = b8.buf, *d16 = b16.buf, *v = bv.buf, *fr = bf.buf;
+    const Py_ssize_t F = bf.len / 8, pairs = C * (C - 1) / 2;
+    cross = malloc(sizeof(double) * (4 * pairs + 2));
+    if (!cross) { PyErr_NoMemory(); goto release; }
+    /* the crossings: "+" points in the first half of a 2 * pairs buffer, "-" in the second */
+    Py_ssize_t X = 0;
+    double *minus = cross + 2 * pairs;
+    for (Py_ssize_t i = 0; i < C; i++)
+        for (Py_ssize_t j = i + 1; j < C; j++) {
+            const double dx = c[2 * j] - c[2 * i], dy = c[2 * j + 1] - c[2 * i + 1];
+            const double d = hypot(dx, dy);
+            const double ri = r[i], rj = r[j];
+            if (!((d > 0) && (d <= ri + rj) && (d >= fabs(ri - rj)))) continue;
+            const double a = (ri * ri - rj * rj + d * d) / (2 * d);
+            const double h2 = ri * ri - a * a;
+            const double h = sqrt(h2 > 0.0 ? h2 : 0.0);
+            const double ux = dx / d, uy = dy / d;
+            const double mx = c[2 * i] + a * ux, my = c[2 * i + 1] + a * uy;
+            const double px = -uy, py = ux;
+            cross[2 * X] = mx + h * px; cross[2 * X + 1] = my + h * py;
+            minus[2 * X] = mx - h * px; minus[2 * X + 1] = my - h * py;
+            X++;
+        }
+    for (Py_ssize_t x = 0; x < X; x++) {  /* close up: the "-" points right after the X "+" ones */
+        cross[2 * (X + x)] = minus[2 * x];
+        cross[2 * (X + x) + 1] = minus[2 * x + 1];
+    }
+    X *= 2;
+    const Py_ssize_t P = X * 8 + C + C * 32 + V * F;
+    pts = malloc(sizeof(double) * (2 * P + 2));
+    if (!pts) { PyErr_NoMemory(); goto release; }
+    Py_ssize_t n = 0;
+#define KEEP(X_, Y_) do { const double x_ = (X_), y_ = (Y_); \
+        if (fabs(x_) <= hl && fabs(y_) <= hw) { pts[2 * n] = x_; pts[2 * n + 1] = y_; n++; } } while (0)
+    for (Py_ssize_t x = 0; x < X; x++)
+        for (int k = 0; k < 8; k++) KEEP(cross[2 * x] + dist * d8[2 * k], cross[2 * x + 1] + dist * d8[2 * k + 1]);
+    for (Py_ssize_t i = 0; i < C; i++) KEEP(c[2 * i], c[2 * i + 1]);
+    for (Py_ssize_t i = 0; i < C; i++)
+        for (int side = 0; side < 2; side++) {
+            double rad = r[i] + (side ? dist : -dist);
+            if (!(rad >= 0.0)) rad = isnan(rad) ? rad : 0.0;  /* numpy.maximum(., 0): NaN stays NaN */
+            for (int k = 0; k < 16; k++)
+                KEEP(c[2 * i] + rad * d16[2 * k], c[2 * i + 1] + rad * d16[2 * k + 1]);
+        }
+    for (Py_ssize_t k = 0, first = 0; k < K; first += counts[k], k++) {
+        double sx = 0.0, sy = 0.0;  /* the centroid as numpy's mean(axis=0): summed in order, then divided */
+        for (Py_ssize_t q = first; q < first + counts[k]; q++) { sx += v[2 * q]; sy += v[2 * q + 1]; }
+        const double mx = sx / (double)counts[k], my = sy / (double)counts[k];
+        for (Py_ssize_t q = first; q < first + counts[k]; q++)
+            for (Py_ssize_t f = 0; f < F; f++)
+                KEEP(v[2 * q] + fr[f] * (mx - v[2 * q]), v[2 * q + 1] + fr[f] * (my - v[2 * q + 1]));
+    }
+#undef KEEP
+    out = Py_BuildValue("(y#y#)", (const char *)pts, (Py_ssize_t)(n * 16), (const char *)cross, (Py_ssize_t)(X * 16));
+release:
+    free(cross);
+    free(pts);
+    PyBuffer_Release(&bc); PyBuffer_Release(&br); PyBuffer_Release(&b8); PyBuffer_Release(&b16);
+    PyBuffer_Release(&bv); PyBuffer_Release(&bk); PyBuffer_Release(&bf);
+    return out;
+}
+
 static PyMethodDef methods[] = {
     {"place", place, METH_VARARGS, "the nearest deep points of their segments for robots in turn (steps._place)"},
     {"classify", classify, METH_VARARGS, "signatures, region margins and clearances of points (actions.classify)"},
+    {"probes", probes, METH_VARARGS, "the probe points and circle crossings of a frame's regions (actions.probe_points)"},
     {"reach", reach, METH_VARARGS, "from points to the nearest deep enough point of every segment (Segments.reach)"},
     {NULL, NULL, 0, NULL},
 };

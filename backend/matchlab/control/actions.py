@@ -198,6 +198,24 @@ _FRACTIONS = np.array([0.1, 0.3, 0.5, 0.7, 0.9])
 
 
 def probe_points(model: PitchModel, distance: float) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`probe_points_numpy` for the points on the field, in C (``_segments.c``) when it
+    is built: the same points in the same order, the same bits. Returns ((P, 2) probes on the
+    field, (K, 2) crossings)."""
+    if _kernel is None:
+        probes, crossings = probe_points_numpy(model, distance)
+        return probes[model.on_field(probes)], crossings
+    c, r = circles(model.shapes)
+    polys = [p.array for p in polygons(model.shapes)]
+    v = np.ascontiguousarray(np.concatenate(polys) if polys else np.zeros((0, 2)), dtype=np.float64)
+    counts = np.array([len(p) for p in polys], dtype=np.int64)
+    pitch = model.pitch
+    pts, cross = _kernel.probes(np.ascontiguousarray(c, dtype=np.float64), np.ascontiguousarray(r, dtype=np.float64),
+                                len(r), float(distance), _DIRS8, _DIRS16, v, counts, len(counts), _FRACTIONS,
+                                pitch.half_length, pitch.half_width)
+    return np.frombuffer(pts, dtype=np.float64).reshape(-1, 2), np.frombuffer(cross, dtype=np.float64).reshape(-1, 2)
+
+
+def probe_points_numpy(model: PitchModel, distance: float) -> tuple[np.ndarray, np.ndarray]:
     """Points that find the small segments a grid misses, and the circle crossings they sit by.
 
     A little way from every point where two circles cross, in eight directions (the slivers
@@ -418,8 +436,7 @@ def segment_actions(model: PitchModel, settings: SegmentSettings = SegmentSettin
     s = settings.scaled(model.pitch.length)
     pitch = model.pitch
     grid = _grid(pitch.half_length, pitch.half_width, s.grid, s.robot_half)
-    probes, vertices = probe_points(model, s.probe)
-    probes = probes[model.on_field(probes)]
+    probes, vertices = probe_points(model, s.probe)  # those on the field
     extra = np.zeros((0, 2)) if extra is None else np.asarray(extra, dtype=np.float64).reshape(-1, 2)
     extra_ok = model.on_field(extra)
     pts = np.concatenate([grid, probes, extra[extra_ok]])

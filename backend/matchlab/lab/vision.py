@@ -32,6 +32,32 @@ _TIMESPEC = struct.Struct("@qq")
 Pose = tuple[float, float, float]
 
 
+def kernel_stamps(sock: socket.socket) -> bool:
+    """Ask the kernel to stamp each datagram's arrival on ``sock`` (``SO_TIMESTAMPNS``); whether it will."""
+    if _SO_TIMESTAMPNS is None:
+        return False
+    try:
+        sock.setsockopt(socket.SOL_SOCKET, _SO_TIMESTAMPNS, 1)
+    except OSError:
+        return False
+    return True
+
+
+def recv_stamped(sock: socket.socket, stamped: bool = True) -> tuple[bytes, int]:
+    """One datagram and when it arrived (ns, CLOCK_REALTIME): the kernel's stamp when ``sock``
+    has them (:func:`kernel_stamps`), else the time it was read."""
+    if not stamped:
+        data, _addr = sock.recvfrom(MAX_DATAGRAM)
+        return data, time.time_ns()
+    data, anc, _flags, _addr = sock.recvmsg(MAX_DATAGRAM, socket.CMSG_SPACE(_TIMESPEC.size))
+    stamp = time.time_ns()
+    for level, kind, payload in anc:
+        if level == socket.SOL_SOCKET and kind == _SO_TIMESTAMPNS and len(payload) >= _TIMESPEC.size:
+            sec, nsec = _TIMESPEC.unpack_from(payload)
+            stamp = sec * 1_000_000_000 + nsec
+    return data, stamp
+
+
 @dataclass(frozen=True)
 class FieldTransform:
     """Vision coordinates -> matchlab's: ``(raw * scale - origin)``, then a half turn if ``flip``."""
@@ -168,13 +194,7 @@ class VisionSocket:
             raise LabError(f"vision {endpoint.url()}: cannot listen: {exc}") from None
         s.setblocking(False)
         s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
-        self.kernel_stamps = False
-        if _SO_TIMESTAMPNS is not None:
-            try:
-                s.setsockopt(socket.SOL_SOCKET, _SO_TIMESTAMPNS, 1)
-                self.kernel_stamps = True
-            except OSError:
-                pass
+        self.kernel_stamps = kernel_stamps(s)
         self.sock = s
 
     @property
@@ -189,16 +209,7 @@ class VisionSocket:
         out = []
         for _ in range(limit):
             try:
-                if self.kernel_stamps:
-                    data, anc, _flags, _addr = self.sock.recvmsg(MAX_DATAGRAM, socket.CMSG_SPACE(_TIMESPEC.size))
-                    stamp = time.time_ns()
-                    for level, kind, payload in anc:
-                        if level == socket.SOL_SOCKET and kind == _SO_TIMESTAMPNS and len(payload) >= _TIMESPEC.size:
-                            sec, nsec = _TIMESPEC.unpack_from(payload)
-                            stamp = sec * 1_000_000_000 + nsec
-                else:
-                    data, _addr = self.sock.recvfrom(MAX_DATAGRAM)
-                    stamp = time.time_ns()
+                data, stamp = recv_stamped(self.sock, self.kernel_stamps)
             except BlockingIOError:
                 break
             except OSError as exc:

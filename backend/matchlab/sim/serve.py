@@ -240,6 +240,12 @@ class FiraServer:
         """One frame: read commands, let built-in teams act, step, referee, send vision."""
         self.poll()
         self._timeouts()
+        st = self.advance()
+        self._send(st)
+        return st
+
+    def advance(self) -> WorldState:
+        """One frame of the world without the sockets: built-in teams act, step, referee."""
         st = self.world.state()
         kind = self.referee.kind if self.referee is not None else "play_on"
         taker = self.referee.taker if self.referee is not None else -1
@@ -252,7 +258,6 @@ class FiraServer:
         st = self.world.state()
         if self.referee is not None and self.referee.update(st):
             st = self.world.state()
-        self._send(st)
         self.stats.frames += 1
         return st
 
