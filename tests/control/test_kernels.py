@@ -137,6 +137,31 @@ def test_probe_kernel_equals_numpy():
 
 
 @_segments
+def test_grouping_kernel_equals_numpy(monkeypatch):
+    """segment_actions with _segments.c's probes and grouping and with neither: every array of
+    the segments the same, bit for bit -- extra points on and off the field included."""
+    from matchlab.control import actions
+
+    f = random_frames(60, seed=9)
+    seen = set()
+    for t in range(len(f)):
+        for rep in builtin(1 + t % 5).plays:
+            model = pitch_model(rep, f.pitch, t % 2, f.ball[t], f.home[t], f.away[t][: t % 6])
+            extra = np.concatenate([f.home[t], f.home[t] + 0.01, [[5.0, 5.0]]])  # the last is off the field
+            got = segment_actions(model, SegmentSettings(), extra)
+            with monkeypatch.context() as m:
+                m.setattr(actions, "_kernel", None)
+                want = segment_actions(model, SegmentSettings(), extra)
+            for name in ("keys", "effect", "best", "depth", "points", "margin", "starts", "extra_segment",
+                         "extra_margin", "vertices"):
+                a, b = getattr(got, name), getattr(want, name)
+                assert a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes(), (t, name)
+            assert got.extra_segment[-1] == -1 and got.extra_margin[-1] == -np.inf
+            seen.add(len(got))
+    assert len(seen) > 10  # frames of many different segment counts
+
+
+@_segments
 def test_point_classification_handles_complements_and_the_whole_plane():
     rep = builtin(1).play("IN AWAY")
     shapes = (Disc((0.0, 0.0), 0.5, outside=True), Disc((0.3, 0.1), np.inf), Disc((0.0, 0.0), np.inf, outside=True),

@@ -341,10 +341,106 @@ release:
     return out;
 }
 
+/*
+ * group(xy, keys, region margin, clearance, P, boundary, length, R, extra_ok, k)
+ *   -> (segment keys S int64, effect S * R uint8, deepest point S * 2 float64, its clearance S
+ *       float64, points N * 2 float64 grouped by segment and deepest first, their clearances N
+ *       float64, starts S + 1 int64, extra segment k int64, extra clearance k float64)
+ *
+ * The rest of actions.segment_actions after the classification, in one pass: the points whose
+ * region margin exceeds ``boundary`` (the others lie on a boundary), sorted stably by signature
+ * and then deepest first (actions._sort_key: the signature above 21 bits of quantised depth,
+ * for R <= 41), grouped by signature; the last points, one per True of ``extra_ok`` (k bytes),
+ * are the extra points, each given its segment (-1 and -inf when it was not kept).
+ */
+static PyObject *group(PyObject *self, PyObject *args) {
+    Py_buffer bxy, bk, brm, bm, be;
+    Py_ssize_t P, R, K;
+    double boundary, length;
+    if (!PyArg_ParseTuple(args, "y*y*y*y*nddny*n", &bxy, &bk, &brm, &bm, &P, &boundary, &length, &R, &be, &K))
+        return NULL;
+    PyObject *out = NULL;
+    int64_t *idx = NULL, *tmp = NULL, *sk = NULL, *starts = NULL, *segk = NULL, *exseg = NULL, *where = NULL;
+    double *best = NULL, *depth = NULL, *spts = NULL, *smar = NULL, *exmar = NULL;
+    uint8_t *eff = NULL;
+    if (bxy.len != P * 16 || bk.len != P * 8 || brm.len != P * 8 || bm.len != P * 8 || be.len != K || R < 0 ||
+        R > 41 || P < 0 || K < 0) {
+        PyErr_SetString(PyExc_ValueError, "group: inconsistent sizes");
+        goto release;
+    }
+    const double *xy = bxy.buf, *rm = brm.buf, *mar = bm.buf;
+    const int64_t *keys = bk.buf;
+    const uint8_t *extra_ok = be.buf;
+    Py_ssize_t tail = 0;
+    for (Py_ssize_t j = 0; j < K; j++) tail += extra_ok[j] != 0;
+    if (tail > P) { PyErr_SetString(PyExc_ValueError, "group: more extra points than points"); goto release; }
+    idx = malloc(sizeof(int64_t) * (P + 1)); tmp = malloc(sizeof(int64_t) * (P + 1));
+    sk = malloc(sizeof(int64_t) * (P + 1)); where = malloc(sizeof(int64_t) * (P + 1));
+    if (!idx || !tmp || !sk || !where) { PyErr_NoMemory(); goto release; }
+    Py_ssize_t N = 0;
+    for (Py_ssize_t p = 0; p < P; p++) {
+        where[p] = -1;
+        if (!(rm[p] > boundary)) continue;
+        double q = (length - mar[p]) / (2 * length) * 2097152.0;  /* 1 << 21 */
+        q = q < 0 ? 0 : (q > 2097151.0 ? 2097151.0 : q);
+        sk[p] = (keys[p] << 21) | (int64_t)q;
+        idx[N++] = p;
+    }
+    /* bottom-up merge sort, ping-ponging between idx and tmp; the result is in `run` */
+    int64_t *run = idx, *other = tmp;
+    for (Py_ssize_t w = 1; w < N; w *= 2) {
+        for (Py_ssize_t lo = 0; lo < N; lo += 2 * w) {
+            const Py_ssize_t mid = lo + w < N ? lo + w : N, hi = lo + 2 * w < N ? lo + 2 * w : N;
+            Py_ssize_t a = lo, b = mid, o = lo;
+            while (a < mid && b < hi) other[o++] = sk[run[b]] < sk[run[a]] ? run[b++] : run[a++];
+            while (a < mid) other[o++] = run[a++];
+            while (b < hi) other[o++] = run[b++];
+        }
+        int64_t *t = run; run = other; other = t;
+    }
+    Py_ssize_t S = 0;
+    for (Py_ssize_t i = 0; i < N; i++) S += (i == 0 || keys[run[i]] != keys[run[i - 1]]);
+    starts = malloc(sizeof(int64_t) * (S + 1)); segk = malloc(sizeof(int64_t) * (S + 1));
+    best = malloc(sizeof(double) * (2 * S + 1)); depth = malloc(sizeof(double) * (S + 1));
+    spts = malloc(sizeof(double) * (2 * N + 1)); smar = malloc(sizeof(double) * (N + 1));
+    eff = malloc(S * R + 1); exseg = malloc(sizeof(int64_t) * (K + 1)); exmar = malloc(sizeof(double) * (K + 1));
+    if (!starts || !segk || !best || !depth || !spts || !smar || !eff || !exseg || !exmar) { PyErr_NoMemory(); goto release; }
+    Py_ssize_t g = -1;
+    for (Py_ssize_t i = 0; i < N; i++) {
+        const int64_t p = run[i];
+        if (i == 0 || keys[p] != keys[run[i - 1]]) {
+            g++;
+            starts[g] = i; segk[g] = keys[p];
+            best[2 * g] = xy[2 * p]; best[2 * g + 1] = xy[2 * p + 1]; depth[g] = mar[p];
+            for (Py_ssize_t r = 0; r < R; r++) eff[g * R + r] = (uint8_t)((keys[p] >> r) & 1);
+        }
+        where[p] = g;
+        spts[2 * i] = xy[2 * p]; spts[2 * i + 1] = xy[2 * p + 1]; smar[i] = mar[p];
+    }
+    starts[S] = N;
+    for (Py_ssize_t j = 0, p = P - tail; j < K; j++) {
+        exseg[j] = -1; exmar[j] = -INFINITY;
+        if (!extra_ok[j]) continue;
+        if (where[p] >= 0) { exseg[j] = where[p]; exmar[j] = mar[p]; }
+        p++;
+    }
+    out = Py_BuildValue("(y#y#y#y#y#y#y#y#y#)", (const char *)segk, (Py_ssize_t)(S * 8), (const char *)eff,
+                        (Py_ssize_t)(S * R), (const char *)best, (Py_ssize_t)(S * 16), (const char *)depth,
+                        (Py_ssize_t)(S * 8), (const char *)spts, (Py_ssize_t)(N * 16), (const char *)smar,
+                        (Py_ssize_t)(N * 8), (const char *)starts, (Py_ssize_t)((S + 1) * 8), (const char *)exseg,
+                        (Py_ssize_t)(K * 8), (const char *)exmar, (Py_ssize_t)(K * 8));
+release:
+    free(idx); free(tmp); free(sk); free(where); free(starts); free(segk); free(best); free(depth); free(spts);
+    free(smar); free(eff); free(exseg); free(exmar);
+    PyBuffer_Release(&bxy); PyBuffer_Release(&bk); PyBuffer_Release(&brm); PyBuffer_Release(&bm); PyBuffer_Release(&be);
+    return out;
+}
+
 static PyMethodDef methods[] = {
     {"place", place, METH_VARARGS, "the nearest deep points of their segments for robots in turn (steps._place)"},
     {"classify", classify, METH_VARARGS, "signatures, region margins and clearances of points (actions.classify)"},
     {"probes", probes, METH_VARARGS, "the probe points and circle crossings of a frame's regions (actions.probe_points)"},
+    {"group", group, METH_VARARGS, "the segments of classified points, grouped and sorted (actions.segment_actions)"},
     {"reach", reach, METH_VARARGS, "from points to the nearest deep enough point of every segment (Segments.reach)"},
     {NULL, NULL, 0, NULL},
 };

@@ -441,6 +441,22 @@ def segment_actions(model: PitchModel, settings: SegmentSettings = SegmentSettin
     extra_ok = model.on_field(extra)
     pts = np.concatenate([grid, probes, extra[extra_ok]])
     keys, rm, margin = classify(model, pts, s)
+    R = model.n_regions
+    if _kernel is not None and R <= 41:  # the rest in one pass of _segments.c's group: the same arrays
+        got = _kernel.group(pts, keys, rm, margin, len(pts), float(s.boundary), float(pitch.length), R,
+                            extra_ok.astype(np.uint8), len(extra))
+        seg_keys, effect, best, depth, points, point_margin, starts, extra_segment, extra_margin = (
+            np.frombuffer(b, dtype=t) for b, t in zip(got, _GROUPED))
+        return Segments(seg_keys, effect.reshape(-1, R), best.reshape(-1, 2), depth, points.reshape(-1, 2),
+                        point_margin, starts, vertices, s, extra_segment, extra_margin)
+    return _grouped_numpy(pts, keys, rm, margin, model, s, extra, extra_ok, vertices)
+
+
+_GROUPED = (np.int64, np.bool_, np.float64, np.float64, np.float64, np.float64, np.int64, np.int64, np.float64)
+
+
+def _grouped_numpy(pts, keys, rm, margin, model: PitchModel, s: SegmentSettings, extra, extra_ok, vertices) -> Segments:
+    """:func:`segment_actions` after the classification in numpy (the reference of ``group``)."""
     # a point on a boundary (a probe at the ball, which is a corner of the goal triangle) has a
     # signature no robot could hold; such degenerate "segments" are not offered
     solid = rm > s.boundary
@@ -448,8 +464,10 @@ def segment_actions(model: PitchModel, settings: SegmentSettings = SegmentSettin
     extra_solid = solid[tail:]
     pts, keys, margin = pts[solid], keys[solid], margin[solid]
     R = model.n_regions
+    # stable: points that tie (a grid point and its mirror image, as deep) keep their order on
+    # every machine, whatever sort numpy picks for the CPU
     if R <= 41:
-        order = np.argsort(_sort_key(keys, margin, pitch.length))
+        order = np.argsort(_sort_key(keys, margin, model.pitch.length), kind="stable")
     else:
         order = np.lexsort((-margin, keys))
     k_sorted = keys[order]
