@@ -162,6 +162,33 @@ def test_grouping_kernel_equals_numpy(monkeypatch):
 
 
 @_segments
+def test_near_cost_kernel_equals_numpy():
+    """The near placement's cost and way for every segment, with and without previous targets
+    (some kept deep in their segments, some not, one off the field), bit for bit."""
+    from matchlab.control import ControllerSettings, steps
+
+    f = random_frames(60, seed=13)
+    s = ControllerSettings()
+    ways = set()
+    for t in range(len(f)):
+        for rep in builtin(1 + t % 5).plays:
+            model = pitch_model(rep, f.pitch, t % 2, f.ball[t], f.home[t], f.away[t][: t % 6])
+            robots = f.home[t]
+            mine = None if t % 3 == 0 else robots + np.random.default_rng(t).normal(0, 0.05 * (t % 4), robots.shape)
+            if mine is not None and t % 5 == 0:
+                mine[0] = (9.0, 9.0)  # off the field: no segment
+            extra = robots if mine is None else np.concatenate([mine, robots])
+            segs = segment_actions(model, s.segments, extra)
+            need = steps._near_need(segs, model, s)
+            got = steps._near_cost(segs, model, robots, None, mine, s)
+            want = steps._near_cost_numpy(segs, model, robots, None, mine, s, need, segs.reach(robots, need))
+            for a, b in zip(got, want):
+                assert a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes(), t
+            ways |= set(np.unique(got[1]).tolist())
+    assert ways == {1, 2, 3}
+
+
+@_segments
 def test_point_classification_handles_complements_and_the_whole_plane():
     rep = builtin(1).play("IN AWAY")
     shapes = (Disc((0.0, 0.0), 0.5, outside=True), Disc((0.3, 0.1), np.inf), Disc((0.0, 0.0), np.inf, outside=True),

@@ -31,6 +31,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 static PyObject *classify(PyObject *self, PyObject *args) {
     Py_buffer bxy, bdisc, bcol, bout, bedge, bown, blines, bopp, bball;
@@ -436,11 +437,73 @@ release:
     return out;
 }
 
+/*
+ * near(cost, n, S, need, depth, extra_segment, extra_margin, k, robots, mine, has_mine, keep, bonus)
+ *   -> (cost: bytes of n * S float64, how: bytes of n * S int8)
+ *
+ * steps._near_cost for every segment, after Segments.reach gave ``cost`` (n * S, each robot's
+ * distance to the nearest point ``need`` deep of each segment): how 3 everywhere; where a robot
+ * stands ``need`` deep inside a segment (its own position, the last n extra points) cost 0 and
+ * how 2; with ``mine`` (the previous targets, the first n extra points) where one still lies
+ * min(keep, depth / 2) deep in its segment, its distance to the robot less ``bonus`` and how 1.
+ */
+static PyObject *near(PyObject *self, PyObject *args) {
+    Py_buffer bc, bn, bd, bs, bm, br, bmine;
+    Py_ssize_t n, S, K;
+    int has_mine;
+    double keep, bonus;
+    if (!PyArg_ParseTuple(args, "y*nny*y*y*y*ny*y*pdd", &bc, &n, &S, &bn, &bd, &bs, &bm, &K, &br, &bmine, &has_mine,
+                          &keep, &bonus))
+        return NULL;
+    PyObject *out = NULL;
+    double *cost = NULL;
+    int8_t *how = NULL;
+    const Py_ssize_t k0 = has_mine ? n : 0;
+    if (bc.len != n * S * 8 || bn.len != S * 8 || bd.len != S * 8 || bs.len != K * 8 || bm.len != K * 8 ||
+        br.len != n * 16 || (has_mine && bmine.len != n * 16) || K != k0 + n || n < 0 || S < 0) {
+        PyErr_SetString(PyExc_ValueError, "near: inconsistent sizes");
+        goto release;
+    }
+    const double *c0 = bc.buf, *need = bn.buf, *depth = bd.buf, *em = bm.buf, *rob = br.buf, *mine = bmine.buf;
+    const int64_t *es = bs.buf;
+    cost = malloc(sizeof(double) * (n * S + 1));
+    how = malloc(n * S + 1);
+    if (!cost || !how) { PyErr_NoMemory(); goto release; }
+    memcpy(cost, c0, sizeof(double) * n * S);
+    memset(how, 3, n * S);
+    for (Py_ssize_t r = 0; r < n; r++) {
+        const int64_t here = es[k0 + r];
+        if (here >= 0 && here < S && em[k0 + r] >= need[here]) {
+            cost[r * S + here] = 0.0;
+            how[r * S + here] = 2;
+        }
+    }
+    if (has_mine)
+        for (Py_ssize_t r = 0; r < n; r++) {
+            const int64_t seg = es[r];
+            if (seg < 0 || seg >= S) continue;
+            const double half = 0.5 * depth[seg];
+            const double floor = keep < half ? keep : half;  /* numpy.minimum(keep, depth / 2) */
+            if (!(em[r] >= floor)) continue;
+            const double dx = rob[2 * r] - mine[2 * r], dy = rob[2 * r + 1] - mine[2 * r + 1];
+            cost[r * S + seg] = sqrt(dx * dx + dy * dy) - bonus;
+            how[r * S + seg] = 1;
+        }
+    out = Py_BuildValue("(y#y#)", (const char *)cost, (Py_ssize_t)(n * S * 8), (const char *)how, (Py_ssize_t)(n * S));
+release:
+    free(cost);
+    free(how);
+    PyBuffer_Release(&bc); PyBuffer_Release(&bn); PyBuffer_Release(&bd); PyBuffer_Release(&bs);
+    PyBuffer_Release(&bm); PyBuffer_Release(&br); PyBuffer_Release(&bmine);
+    return out;
+}
+
 static PyMethodDef methods[] = {
     {"place", place, METH_VARARGS, "the nearest deep points of their segments for robots in turn (steps._place)"},
     {"classify", classify, METH_VARARGS, "signatures, region margins and clearances of points (actions.classify)"},
     {"probes", probes, METH_VARARGS, "the probe points and circle crossings of a frame's regions (actions.probe_points)"},
     {"group", group, METH_VARARGS, "the segments of classified points, grouped and sorted (actions.segment_actions)"},
+    {"near", near, METH_VARARGS, "the near placement's cost and way for every segment (steps._near_cost)"},
     {"reach", reach, METH_VARARGS, "from points to the nearest deep enough point of every segment (Segments.reach)"},
     {NULL, NULL, 0, NULL},
 };

@@ -22,6 +22,11 @@ from matchlab.control.selection import Plan, exact, greedy
 from matchlab.control.settings import ControllerSettings, ControlState
 from matchlab.control.strategy import PlayRepresentative
 
+try:  # pragma: no cover - which branch runs depends on the build
+    from matchlab.control import _segments
+except ImportError:  # pragma: no cover
+    _segments = None
+
 
 def aim(rep: PlayRepresentative, n: int, how: str) -> np.ndarray:
     """(R,) the counts the exact selection comes as close to as it can among placements meeting
@@ -268,6 +273,23 @@ def _near_cost(segs: Segments, model: PitchModel, robots: np.ndarray, used: np.n
     scale = model.pitch.length / 2.2
     need = _near_need(segs, model, s)
     cost = segs.reach(robots, need)
+    if used is None and _segments is not None:  # every segment, in one pass of _segments.c (the same bits)
+        got = _segments.near(cost, n, len(segs), need, np.ascontiguousarray(segs.depth, dtype=np.float64),
+                             np.ascontiguousarray(segs.extra_segment, dtype=np.int64),
+                             np.ascontiguousarray(segs.extra_margin, dtype=np.float64), len(segs.extra_segment),
+                             np.ascontiguousarray(robots, dtype=np.float64),
+                             b"" if mine is None else np.ascontiguousarray(mine, dtype=np.float64), mine is not None,
+                             float(s.keep_margin * scale), float(s.keep_bonus * scale))
+        return (np.frombuffer(got[0], dtype=np.float64).reshape(n, len(segs)),
+                np.frombuffer(got[1], dtype=np.int8).reshape(n, len(segs)))
+    return _near_cost_numpy(segs, model, robots, used, mine, s, need, cost)
+
+
+def _near_cost_numpy(segs: Segments, model: PitchModel, robots: np.ndarray, used: np.ndarray | None,
+                     mine: np.ndarray | None, s: ControllerSettings, need: np.ndarray, cost: np.ndarray):
+    """:func:`_near_cost` in numpy (the reference of ``_segments.c``'s ``near``)."""
+    n = len(robots)
+    scale = model.pitch.length / 2.2
     used = np.arange(len(segs)) if used is None else np.asarray(used, dtype=np.int64)
     cost = cost[:, used]
     how = np.full(cost.shape, 3, dtype=np.int8)
