@@ -111,6 +111,8 @@ class PitchModel:
         without vertices, which holds every point)."""
         if _kernel is None or self.n_regions > 62:
             return None
+        # from the shapes' own floats, one array each (built every frame: numpy's per-call cost
+        # over a handful of shapes was most of it)
         discs, column, outside, edges, owner = [], [], [], [], []
         for j, sh in enumerate(self.shapes):
             if isinstance(sh, Disc):
@@ -118,14 +120,14 @@ class PitchModel:
                 column.append(j)
                 outside.append(sh.outside)
             else:
-                if not sh.vertices:
+                v = sh.vertices
+                if not v:
                     return None
-                a, b = sh.edges()
-                edges.append(np.concatenate([a, b], axis=1))
-                owner.extend([j] * len(a))
+                # (start, end) of every side, as ConvexPolygon.edges (the end is the next vertex)
+                edges.extend((*v[q], *v[(q + 1) % len(v)]) for q in range(len(v)))
+                owner.extend([j] * len(v))
         return (np.array(discs, dtype=np.float64).reshape(-1, 3), np.array(column, dtype=np.int64),
-                np.array(outside, dtype=np.uint8),
-                np.ascontiguousarray(np.concatenate(edges) if edges else np.zeros((0, 4)), dtype=np.float64),
+                np.array(outside, dtype=np.uint8), np.array(edges, dtype=np.float64).reshape(-1, 4),
                 np.array(owner, dtype=np.int64))
 
     def evaluate_numpy(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -70,16 +70,16 @@ class FrameState:
     def field(self) -> shapely.Polygon:
         return shapely.box(*self.pitch.bounds)
 
-    def opponent_distances(self, target: str) -> np.ndarray:
-        """(m,) sorted distances from ``target`` ("ball", "home_goal", "away_goal") to the
+    def opponent_distances(self, target: str) -> tuple[float, ...]:
+        """The m sorted distances from ``target`` ("ball", "home_goal", "away_goal") to the
         opponents, computed once per frame state (several variables ask for one target)."""
         d = self._memo.get(target)
         if d is None:
             # floats, not arrays: a controller builds these every camera frame for a handful of
             # opponents; dx*dx + dy*dy then sqrt is what numpy computed, bit for bit
             qx, qy = (float(v) for v in _target(self, target))
-            d = self._memo[target] = np.array(sorted(math.sqrt((x - qx) * (x - qx) + (y - qy) * (y - qy))
-                                                     for x, y in self.opponents.tolist()))
+            d = self._memo[target] = tuple(sorted(math.sqrt((x - qx) * (x - qx) + (y - qy) * (y - qy))
+                                                  for x, y in self.opponents.tolist()))
         return d
 
     def count_inside(self, geometry, who: str = "home", *, exclude: np.ndarray | None = None) -> int:
