@@ -55,7 +55,16 @@ class SegmentSettings:
     boundary: float = 0.001  # points nearer a region boundary than this are not searched
 
     def scaled(self, length: float) -> "SegmentSettings":
-        return _scaled(self, float(length))
+        # asked several times a frame: kept on the instance (hashing the settings for the cache
+        # below cost more than the rest of some callers)
+        cache = self.__dict__.get("_by_length")
+        if cache is None:
+            cache = {}
+            object.__setattr__(self, "_by_length", cache)
+        got = cache.get(length)
+        if got is None:
+            got = cache[length] = _scaled(self, float(length))
+        return got
 
 
 @lru_cache(maxsize=32)
