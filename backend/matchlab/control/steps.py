@@ -163,7 +163,7 @@ def still_good(model: PitchModel, robots: np.ndarray, obs: Observation, s: Contr
     s_seg = s.segments.scaled(model.pitch.length)
     keys, _, clear = classify(model, mine, s_seg)
     # deep enough: keep_margin, or half as deep as when it was chosen if that was less
-    margin = s.keep_margin * model.pitch.length / 2.2
+    margin = s.keep_margin * (model.pitch.length / 2.2)  # as keep_margin * scale everywhere
     chosen = prev.depth[obs.usable].tolist() if prev.depth is not None else [math.inf] * len(mine)
     for c, d in zip(clear.tolist(), chosen):
         if c < min(margin, 0.5 * (math.inf if math.isnan(d) else d)):
