@@ -84,6 +84,7 @@ def test_placement_kernel_equals_numpy(monkeypatch):
         if a is not None:
             seen += 1
             assert a.segment.tolist() == b.segment.tolist() and a.cost == b.cost and a.distance == b.distance
+            assert a.counts.tolist() == b.counts.tolist()
     assert seen > 100
 
 

@@ -551,7 +551,54 @@ release:
     return out;
 }
 
+/*
+ * pick(counts, total, K, W, R, aim, weight, soft_lo, soft_hi, soft_weight) -> (k, distance)
+ *
+ * placement.cheapest's choice among the last level's K states (counts: K * W int16, total: K
+ * float64): the L1 distance of each state's first R counts to ``aim`` (R float64), summed column
+ * by column from 0.0 as its numpy twin does; the score total + weight * distance, plus
+ * soft_weight for each of the last W - R counts outside [soft_lo, soft_hi] (int16 each; empty
+ * when there is no soft aim); the first state of least score, as numpy.argmin picks it.
+ */
+static PyObject *pick(PyObject *self, PyObject *args) {
+    Py_buffer bc, bt, ba, bsl, bsh;
+    Py_ssize_t K, W, R;
+    double weight, soft_weight;
+    if (!PyArg_ParseTuple(args, "y*y*nnny*dy*y*d", &bc, &bt, &K, &W, &R, &ba, &weight, &bsl, &bsh, &soft_weight))
+        return NULL;
+    PyObject *out = NULL;
+    const Py_ssize_t SR = W - R;
+    if (bc.len != K * W * 2 || bt.len != K * 8 || ba.len != R * 8 || K < 1 || R < 0 || SR < 0 ||
+        (bsl.len != 0 && bsl.len != SR * 2) || bsl.len != bsh.len) {
+        PyErr_SetString(PyExc_ValueError, "pick: inconsistent sizes");
+        goto release;
+    }
+    const int16_t *counts = bc.buf, *slo = bsl.buf, *shi = bsh.buf;
+    const double *total = bt.buf, *aim = ba.buf;
+    const int soft = bsl.len != 0;
+    Py_ssize_t best = -1;
+    double best_score = 0.0, best_dist = 0.0;
+    for (Py_ssize_t k = 0; k < K; k++) {
+        const int16_t *c = counts + k * W;
+        double dist = 0.0;
+        for (Py_ssize_t j = 0; j < R; j++) dist += fabs((double)c[j] - aim[j]);
+        double score = total[k] + weight * dist;
+        if (soft) {
+            int64_t broken = 0;
+            for (Py_ssize_t j = 0; j < SR; j++) broken += (c[R + j] < slo[j]) | (c[R + j] > shi[j]);
+            score = score + soft_weight * (double)broken;
+        }
+        if (isnan(score)) { best = k; best_dist = dist; break; }  /* numpy.argmin: the first NaN */
+        if (best < 0 || score < best_score) { best = k; best_score = score; best_dist = dist; }
+    }
+    out = Py_BuildValue("(nd)", best, best_dist);
+release:
+    PyBuffer_Release(&bc); PyBuffer_Release(&bt); PyBuffer_Release(&ba); PyBuffer_Release(&bsl); PyBuffer_Release(&bsh);
+    return out;
+}
+
 static PyMethodDef methods[] = {
+    {"pick", pick, METH_VARARGS, "the least-score state of the placement's last level (placement.cheapest)"},
     {"cheapest", cheapest, METH_VARARGS, "the least-movement placement's levels (placement.cheapest)"},
     {"branch", branch, METH_VARARGS, "the exact selection's branch and bound (see the file's comment)"},
     {"greedy", greedy, METH_VARARGS, "Listing 5.4 (selection.greedy)"},

@@ -100,10 +100,15 @@ def cheapest(signatures: np.ndarray, cost: np.ndarray, lo: np.ndarray, hi: np.nd
                                int(max_states))
         if got is None:
             return None
-        counts, total, path, k = got
-        counts = np.frombuffer(counts, dtype=np.int16).reshape(k, width)
-        total = np.frombuffer(total, dtype=np.float64)
-        path = np.frombuffer(path, dtype=np.int64).reshape(k, n)
+        counts_b, total_b, path_b, k = got
+        # the choice among the last level in C too (pick: the same sums in the same order)
+        best, dist = _kernel.pick(counts_b, total_b, k, width, R, np.ascontiguousarray(aim, dtype=np.float64),
+                                  float(weight), b"" if soft_lo is None else np.ascontiguousarray(soft_lo),
+                                  b"" if soft_hi is None else np.ascontiguousarray(soft_hi), float(soft_weight))
+        counts = np.frombuffer(counts_b, dtype=np.int16).reshape(k, width)
+        path = np.frombuffer(path_b, dtype=np.int64).reshape(k, n)
+        total = np.frombuffer(total_b, dtype=np.float64)
+        return Placement(cols[path[best]], counts[best, :R].astype(np.int64), float(total[best]), dist)
     else:
         found = _levels(sig, cost, lo, hi, reach, top, bits, max_states)
         if found is None:

@@ -123,7 +123,7 @@ def exact(signatures: np.ndarray, capacity: np.ndarray, n: int, lo: np.ndarray, 
     values = np.asarray(values, dtype=np.float64)
     if n <= 0 or cap.sum() < n:
         return [], True
-    target = np.clip(np.floor(values + 0.5), lo, hi).astype(np.int16)
+    target = np.minimum(np.maximum(np.floor(values + 0.5), lo), hi).astype(np.int16)  # np.clip, without its wrapper
     # the ideal: every count exactly the target, i.e. every requirement read as "= target"
     found, complete = _branch(sig, cap, n, target, target, values, R, np.inf, max_states)
     inc = None
