@@ -597,7 +597,63 @@ release:
     return out;
 }
 
+/*
+ * usable(sig, S, W, cost, n, lo, hi) -> (cols: C int64, sig: C * W int16, cost: n * C float64,
+ *                                        reach: W int16) or None
+ *
+ * placement.cheapest's first step: the segments that break no requirement by themselves (no
+ * robot where at most 0 may stand, none outside a region that must hold all n), their rows of
+ * sig (S * W int16) and columns of cost (n * S float64), and reach: the largest count one more
+ * robot can add to each column. None when no segment is usable.
+ */
+static PyObject *usable(PyObject *self, PyObject *args) {
+    Py_buffer bs, bc, bl, bh;
+    Py_ssize_t S, W, n;
+    if (!PyArg_ParseTuple(args, "y*nny*ny*y*", &bs, &S, &W, &bc, &n, &bl, &bh)) return NULL;
+    PyObject *out = NULL;
+    int64_t *cols = NULL;
+    int16_t *sig2 = NULL, *reach = NULL;
+    double *cost2 = NULL;
+    if (bs.len != S * W * 2 || bc.len != n * S * 8 || bl.len != W * 2 || bh.len != W * 2 || S < 0 || W < 0 || n < 0) {
+        PyErr_SetString(PyExc_ValueError, "usable: inconsistent sizes");
+        goto release;
+    }
+    const int16_t *sig = bs.buf, *lo = bl.buf, *hi = bh.buf;
+    const double *cost = bc.buf;
+    cols = malloc(sizeof(int64_t) * (S + 1));
+    reach = calloc(W + 1, sizeof(int16_t));
+    if (!cols || !reach) { PyErr_NoMemory(); goto release; }
+    Py_ssize_t C = 0;
+    for (Py_ssize_t g = 0; g < S; g++) {
+        int ok = 1;
+        for (Py_ssize_t j = 0; j < W && ok; j++) {
+            const int16_t v = sig[g * W + j], cap = hi[j] < 1 ? hi[j] : 1, need = lo[j] >= n;
+            ok = v <= cap && v >= need;
+        }
+        if (ok) cols[C++] = g;
+    }
+    if (C == 0) { Py_INCREF(Py_None); out = Py_None; goto release; }
+    sig2 = malloc(sizeof(int16_t) * C * (W ? W : 1));
+    cost2 = malloc(sizeof(double) * (n * C + 1));
+    if (!sig2 || !cost2) { PyErr_NoMemory(); goto release; }
+    for (Py_ssize_t c = 0; c < C; c++)
+        for (Py_ssize_t j = 0; j < W; j++) {
+            const int16_t v = sig[cols[c] * W + j];
+            sig2[c * W + j] = v;
+            if (c == 0 || v > reach[j]) reach[j] = v;
+        }
+    for (Py_ssize_t r = 0; r < n; r++)
+        for (Py_ssize_t c = 0; c < C; c++) cost2[r * C + c] = cost[r * S + cols[c]];
+    out = Py_BuildValue("(y#y#y#y#)", (const char *)cols, C * 8, (const char *)sig2, C * W * 2, (const char *)cost2,
+                        n * C * 8, (const char *)reach, W * 2);
+release:
+    free(cols); free(sig2); free(reach); free(cost2);
+    PyBuffer_Release(&bs); PyBuffer_Release(&bc); PyBuffer_Release(&bl); PyBuffer_Release(&bh);
+    return out;
+}
+
 static PyMethodDef methods[] = {
+    {"usable", usable, METH_VARARGS, "the segments a placement may use, their signatures and costs (placement.cheapest)"},
     {"pick", pick, METH_VARARGS, "the least-score state of the placement's last level (placement.cheapest)"},
     {"cheapest", cheapest, METH_VARARGS, "the least-movement placement's levels (placement.cheapest)"},
     {"branch", branch, METH_VARARGS, "the exact selection's branch and bound (see the file's comment)"},

@@ -81,27 +81,21 @@ def cheapest(signatures: np.ndarray, cost: np.ndarray, lo: np.ndarray, hi: np.nd
         top[R:] = np.where(soft_hi < n, soft_hi + 1, soft_lo)
     if sig.shape[1] != len(lo):
         raise ValueError(f"signatures have {sig.shape[1]} columns for {len(lo)} requirements")
-    # a segment that breaks a requirement by itself (a robot where none may stand, or outside a
-    # region that must hold every robot) is never used
-    ok = ((sig <= np.minimum(hi, 1)) & (sig >= (lo >= n))).all(axis=1)
-    cols = np.flatnonzero(ok)
-    if not len(cols):
-        return None
-    sig, cost = sig[cols], cost[:, cols]
-    reach = sig.max(axis=0)  # what one more robot can add to each count
     bits = max(1, int(n).bit_length())
     width = sig.shape[1]
-    if width * bits > 62:
-        raise ValueError(f"{width} variables of {n} robots do not pack into 62 bits")
-    if _kernel is not None:
-        got = _kernel.cheapest(np.ascontiguousarray(sig), len(cols), width, np.ascontiguousarray(cost), n,
-                               np.ascontiguousarray(lo), np.ascontiguousarray(hi),
-                               np.ascontiguousarray(reach, dtype=np.int16), np.ascontiguousarray(top), bits,
+    if _kernel is not None:  # the steps of the numpy branch below, each in C: the same arrays
+        lo, hi = np.ascontiguousarray(lo), np.ascontiguousarray(hi)
+        ready = _kernel.usable(np.ascontiguousarray(sig), S, width, np.ascontiguousarray(cost), n, lo, hi)
+        if ready is None:
+            return None
+        _check_width(width, bits, n)
+        cols_b, sig_b, cost_b, reach_b = ready
+        cols = np.frombuffer(cols_b, dtype=np.int64)
+        got = _kernel.cheapest(sig_b, len(cols), width, cost_b, n, lo, hi, reach_b, np.ascontiguousarray(top), bits,
                                int(max_states))
         if got is None:
             return None
         counts_b, total_b, path_b, k = got
-        # the choice among the last level in C too (pick: the same sums in the same order)
         best, dist = _kernel.pick(counts_b, total_b, k, width, R, np.ascontiguousarray(aim, dtype=np.float64),
                                   float(weight), b"" if soft_lo is None else np.ascontiguousarray(soft_lo),
                                   b"" if soft_hi is None else np.ascontiguousarray(soft_hi), float(soft_weight))
@@ -109,11 +103,19 @@ def cheapest(signatures: np.ndarray, cost: np.ndarray, lo: np.ndarray, hi: np.nd
         path = np.frombuffer(path_b, dtype=np.int64).reshape(k, n)
         total = np.frombuffer(total_b, dtype=np.float64)
         return Placement(cols[path[best]], counts[best, :R].astype(np.int64), float(total[best]), dist)
-    else:
-        found = _levels(sig, cost, lo, hi, reach, top, bits, max_states)
-        if found is None:
-            return None
-        counts, total, path = found
+    # a segment that breaks a requirement by itself (a robot where none may stand, or outside a
+    # region that must hold every robot) is never used
+    ok = ((sig <= np.minimum(hi, 1)) & (sig >= (lo >= n))).all(axis=1)
+    cols = np.flatnonzero(ok)
+    if not len(cols):
+        return None
+    _check_width(width, bits, n)
+    sig, cost = sig[cols], cost[:, cols]
+    reach = sig.max(axis=0)  # what one more robot can add to each count
+    found = _levels(sig, cost, lo, hi, reach, top, bits, max_states)
+    if found is None:
+        return None
+    counts, total, path = found
     gap = np.abs(counts[:, :R] - np.asarray(aim, dtype=np.float64))
     dist = np.zeros(len(counts))
     for j in range(R):  # in column order, as the kernel's twin would (ties fall alike)
@@ -124,6 +126,11 @@ def cheapest(signatures: np.ndarray, cost: np.ndarray, lo: np.ndarray, hi: np.nd
         score = score + soft_weight * ((later < soft_lo) | (later > soft_hi)).sum(axis=1)
     best = int(np.argmin(score))
     return Placement(cols[path[best]], counts[best, :R].astype(np.int64), float(total[best]), float(dist[best]))
+
+
+def _check_width(width: int, bits: int, n: int) -> None:
+    if width * bits > 62:
+        raise ValueError(f"{width} variables of {n} robots do not pack into 62 bits")
 
 
 def _levels(sig, cost, lo, hi, reach, top, bits, max_states):
