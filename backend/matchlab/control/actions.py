@@ -55,22 +55,17 @@ class SegmentSettings:
     boundary: float = 0.001  # points nearer a region boundary than this are not searched
 
     def scaled(self, length: float) -> "SegmentSettings":
-        # asked several times a frame: kept on the instance (hashing the settings for the cache
-        # below cost more than the rest of some callers)
+        # asked several times a frame: kept on the instance (an lru_cache keyed by the settings
+        # paid their hash each time, more than the rest of some callers)
         cache = self.__dict__.get("_by_length")
         if cache is None:
             cache = {}
             object.__setattr__(self, "_by_length", cache)
         got = cache.get(length)
         if got is None:
-            got = cache[length] = _scaled(self, float(length))
+            f = float(length) / MIROSOT_LENGTH
+            got = cache[length] = SegmentSettings(*(getattr(self, k) * f for k in self.__dataclass_fields__))
         return got
-
-
-@lru_cache(maxsize=32)
-def _scaled(s: SegmentSettings, length: float) -> SegmentSettings:
-    f = length / MIROSOT_LENGTH
-    return SegmentSettings(*(getattr(s, k) * f for k in s.__dataclass_fields__))
 
 
 @lru_cache(maxsize=64)

@@ -241,19 +241,6 @@ def unpack(keys: np.ndarray, R: int) -> np.ndarray:
     return ((np.asarray(keys, dtype=np.int64)[:, None] >> np.arange(R, dtype=np.int64)) & 1).astype(bool)
 
 
-def bit_counts(keys: np.ndarray, R: int) -> np.ndarray:
-    """(R,) int64 how many of the keys (P,) hold each region: ``unpack(keys, R).sum(axis=0)``
-    for the few keys of one frame's targets, without the (P, R) array."""
-    counts = [0] * R
-    for k in np.asarray(keys, dtype=np.int64).tolist():
-        j = 0
-        while k and j < R:
-            counts[j] += k & 1
-            k >>= 1
-            j += 1
-    return np.array(counts, dtype=np.int64)
-
-
 def pack(signatures: np.ndarray) -> np.ndarray:
     """(P, R) bool -> (P,) int64 keys, bit j set when region j holds the point (R <= 62)."""
     sig = np.asarray(signatures, dtype=bool)

@@ -17,7 +17,7 @@ from matchlab.control.actions import Actions, Segments, classify, delaunay_actio
 from matchlab.control.assignment import assign, assign_grouped, distances, movement
 from matchlab.control.inputs import Observation
 from matchlab.control.placement import cheapest
-from matchlab.control.segmentation import PitchModel, bit_counts, unpack
+from matchlab.control.segmentation import PitchModel, unpack
 from matchlab.control.selection import Plan, exact, greedy
 from matchlab.control.settings import ControllerSettings, ControlState
 from matchlab.control.strategy import PlayRepresentative
@@ -169,7 +169,7 @@ def still_good(model: PitchModel, robots: np.ndarray, obs: Observation, s: Contr
         if c < min(margin, 0.5 * (math.inf if math.isnan(d) else d)):
             return None
     n, rep = len(robots), model.representative
-    counts = bit_counts(keys, model.n_regions)
+    counts = unpack(keys, model.n_regions).sum(axis=0).astype(np.int64)
     lo, hi = rep.bounds(n)
     if not all(a <= c <= b for a, c, b in zip(lo.tolist(), counts.tolist(), hi.tolist())):
         return None

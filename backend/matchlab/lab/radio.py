@@ -38,7 +38,7 @@ import numpy as np
 from matchlab.lab import LabError
 from matchlab.lab.endpoints import Endpoint
 from matchlab.sim.constants import RobotSpec
-from matchlab.sim.motion import motion_from_wheels, pulses_to_speed, speed_of
+from matchlab.sim.motion import motion_from_wheels, pulses_to_speed
 from matchlab.wire import fira, grsim
 
 START = 0xA5
@@ -133,10 +133,10 @@ class FiraRadio(_Udp):
     def __init__(self, host: str, port: int, *, yellow: bool, spec: RobotSpec, wheel_radius: float = 0.02, ids=None):
         super().__init__(host, port, f"fira://{host}:{port}")
         self.yellow, self.spec, self.wheel_radius, self.ids = yellow, spec, wheel_radius, ids
-        # rad/s of every pulse count, looked up per wheel: ten numbers a frame were mostly
-        # numpy's per-call cost (the same floats as pulses_to_speed(p) / wheel_radius)
+        # rad/s of every pulse count, looked up per wheel (as sim.world looks up its speeds): ten
+        # numbers a frame were mostly numpy's per-call cost
         self._cap = spec.max_pulses
-        self._rad = [speed_of(p, spec) / wheel_radius for p in range(-self._cap, self._cap + 1)]
+        self._rad = (pulses_to_speed(np.arange(-self._cap, self._cap + 1), spec) / wheel_radius).tolist()
 
     def packet(self, pulses) -> bytes:
         rows = np.asarray(pulses, dtype=np.int64).reshape(-1, 2).tolist()

@@ -29,12 +29,16 @@ def attack_sign(team) -> np.ndarray:
 
 def home_goal(pitch: Pitch, team) -> np.ndarray:
     """(..., 2) centre of the goal ``team`` defends."""
+    if isinstance(team, (int, np.integer)):  # one team (a controller's every frame): no array calls
+        return np.array([(-1.0 if team == 0 else 1.0) * pitch.half_length, 0.0])
     s = attack_sign(team)
     return np.stack([-s * pitch.half_length, np.zeros_like(s)], axis=-1)
 
 
 def away_goal(pitch: Pitch, team) -> np.ndarray:
     """(..., 2) centre of the goal ``team`` attacks."""
+    if isinstance(team, (int, np.integer)):
+        return np.array([(1.0 if team == 0 else -1.0) * pitch.half_length, 0.0])
     s = attack_sign(team)
     return np.stack([s * pitch.half_length, np.zeros_like(s)], axis=-1)
 

@@ -144,12 +144,7 @@ def _target(s: FrameState, target: str) -> np.ndarray:
     if target in ("home_goal", "away_goal"):
         g = s._memo.get(target + ":at")  # the goals of a frame state, computed once
         if g is None:
-            if isinstance(s.team, (int, np.integer)):  # geometry's home_goal / away_goal, without its array calls
-                sign = 1.0 if s.team == 0 else -1.0
-                g = np.array([(-sign if target == "home_goal" else sign) * s.pitch.half_length, 0.0])
-            else:
-                g = (home_goal if target == "home_goal" else away_goal)(s.pitch, s.team)
-            s._memo[target + ":at"] = g
+            g = s._memo[target + ":at"] = (home_goal if target == "home_goal" else away_goal)(s.pitch, s.team)
         return g
     if target == "receiver" and s.receiver is not None:
         return s.receiver

@@ -20,7 +20,7 @@ from matchlab.sim.constants import RobotSpec
 from matchlab.sim.errors import SimError
 from matchlab.sim.motion.avoid import detour, detour_one
 from matchlab.sim.motion.drive import (motion_from_wheels, pulse_of, pulses_to_rad_s, pulses_to_speed, rad_s_to_speed,
-                                       speed_of, speed_to_pulses, wheels_from_motion)
+                                       speed_to_pulses, wheels_from_motion)
 from matchlab.sim.motion.goto import ONE, CONTROLLERS, GoToParams, rows_of, as_rows, goto_pd, goto_trajectory
 from matchlab.sim.motion.striker import StrikeParams, predict_ball, strike_one, strike_targets
 
@@ -57,5 +57,5 @@ def drive_to(poses, vel, targets, spec: RobotSpec, *, obstacles=None, method: st
 
 
 __all__ = ["drive_to", "detour", "goto_pd", "goto_trajectory", "GoToParams", "StrikeParams", "strike_targets",
-           "strike_one", "predict_ball", "pulses_to_speed", "speed_of", "speed_to_pulses", "pulse_of", "pulses_to_rad_s",
+           "strike_one", "predict_ball", "pulses_to_speed", "speed_to_pulses", "pulse_of", "pulses_to_rad_s",
            "rad_s_to_speed", "wheels_from_motion", "motion_from_wheels", "CONTROLLERS"]

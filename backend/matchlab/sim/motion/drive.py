@@ -67,15 +67,6 @@ def rad_s_to_speed(rad_s, wheel_radius: float) -> np.ndarray:
     return np.asarray(rad_s, dtype=float) * wheel_radius
 
 
-def speed_of(p: int, spec: RobotSpec) -> float:
-    """:func:`pulses_to_speed` for one wheel (scalar, the same float: the radio's every frame)."""
-    p = max(-spec.max_pulses, min(spec.max_pulses, float(p)))
-    if p == 0:
-        return 0.0
-    v = min(spec.pulse_gain * abs(p) + spec.pulse_offset, spec.max_speed)
-    return v if p > 0 else -v
-
-
 def pulse_of(v: float, spec: RobotSpec) -> int:
     """:func:`speed_to_pulses` for one wheel (scalar, for per-frame loops)."""
     a = abs(v)
