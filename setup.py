@@ -1,10 +1,11 @@
 """Builds the optional C kernels; everything else is configured in pyproject.toml.
 
-Six hot loops have C twins: the text-log token scanner (matchlab/io/_scan.c), the bounded
+Seven hot loops have C twins: the text-log token scanner (matchlab/io/_scan.c), the bounded
 Voronoi edges (matchlab/spatial/_voronoi.c), the closed-hub enumeration (LCM over bitsets,
 matchlab/concepts/mining/_lcm.c), the ranked exact hub search
 (matchlab/concepts/mining/_ranked.c), the controller's exact selection and placement
-(matchlab/control/_selection.c) and its point classification (matchlab/control/_segments.c).
+(matchlab/control/_selection.c), its point classification (matchlab/control/_segments.c)
+and the lab's tracking filter (matchlab/lab/_tracking.c).
 If no C compiler is available the build carries on without them and matchlab uses the
 numpy/Python versions they are tested against (same results, several times slower).
 """
@@ -36,6 +37,8 @@ setup(
         Extension("matchlab.control._selection", ["backend/matchlab/control/_selection.c"], extra_compile_args=["-O2"]),
         # -ffp-contract=off: no fused multiply-adds, so the kernel agrees bit for bit with its numpy twin
         Extension("matchlab.control._segments", ["backend/matchlab/control/_segments.c"],
+                  extra_compile_args=["-O2", "-ffp-contract=off"]),
+        Extension("matchlab.lab._tracking", ["backend/matchlab/lab/_tracking.c"],
                   extra_compile_args=["-O2", "-ffp-contract=off"]),
     ],
     cmdclass={"build_ext": OptionalBuildExt},

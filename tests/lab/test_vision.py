@@ -131,11 +131,18 @@ def test_frame_drops_and_vanished_robots():
     assert est.robots[0, 0, :2] == pytest.approx((-0.8, 0.5)) and est.vel[0, 0, 0] == 0.0
 
 
-def test_the_scalar_filter_is_the_array_filter_bit_for_bit():
-    # Tracker.update works on floats for speed; update_numpy is the same filter on arrays.
-    # Random frames with drops, gaps past max_dt, jumps, unseen balls and unknown ids.
+@pytest.mark.parametrize("path", ["kernel", "floats"])
+def test_the_fast_filter_is_the_array_filter_bit_for_bit(path, monkeypatch):
+    # Tracker.update runs the robots' filters in C (_tracking.c) or on floats when it is not
+    # built; update_numpy is the same filter on arrays. Random frames with drops, gaps past
+    # max_dt, jumps, unseen balls, unknown ids and non-finite sightings.
+    from matchlab.lab import tracking
     from matchlab.lab.vision import Observation
 
+    if path == "kernel":
+        assert tracking._kernel is not None, "the C tracking filter was not built (pip install -e .)"
+    else:
+        monkeypatch.setattr(tracking, "_kernel", None)
     rng = np.random.default_rng(7)
     scalar, array = Tracker(5), Tracker(5)
     pos, t = rng.uniform(-0.7, 0.7, (2, 6, 3)), 0.0
@@ -146,6 +153,8 @@ def test_the_scalar_filter_is_the_array_filter_bit_for_bit():
         if rng.random() < 0.02:
             pos[rng.integers(2), rng.integers(6), :2] += 0.5  # picked up and put down
         teams = [{r: tuple(pos[c, r]) for r in range(6) if rng.random() < 0.85} for c in range(2)]
+        if rng.random() < 0.02:
+            teams[0][int(rng.integers(5))] = (float("nan"), 0.1, 0.2)  # a sighting vision botched
         obs = Observation(t=t, ball=None if rng.random() < 0.1 else tuple(pos[0, 0, :2]), blue=teams[0], yellow=teams[1])
         a, b = scalar.update(obs), array.update_numpy(obs)
         for name in ("robots", "vel", "age", "seen", "ball", "ball_vel"):
@@ -153,3 +162,15 @@ def test_the_scalar_filter_is_the_array_filter_bit_for_bit():
             assert x.dtype == y.dtype and np.array_equal(x, y, equal_nan=x.dtype.kind == "f"), (k, name)
         assert (a.t, a.ball_age) == (b.t, b.ball_age)
     assert scalar.unknown_ids == array.unknown_ids > 0
+
+
+def test_a_malformed_sighting_raises_before_any_track_changes():
+    from matchlab.lab.vision import Observation
+
+    tr = Tracker(3)
+    tr.update(Observation(t=0.0, ball=(0.0, 0.0), blue={0: (0.1, 0.2, 0.3), 1: (0.4, 0.5, 0.6)}, yellow={}))
+    before = (tr.pose.copy(), tr.vel.copy(), tr.last_seen.copy())
+    with pytest.raises((TypeError, ValueError)):
+        tr.update(Observation(t=1 / 60, ball=None, blue={0: (0.2, 0.2, 0.3), 1: (0.4, 0.5)}, yellow={}))
+    for x, y in zip(before, (tr.pose, tr.vel, tr.last_seen)):
+        assert np.array_equal(x, y, equal_nan=True)

@@ -27,6 +27,11 @@ import numpy as np
 
 from matchlab.lab.vision import Observation
 
+try:
+    from matchlab.lab import _tracking as _kernel
+except ImportError:  # no C compiler at install: the float path, same results
+    _kernel = None
+
 COLOURS = ("blue", "yellow")
 
 
@@ -107,9 +112,11 @@ class Tracker:
         return dt
 
     def update(self, obs: Observation) -> Estimate:
-        # Scalar floats, not arrays: 2 x N tracks of three coordinates are too few for numpy,
-        # whose per-call overhead made this 0.2-0.45 ms of the loop's few-millisecond budget
-        # (:meth:`update_numpy` is the same filter on arrays, kept as the reference).
+        # The robots' filters in C (``_tracking.c``) when it is built, else on Python floats:
+        # 2 x N tracks of three coordinates are too few for numpy, whose per-call overhead made
+        # this 0.2-0.45 ms of the loop's few-millisecond budget, and the floats' interpreter
+        # time was still 0.25 ms inside the loop. :meth:`update_numpy` is the same filter on
+        # arrays, the reference both are tested against bit for bit.
         dt = self._dt(obs.t)
         t = obs.t if self.t is None or obs.t > self.t else self.t + dt
         s = self.s
@@ -118,7 +125,24 @@ class Tracker:
             self.vel[:] = 0.0
             self.ball[:] = np.nan
             self.ball_vel[:] = 0.0
-        a, b, a_th, b_th = self.a, self.b / dt, self.a_th, self.b_th / dt
+        gains = (self.a, self.b / dt, self.a_th, self.b_th / dt)
+        if _kernel is not None and type(obs.blue) is dict and type(obs.yellow) is dict:
+            seen, age = np.empty((2, self.n), dtype=bool), np.empty((2, self.n))
+            self.unknown_ids += _kernel.robots(self.pose, self.vel, self.last_seen, seen, age, obs.blue, obs.yellow,
+                                               self.n, t, dt, *gains, s.max_jump * s.max_jump, s.lost_after)
+        else:
+            seen, age = self._robots_floats(obs, t, dt, *gains)
+        self._ball(obs.ball, dt, t)
+        self.t = t
+        ball_age = t - self.ball_last
+        return Estimate(t=t, ball=self.ball.copy(), ball_vel=self.ball_vel.copy(), ball_seen=obs.ball is not None,
+                        ball_age=float(ball_age), robots=self.pose.copy(), vel=self.vel.copy(), seen=seen,
+                        age=age, field=obs.field, goals=obs.goals)
+
+    def _robots_floats(self, obs: Observation, t: float, dt: float, a: float, b: float, a_th: float,
+                       b_th: float) -> tuple[np.ndarray, np.ndarray]:
+        """The robots' filters on floats (when ``_tracking.c`` is not built): (seen, age)."""
+        s = self.s
         pose, vel, last = self.pose.tolist(), self.vel.tolist(), self.last_seen.tolist()
         seen = [[False] * self.n, [False] * self.n]
         nan, jump2, n = math.nan, s.max_jump * s.max_jump, self.n
@@ -154,12 +178,7 @@ class Tracker:
                     (x, y, th), (vx, vy, w) = P[k], V[k]
                     P[k] = [x + vx * dt, y + vy * dt, _wrap1(th + w * dt)]
         self.pose, self.vel, self.last_seen = np.array(pose), np.array(vel), np.array(last)
-        self._ball(obs.ball, dt, t)
-        self.t = t
-        ball_age = t - self.ball_last
-        return Estimate(t=t, ball=self.ball.copy(), ball_vel=self.ball_vel.copy(), ball_seen=obs.ball is not None,
-                        ball_age=float(ball_age), robots=self.pose.copy(), vel=self.vel.copy(), seen=np.array(seen),
-                        age=np.array(age), field=obs.field, goals=obs.goals)
+        return np.array(seen), np.array(age)
 
     def update_numpy(self, obs: Observation) -> Estimate:
         """:meth:`update` on arrays (the reference it is tested against)."""
@@ -199,7 +218,7 @@ class Tracker:
         new_pose[lost] = np.nan
         new_vel[lost] = 0.0
         self.pose, self.vel = new_pose, new_vel
-        self._ball(obs.ball, dt, t)
+        self._ball_numpy(obs.ball, dt, t)
         self.t = t
         ball_age = t - self.ball_last
         return Estimate(t=t, ball=self.ball.copy(), ball_vel=self.ball_vel.copy(), ball_seen=obs.ball is not None,
@@ -207,6 +226,26 @@ class Tracker:
                         age=age, field=obs.field, goals=obs.goals)
 
     def _ball(self, z, dt: float, t: float) -> None:
+        """The ball's filter on floats (:meth:`_ball_numpy` on arrays is its reference): a dozen
+        array calls on two numbers cost more than the filter."""
+        (bx, by), (vx, vy) = self.ball.tolist(), self.ball_vel.tolist()
+        px, py = bx + vx * dt, by + vy * dt
+        if z is None:
+            if t - self.ball_last > self.s.lost_after:
+                self.ball, self.ball_vel = np.full(2, np.nan), np.zeros(2)
+            else:
+                self.ball = np.array((px, py))
+            return
+        zx, zy = float(z[0]), float(z[1])
+        self.ball_last = t
+        if not (math.isfinite(px) and math.isfinite(py)) or math.hypot(zx - px, zy - py) > self.s.max_jump * 3:
+            self.ball, self.ball_vel = np.array((zx, zy)), np.zeros(2)  # balls are kicked
+            return
+        rx, ry, b = zx - px, zy - py, self.b / dt
+        self.ball = np.array((px + self.a * rx, py + self.a * ry))
+        self.ball_vel = np.array((vx + b * rx, vy + b * ry))
+
+    def _ball_numpy(self, z, dt: float, t: float) -> None:
         pred = self.ball + self.ball_vel * dt
         if z is None:
             self.ball = pred
