@@ -35,9 +35,10 @@ setup(
         Extension("matchlab.concepts.mining._lcm", ["backend/matchlab/concepts/mining/_lcm.c"], extra_compile_args=["-O2"]),
         Extension("matchlab.concepts.mining._ranked", ["backend/matchlab/concepts/mining/_ranked.c"], extra_compile_args=["-O2"]),
         Extension("matchlab.control._selection", ["backend/matchlab/control/_selection.c"], extra_compile_args=["-O2"]),
-        # -ffp-contract=off: no fused multiply-adds, so the kernel agrees bit for bit with its numpy twin
+        # -ffp-contract=off: no fused multiply-adds, so the kernel agrees bit for bit with its numpy twin;
+        # -fno-math-errno: sqrt is the bare instruction (no errno branch; the same correctly rounded bits)
         Extension("matchlab.control._segments", ["backend/matchlab/control/_segments.c"],
-                  extra_compile_args=["-O2", "-ffp-contract=off"]),
+                  extra_compile_args=["-O2", "-fno-math-errno", "-ffp-contract=off"]),
         Extension("matchlab.lab._tracking", ["backend/matchlab/lab/_tracking.c"],
                   extra_compile_args=["-O2", "-ffp-contract=off"]),
     ],

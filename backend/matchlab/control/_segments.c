@@ -33,6 +33,45 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* One disc over all the points (classify): the point-by-point loop's disc step. The flags are
+ * constants at each call: each of the four versions is one branch-free loop. */
+static inline __attribute__((always_inline)) void disc_pass(const double *restrict X, const double *restrict Y,
+        Py_ssize_t P, double cx, double cy, double r, int c, int outside, int finite, int64_t *restrict keys,
+        double *restrict margin) {
+    for (Py_ssize_t p = 0; p < P; p++) {
+        const double x = X[p], y = Y[p];
+        const double d = sqrt((x - cx) * (x - cx) + (y - cy) * (y - cy));
+        const int64_t in = outside ? d > r : d < r;
+        keys[p] |= in << c;
+        if (finite) {
+            const double b = fabs(d - r), m = margin[p];
+            margin[p] = b < m ? b : m;
+        }
+    }
+}
+
+/* One side of a convex polygon over all the points (classify): its cross products' signs and the
+ * distance to it, the point-by-point loop's side step. */
+static inline __attribute__((always_inline)) void side_pass(const double *restrict X, const double *restrict Y,
+        Py_ssize_t P, double ax, double ay, double dx, double dy, double L2, int along, uint8_t *restrict neg,
+        uint8_t *restrict pos, double *restrict margin) {
+    for (Py_ssize_t p = 0; p < P; p++) {
+        const double x = X[p], y = Y[p];
+        const double cross = dx * (y - ay) - dy * (x - ax);
+        neg[p] |= cross < 0;
+        pos[p] |= cross > 0;
+        double u = 0.0;
+        if (along) {
+            u = ((x - ax) * dx + (y - ay) * dy) / L2;
+            u = u < 0.0 ? 0.0 : u;
+            u = u > 1.0 ? 1.0 : u;
+        }
+        const double ex = x - ax - u * dx, ey = y - ay - u * dy;
+        const double b = sqrt(ex * ex + ey * ey), m = margin[p];
+        margin[p] = b < m ? b : m;
+    }
+}
+
 static PyObject *classify(PyObject *self, PyObject *args) {
     Py_buffer bxy, bdisc, bcol, bout, bedge, bown, blines, bopp, bball;
     Py_ssize_t P, D, Q, R, M;
@@ -61,65 +100,74 @@ static PyObject *classify(PyObject *self, PyObject *args) {
     double *margin = (double *)PyBytes_AS_STRING(mb), *clear = (double *)PyBytes_AS_STRING(cb);
     const double hl = lines[0], hw = lines[1], rh = lines[2], og = lines[3], bg = lines[4];
     const int has_ball = isfinite(ball[0]) && isfinite(ball[1]);
-    for (Py_ssize_t p = 0; p < P; p++) {
-        const double x = xy[2 * p], y = xy[2 * p + 1];
-        int64_t key = 0;
-        double m = INFINITY;
-        for (Py_ssize_t i = 0; i < D; i++) {
-            const double cx = disc[3 * i], cy = disc[3 * i + 1], r = disc[3 * i + 2];
-            const double d = sqrt((x - cx) * (x - cx) + (y - cy) * (y - cy));
-            const int in = outside[i] ? d > r : d < r;
-            key |= (int64_t)in << col[i];
-            if (isfinite(r)) {
-                const double b = fabs(d - r);
-                if (b < m) m = b;
-            }
-        }
-        for (Py_ssize_t q0 = 0; q0 < Q;) {  /* one polygon: its run of sides */
-            Py_ssize_t q1 = q0;
-            while (q1 < Q && own[q1] == own[q0]) q1++;
-            int neg = 0, pos = 0;
-            for (Py_ssize_t q = q0; q < q1; q++) {
-                const double ax = edge[4 * q], ay = edge[4 * q + 1], dx = edge[4 * q + 2] - ax, dy = edge[4 * q + 3] - ay;
-                const double cross = dx * (y - ay) - dy * (x - ax);
-                neg |= cross < 0;
-                pos |= cross > 0;
-                const double L2 = dx * dx + dy * dy;
-                double u = 0.0;
-                if (L2 > 0) {
-                    u = ((x - ax) * dx + (y - ay) * dy) / L2;
-                    u = u < 0.0 ? 0.0 : (u > 1.0 ? 1.0 : u);
-                }
-                const double ex = x - ax - u * dx, ey = y - ay - u * dy;
-                const double b = sqrt(ex * ex + ey * ey);
-                if (b < m) m = b;
-            }
-            key |= (int64_t)(!(neg && pos)) << own[q0];
-            q0 = q1;
-        }
-        keys[p] = key;
-        margin[p] = m;
-        double c = m, v = hl - rh - fabs(x);
-        if (v < c) c = v;
-        v = hw - rh - fabs(y);
-        if (v < c) c = v;
-        if (M > 0) {
-            double d2 = INFINITY;
-            for (Py_ssize_t o = 0; o < M; o++) {
-                const double ox = x - opp[2 * o], oy = y - opp[2 * o + 1];
-                const double e = ox * ox + oy * oy;
-                if (e < d2) d2 = e;
-            }
-            v = sqrt(d2) - og;
-            if (v < c) c = v;
-        }
-        if (has_ball) {
-            const double bx = x - ball[0], by = y - ball[1];
-            v = sqrt(bx * bx + by * by) - bg;
-            if (v < c) c = v;
-        }
-        clear[p] = c;
+    /* Shape by shape over all the points (not point by point over the shapes): each inner loop
+     * is one short branch-free pass over contiguous x and y (a third faster than the point-by-
+     * point loop on a segment search's 1700 points), and every point still meets the same
+     * operations in the same order, so the bits are those of the numpy twin. */
+    double *X = PyMem_Malloc(sizeof(double) * (size_t)(3 * P + 1)), *Y = X + P, *D2 = X + 2 * P;
+    uint8_t *neg = PyMem_Malloc((size_t)(2 * P + 1)), *pos = neg + P;
+    if (!X || !neg) {
+        PyMem_Free(X); PyMem_Free(neg);
+        PyErr_NoMemory();
+        goto release;
     }
+    for (Py_ssize_t p = 0; p < P; p++) {
+        X[p] = xy[2 * p], Y[p] = xy[2 * p + 1];
+        keys[p] = 0;
+        margin[p] = INFINITY;
+    }
+    for (Py_ssize_t i = 0; i < D; i++) {
+        const double cx = disc[3 * i], cy = disc[3 * i + 1], r = disc[3 * i + 2];
+        const int c = (int)col[i];
+        if (outside[i] && isfinite(r)) disc_pass(X, Y, P, cx, cy, r, c, 1, 1, keys, margin);
+        else if (outside[i]) disc_pass(X, Y, P, cx, cy, r, c, 1, 0, keys, margin);
+        else if (isfinite(r)) disc_pass(X, Y, P, cx, cy, r, c, 0, 1, keys, margin);
+        else disc_pass(X, Y, P, cx, cy, r, c, 0, 0, keys, margin);
+    }
+    for (Py_ssize_t q0 = 0; q0 < Q;) {  /* one polygon: its run of sides */
+        Py_ssize_t q1 = q0;
+        while (q1 < Q && own[q1] == own[q0]) q1++;
+        memset(neg, 0, (size_t)(2 * P));
+        for (Py_ssize_t q = q0; q < q1; q++) {
+            const double ax = edge[4 * q], ay = edge[4 * q + 1], dx = edge[4 * q + 2] - ax, dy = edge[4 * q + 3] - ay;
+            const double L2 = dx * dx + dy * dy;
+            if (L2 > 0) side_pass(X, Y, P, ax, ay, dx, dy, L2, 1, neg, pos, margin);
+            else side_pass(X, Y, P, ax, ay, dx, dy, L2, 0, neg, pos, margin);
+        }
+        const int c = (int)own[q0];
+        for (Py_ssize_t p = 0; p < P; p++) keys[p] |= (int64_t)(1 - (neg[p] & pos[p])) << c;
+        q0 = q1;
+    }
+    for (Py_ssize_t p = 0; p < P; p++) {
+        double c = margin[p], v = hl - rh - fabs(X[p]);
+        c = v < c ? v : c;
+        v = hw - rh - fabs(Y[p]);
+        clear[p] = v < c ? v : c;
+        D2[p] = INFINITY;
+    }
+    if (M > 0) {
+        for (Py_ssize_t o = 0; o < M; o++) {
+            const double px = opp[2 * o], py = opp[2 * o + 1];
+            for (Py_ssize_t p = 0; p < P; p++) {
+                const double ox = X[p] - px, oy = Y[p] - py;
+                const double e = ox * ox + oy * oy;
+                D2[p] = e < D2[p] ? e : D2[p];
+            }
+        }
+        for (Py_ssize_t p = 0; p < P; p++) {
+            const double v = sqrt(D2[p]) - og;
+            clear[p] = v < clear[p] ? v : clear[p];
+        }
+    }
+    if (has_ball) {
+        for (Py_ssize_t p = 0; p < P; p++) {
+            const double bx = X[p] - ball[0], by = Y[p] - ball[1];
+            const double v = sqrt(bx * bx + by * by) - bg;
+            clear[p] = v < clear[p] ? v : clear[p];
+        }
+    }
+    PyMem_Free(X);
+    PyMem_Free(neg);
     out = PyTuple_Pack(3, kb, mb, cb);
 release:
     Py_XDECREF(kb); Py_XDECREF(mb); Py_XDECREF(cb);
