@@ -78,11 +78,11 @@ FRAME = 1 / 60
 class Rig:
     """Simulator (manual clock) -> vision socket -> loop (its own manual clock) -> receiver."""
 
-    def __init__(self, receiver, brain="formation", **settings):
+    def __init__(self, receiver, brain="formation", *, referee: bool = False, **settings):
         self.vision = VisionInput(vision_endpoint("fira://127.0.0.1:0"))
         port = self.vision.socket.address[1]
         self.server = FiraServer(ServeConfig(vision_address="127.0.0.1", vision_port=port, command_port=0,
-                                             referee=False), clock=ManualClock())
+                                             referee=referee), clock=ManualClock())
         self.receiver = receiver
         self.events = []
         self.sessions = []

@@ -159,3 +159,35 @@ def test_the_loop_sleeps_no_longer_than_the_watchdogs_next_limit(rig):
     assert wd.due(last + 0.097) == pytest.approx(0.0032, abs=1e-6)  # 3 ms to the limit, and just past it
     assert wd.vision_lost(last + 0.0997 + wd.due(last + 0.0997)) is not None
     assert wd.due(last + 0.2) == float("inf")  # past it already: the loop holds, the tick paces it
+
+
+def test_the_score_is_ours_for_the_brain_and_left_right_in_the_record(receiver):
+    # Blue (ours) plays on the right in sim serve: vision's (blue, yellow) goals are (ours,
+    # theirs) for the brain, and (right, left) for the record, whose team 0 is the left team.
+    seen = []
+
+    class Brain:
+        name = "scorer"
+
+        def reset(self, setup):
+            pass
+
+        def plan(self, snap):
+            seen.append((snap.score, snap.side, snap.own.copy()))
+            return Plan(np.zeros((snap.n, 2), dtype=np.int64))
+
+    rig = Rig(receiver, Brain(), referee=True)
+    try:
+        rig.server.referee.score = [1, 2]  # left (yellow) 1, right (blue) 2
+        rig.loop.start()
+        for _ in range(12):
+            rig.frame()
+        rig.loop.stop("done")
+        assert seen and all(score == (2, 1) and side == 1 for score, side, _ in seen)
+        # our own frame: we attack +x, so our robots (on the right in the field) stand at -x
+        assert (seen[-1][2][:, 0] < 0).all()
+        match, _ = rig.sessions[-1].match(name="lab session")
+        assert match.meta.final_score == (1, 2)
+        assert "blue" in match.meta.teams[1].name and match.meta.teams[0].name == "yellow"
+    finally:
+        rig.close()

@@ -45,7 +45,7 @@ from matchlab.lab.vision import Observation
 from matchlab.lab.watchdog import Watchdog, WatchdogSettings
 from matchlab.model.frame import Frame
 from matchlab.sim.constants import League, league as league_named
-from matchlab.sim.state import WorldState, snapshot_for
+from matchlab.sim.state import WorldState, own_view
 from matchlab.sim.teams import TeamSetup
 
 log = logging.getLogger(__name__)
@@ -266,10 +266,10 @@ class LabLoop:
             self._send(np.zeros((self.n, 2), dtype=np.int64), now)
             return
         est = self.estimate
-        world = self.world(est)
         score = (0, 0) if est.goals is None else self._score(est.goals)
-        snap = snapshot_for(self.side, world, frame=self.frames, mode="play_on", taker=-1, score=score,
-                            pitch=self.league.pitch)
+        ours_first = [self.colour, 1 - self.colour]
+        snap = own_view(self.side, est.robots[ours_first], est.vel[ours_first], est.ball, est.ball_vel, t=est.t,
+                        frame=self.frames, mode="play_on", ours=None, score=score, pitch=self.league.pitch)
         t0 = time.perf_counter()
         plan = self.brain.plan(snap)
         self.timing.controller(time.perf_counter() - t0)
@@ -284,10 +284,12 @@ class LabLoop:
             pulses[self.manual.robot] = (self.manual.left, self.manual.right)
         self._send(pulses, now)
         self.timing.end_to_end(obs.received_ns, time.time_ns())
-        if self.recorder is not None:
-            self.recorder.add(world, score, self._field_targets(plan))
+        if self.recorder is not None:  # after the send: the record is not on the way to the robots
+            left_right = score if self.side != 1 else score[::-1]  # the record's team 0 is the left team
+            self.recorder.add(self.world(est), left_right, self._field_targets(plan))
 
     def _score(self, goals: tuple[int, int]) -> tuple[int, int]:
+        """(ours, theirs) of vision's (blue, yellow) goals."""
         ours, theirs = (goals[0], goals[1]) if self.colour == 0 else (goals[1], goals[0])
         return (ours, theirs)
 

@@ -42,7 +42,8 @@ class SessionRecorder:
     def __len__(self) -> int:
         return len(self.t)
 
-    def add(self, world: WorldState, score_ours: tuple[int, int], targets: np.ndarray | None) -> None:
+    def add(self, world: WorldState, score: tuple[int, int], targets: np.ndarray | None) -> None:
+        """One frame; ``score`` (left team, right team) as the world's teams."""
         if self.t and world.t <= self.t[-1]:
             return  # a repeated frame (a restarted vision clock) would break the log's time
         self.t.append(float(world.t))
@@ -50,7 +51,7 @@ class SessionRecorder:
         self.ball_vel.append(np.asarray(world.ball_vel, dtype=float).copy())
         self.robots.append(np.asarray(world.robots, dtype=float).copy())
         self.vel.append(np.asarray(world.robot_vel, dtype=float).copy())
-        self.score.append(score_ours)
+        self.score.append(score)
         self.targeted += targets is not None
 
     def match(self, *, name: str, extra: dict | None = None) -> tuple[Match, bytes]:

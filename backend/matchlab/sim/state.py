@@ -95,19 +95,27 @@ class Snapshot:
 
 def snapshot_for(side: int, state: WorldState, *, frame: int, mode: str, taker: int, score: tuple[int, int],
                  pitch: Pitch) -> Snapshot:
-    """``state`` as team ``side`` sees it (own frame), with the play mode's kind and its taker."""
-    robots, vel, ball, ball_v = state.robots, state.robot_vel, state.ball, state.ball_vel
+    """``state`` as team ``side`` sees it (own frame), with the play mode's kind and its taker;
+    ``score`` (left, right) as the world keeps it."""
+    robots, vel = (state.robots, state.robot_vel) if side == 0 else (state.robots[::-1], state.robot_vel[::-1])
+    return own_view(side, robots, vel, state.ball, state.ball_vel, t=state.t, frame=frame, mode=mode,
+                    ours=None if taker < 0 else taker == side, score=(score[side], score[1 - side]), pitch=pitch)
+
+
+def own_view(side: int, robots: np.ndarray, vel: np.ndarray, ball: np.ndarray, ball_vel: np.ndarray, *, t: float,
+             frame: int, mode: str, ours: bool | None, score: tuple[int, int], pitch: Pitch) -> Snapshot:
+    """The snapshot of field-frame arrays with our team first (``robots``, ``vel`` (2, n, 3): ours,
+    theirs), turned into our own frame when we play on the right (``side`` 1); ``score`` (ours,
+    theirs). What :func:`snapshot_for` does after picking our team out of a world (the lab's
+    loop starts from its tracker's estimate: no world needed on the way to the brain)."""
     if side == 1:  # half a turn: one multiply-add for all robots
-        robots = robots[::-1] * _FLIP + _HALF_TURN
+        robots = robots * _FLIP + _HALF_TURN
         robots[..., 2] = np.where(robots[..., 2] > np.pi, robots[..., 2] - 2 * np.pi, robots[..., 2])
-        vel, ball, ball_v = vel[::-1] * _FLIP, -ball, -ball_v
+        vel, ball, ball_vel = vel * _FLIP, -ball, -ball_vel
     else:
         robots = robots.copy()
-    own, opp, own_v, opp_v = robots[0], robots[1], vel[0], vel[1]
-    ours = None if taker < 0 else taker == side
-    sc = (score[side], score[1 - side])
-    return Snapshot(t=state.t, frame=frame, ball=ball, ball_vel=ball_v, own=own, own_vel=own_v, opp=opp,
-                    opp_vel=opp_v, mode=mode, ours=ours, side=side, score=sc, pitch=pitch)
+    return Snapshot(t=t, frame=frame, ball=ball, ball_vel=ball_vel, own=robots[0], own_vel=vel[0], opp=robots[1],
+                    opp_vel=vel[1], mode=mode, ours=ours, side=side, score=score, pitch=pitch)
 
 
 def with_state(snap: Snapshot, **changes) -> Snapshot:
