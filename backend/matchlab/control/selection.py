@@ -142,7 +142,11 @@ def exact(signatures: np.ndarray, capacity: np.ndarray, n: int, lo: np.ndarray, 
     if len(counts):
         met = ((counts >= lo) & (counts <= hi)).sum(axis=1)
         dist = np.abs(counts - values).sum(axis=1)
-        plans = [_plan(paths[i], counts[i], S, int(met[i]), float(dist[i])) for i in np.lexsort((dist, -met))[:top]]
+        best = np.lexsort((dist, -met))[:top]
+        # every plan's robots per segment in one bincount (a row per plan), not one call per plan
+        per = np.bincount((paths[best] + S * np.arange(len(best))[:, None]).ravel(), minlength=S * len(best))
+        per, wide = per.reshape(len(best), S), counts[best].astype(np.int64)
+        plans = [Plan(per[j], wide[j], int(met[i]), float(dist[i])) for j, i in enumerate(best.tolist())]
     if inc is not None:
         c = sig[inc].sum(axis=0)
         mine = _plan(inc, c, S, int(((c >= lo) & (c <= hi)).sum()), float(np.abs(c - values).sum()))

@@ -110,7 +110,8 @@ def own_view(side: int, robots: np.ndarray, vel: np.ndarray, ball: np.ndarray, b
     loop starts from its tracker's estimate: no world needed on the way to the brain)."""
     if side == 1:  # half a turn: one multiply-add for all robots
         robots = robots * _FLIP + _HALF_TURN
-        robots[..., 2] = np.where(robots[..., 2] > np.pi, robots[..., 2] - 2 * np.pi, robots[..., 2])
+        heading = robots[..., 2]  # a view: back into (-pi, pi]
+        heading[heading > np.pi] -= 2 * np.pi
         vel, ball, ball_vel = vel * _FLIP, -ball, -ball_vel
     else:
         robots = robots.copy()
