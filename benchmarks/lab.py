@@ -20,7 +20,8 @@ it stands still with ``--opponent stationary``) and sends one FIRASim ``Environm
 - the same with the loop's process under SCHED_FIFO (``--realtime`` / ``realtime``), when allowed;
 - the watchdog's stop delay: vision stops, time from the last frame to the first all-zero
   command, over 10 stops (the watchdog waits ``vision_timeout`` = 100 ms by definition, so what
-  it adds is the overshoot past that, goal: within one frame period);
+  it adds is the overshoot past that, goal: within one frame period), and the same from the
+  frame that did not come (1/60 s after the last: when vision was lost; goal <= 100 ms);
 - the e-stop's delay: the command written to the loop's pipe -> the first all-zero command;
 - the serial frame's capacity at 115200 baud for 5 robots (goal >= 60 frames/s).
 """
@@ -234,7 +235,10 @@ def main(argv=None) -> None:
                             "realtime_p99": round(_pct(e2e_rt)["p99"] / a["p99"], 2)},
         "watchdog_stop_delay_ms": {"p50": round(float(np.nanmedian(d)), 1), "max": round(float(np.nanmax(d)), 1),
                                    "overshoot_past_100ms_p50": round(float(np.nanmedian(d)) - 100.0, 1),
-                                   "overshoot_past_100ms_max": round(float(np.nanmax(d)) - 100.0, 1), "stops": len(d)},
+                                   "overshoot_past_100ms_max": round(float(np.nanmax(d)) - 100.0, 1),
+                                   "after_the_first_missing_frame_p50": round(float(np.nanmedian(d)) - 1e3 / RATE_HZ, 1),
+                                   "after_the_first_missing_frame_max": round(float(np.nanmax(d)) - 1e3 / RATE_HZ, 1),
+                                   "stops": len(d)},
         "estop_delay_ms": {"p50": round(float(np.nanmedian(normal["estop"])), 2),
                            "max": round(float(np.nanmax(normal["estop"])), 2)},
         "serial_frames_per_s_115200_baud_5_robots": round(frames_per_second(115200, 5), 1),

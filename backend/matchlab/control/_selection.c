@@ -223,6 +223,10 @@ static PyObject *greedy(PyObject *self, PyObject *args) {
                 best = a; bo = o; bu = u;
             }
         }
+        if (best < 0) { /* cannot happen (A - t >= 1 actions are alive): for the compiler's bounds check */
+            m = t;
+            break;
+        }
         taken[t] = best;
         alive[best] = 0;
         for (Py_ssize_t j = 0; j < R; j++) temp[j] += E[best * R + j];
