@@ -133,11 +133,7 @@ class Tracker:
         else:
             seen, age = self._robots_floats(obs, t, dt, *gains)
         self._ball(obs.ball, dt, t)
-        self.t = t
-        ball_age = t - self.ball_last
-        return Estimate(t=t, ball=self.ball.copy(), ball_vel=self.ball_vel.copy(), ball_seen=obs.ball is not None,
-                        ball_age=float(ball_age), robots=self.pose.copy(), vel=self.vel.copy(), seen=seen,
-                        age=age, field=obs.field, goals=obs.goals)
+        return self._estimate(obs, t, seen, age)
 
     def _robots_floats(self, obs: Observation, t: float, dt: float, a: float, b: float, a_th: float,
                        b_th: float) -> tuple[np.ndarray, np.ndarray]:
@@ -219,10 +215,13 @@ class Tracker:
         new_vel[lost] = 0.0
         self.pose, self.vel = new_pose, new_vel
         self._ball_numpy(obs.ball, dt, t)
+        return self._estimate(obs, t, seen, age)
+
+    def _estimate(self, obs: Observation, t: float, seen: np.ndarray, age: np.ndarray) -> Estimate:
+        """The frame's estimate once the tracks are updated to ``t`` (copies: the tracks go on)."""
         self.t = t
-        ball_age = t - self.ball_last
         return Estimate(t=t, ball=self.ball.copy(), ball_vel=self.ball_vel.copy(), ball_seen=obs.ball is not None,
-                        ball_age=float(ball_age), robots=self.pose.copy(), vel=self.vel.copy(), seen=seen,
+                        ball_age=float(t - self.ball_last), robots=self.pose.copy(), vel=self.vel.copy(), seen=seen,
                         age=age, field=obs.field, goals=obs.goals)
 
     def _ball(self, z, dt: float, t: float) -> None:
