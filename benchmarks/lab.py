@@ -86,7 +86,7 @@ class World:
     """The simulator's world played from here: vision out to the lab, the lab's commands applied."""
 
     def __init__(self, vision_port: int, opponent: str = "role"):
-        from matchlab.sim.clock import ManualClock
+        from matchlab.robots.clock import ManualClock
         from matchlab.sim.serve import EXTERNAL, FiraServer, ServeConfig
 
         yellow = EXTERNAL if opponent == "stationary" else opponent  # nobody drives "external" robots

@@ -29,7 +29,7 @@ import pymunk
 from matchlab.events import detect_events
 from matchlab.io import read_match
 from matchlab.io.tracking import write_tracking
-from matchlab.sim.constants import MIROSOT
+from matchlab.robots.league import MIROSOT
 from matchlab.sim.match import MatchConfig, run_match
 from matchlab.sim.world import World, wall_polygons
 from matchlab.spatial import spatial_report

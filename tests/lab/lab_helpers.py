@@ -13,8 +13,8 @@ from matchlab.lab.endpoints import radio_endpoint, vision_endpoint
 from matchlab.lab.loop import LabLoop, LoopSettings
 from matchlab.lab.radio import open_radio
 from matchlab.lab.vision import VisionInput
-from matchlab.sim.clock import ManualClock
-from matchlab.sim.constants import MIROSOT
+from matchlab.robots.clock import ManualClock
+from matchlab.robots.league import MIROSOT
 from matchlab.sim.serve import FiraServer, ServeConfig
 from matchlab.wire import fira
 

@@ -15,8 +15,8 @@ from matchlab.lab import LabError
 from matchlab.lab.endpoints import radio_endpoint
 from matchlab.lab.radio import (FiraRadio, GrsimRadio, SerialRadio, frames_per_second, open_radio, parse_serial_frame,
                                 serial_frame)
-from matchlab.sim.constants import RobotSpec
-from matchlab.sim.motion import pulses_to_speed
+from matchlab.robots.league import RobotSpec
+from matchlab.robots.motion import pulses_to_speed
 from matchlab.wire import fira, grsim
 
 SPEC = RobotSpec()

@@ -8,9 +8,9 @@ import pytest
 from matchlab.events import detect_events
 from matchlab.io import read_match
 from matchlab.io.tracking import write_tracking
-from matchlab.sim.errors import SimError
+from matchlab.robots.errors import RobotsError
 from matchlab.sim.match import MatchConfig, run_match
-from matchlab.sim.teams import TargetTeam
+from matchlab.teams import TargetTeam
 
 
 @pytest.fixture(scope="module")
@@ -99,12 +99,12 @@ def test_the_right_team_sees_itself_attacking_plus_x():
     (MatchConfig(drop_rate=1.0), "drop_rate"),
 ])
 def test_impossible_settings_are_refused(cfg, message):
-    with pytest.raises(SimError, match=message):
+    with pytest.raises(RobotsError, match=message):
         run_match(cfg)
 
 
 def test_a_paced_match_sleeps_one_frame_at_a_time():
-    from matchlab.sim.clock import ManualClock
+    from matchlab.robots.clock import ManualClock
 
     clock = ManualClock(100.0)
     m = run_match(MatchConfig(minutes=0.05, seed=0, home="stationary", away="stationary"), clock=clock)

@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from matchlab.sim.constants import MIROSOT, RobotSpec
-from matchlab.sim.errors import SimError
-from matchlab.sim.motion import (detour, drive_to, motion_from_wheels, pulses_to_rad_s, pulses_to_speed,
+from matchlab.robots.league import MIROSOT, RobotSpec
+from matchlab.robots.errors import RobotsError
+from matchlab.robots.motion import (detour, drive_to, motion_from_wheels, pulses_to_rad_s, pulses_to_speed,
                                  speed_to_pulses, strike_targets, wheels_from_motion)
 
 SPEC = RobotSpec()
@@ -56,7 +56,7 @@ def test_drive_to_stops_robots_it_cannot_see_and_refuses_unknown_methods():
     poses = np.array([[0.0, 0.0, 0.0], [np.nan, np.nan, np.nan]])
     out = drive_to(poses, np.zeros((2, 3)), [[1.0, 0.0], [1.0, 0.0]], SPEC)
     assert out[1].tolist() == [0, 0] and out[0, 0] > 0 and out[0, 0] == out[0, 1]
-    with pytest.raises(SimError, match="unknown GoTo method"):
+    with pytest.raises(RobotsError, match="unknown GoTo method"):
         drive_to(poses, np.zeros((2, 3)), [[1.0, 0.0]] * 2, SPEC, method="teleport")
 
 

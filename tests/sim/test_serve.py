@@ -7,7 +7,7 @@ import struct
 
 import pytest
 
-from matchlab.sim.clock import ManualClock
+from matchlab.robots.clock import ManualClock
 from matchlab.sim.serve import FiraServer, ServeConfig
 from matchlab.wire import fira
 

@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from matchlab.sim.constants import MIROSOT, VSS, league
-from matchlab.sim.errors import SimError
-from matchlab.sim.motion import pulses_to_speed
+from matchlab.robots.league import MIROSOT, VSS, league
+from matchlab.robots.errors import RobotsError
+from matchlab.robots.motion import pulses_to_speed
 from matchlab.sim.referee import Referee
 from matchlab.sim.world import World
 
@@ -109,7 +109,7 @@ def test_leagues_and_team_sizes():
     assert league("VSS").pitch.length == 1.5 and VSS.robots_per_team == 3
     assert World(league("vss", 5)).n == 5
     for bad in (0, 6):
-        with pytest.raises(SimError, match="1 to 5 robots"):
+        with pytest.raises(RobotsError, match="1 to 5 robots"):
             league("mirosot", bad)
-    with pytest.raises(SimError, match="unknown league"):
+    with pytest.raises(RobotsError, match="unknown league"):
         league("rugby")

@@ -43,7 +43,7 @@ def run(
     from matchlab.lab.record import store_session
     from matchlab.lab.status import claim, release
     from matchlab.settings import get_settings
-    from matchlab.sim.clock import RealClock
+    from matchlab.robots.clock import RealClock
 
     settings = get_settings()
     cfg = LabConfig(vision=vision, radio=radio, strategy=strategy, colour=colour, side=side, league=league,
@@ -116,7 +116,7 @@ def _publisher(channel: str, cfg):
     from matchlab.lab.brains import label
     from matchlab.live.meta import ChannelMeta
     from matchlab.live.publisher import service_publisher
-    from matchlab.sim.constants import league as league_named
+    from matchlab.robots.league import league as league_named
 
     lg = league_named(cfg.league, cfg.robots)
     ids = tuple(range(lg.robots_per_team))

@@ -71,7 +71,7 @@ def match(
     try:
         if bar is not None:
             bar.start()
-        from matchlab.sim.clock import RealClock
+        from matchlab.robots.clock import RealClock
 
         sim = simulation.simulate(cfg, progress=update, live=pub.send if pub is not None and pub.connected else None,
                                   clock=RealClock() if realtime else None)
@@ -256,7 +256,7 @@ def bench(
 
 def teams(as_json: AsJson = False):
     """The built-in teams."""
-    from matchlab.sim.teams import TEAMS
+    from matchlab.teams import TEAMS
 
     out = {name: (cls.__doc__ or "").strip().splitlines()[0] for name, cls in sorted(TEAMS.items())}
     if as_json:

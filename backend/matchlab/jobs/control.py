@@ -32,7 +32,7 @@ class ControlMatchParams(BaseModel):
     @field_validator("opponent")
     @classmethod
     def _opponent(cls, v: str) -> str:
-        from matchlab.sim.teams import TEAMS
+        from matchlab.teams import TEAMS
 
         if v.lower() not in TEAMS:
             raise ValueError(f"unknown team {v!r}; expected one of {sorted(TEAMS)}")

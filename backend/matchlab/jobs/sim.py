@@ -10,7 +10,7 @@ from matchlab.jobs.kinds import JobKind, JobOutput, register
 
 
 def _team(v: str) -> str:
-    from matchlab.sim.teams import TEAMS
+    from matchlab.teams import TEAMS
 
     if v.lower() not in TEAMS:
         raise ValueError(f"unknown team {v!r}; expected one of {sorted(TEAMS)}")
@@ -28,7 +28,7 @@ class SimRules(BaseModel):
 
     @model_validator(mode="after")
     def _league(self):
-        from matchlab.sim.constants import league
+        from matchlab.robots.league import league
 
         try:
             league(self.league, self.robots)

@@ -3,7 +3,7 @@
 Per camera frame, one direction of flow: vision datagrams (:mod:`.vision`, on the codecs of
 :mod:`matchlab.wire`) -> filtered world state (:mod:`.tracking`) -> the strategy (:mod:`.brains`:
 the representative controller, the simulator's role-based team, a fixed formation) -> motion
-control (:func:`matchlab.sim.motion.drive_to`) -> wheel commands -> radio (:mod:`.radio`: serial,
+control (:func:`matchlab.robots.motion.drive_to`) -> wheel commands -> radio (:mod:`.radio`: serial,
 FIRASim, grSim). :mod:`.loop` owns all of it: a single-owner object with an explicit state
 machine and a watchdog (:mod:`.watchdog`) beside it; :mod:`.process` runs it in a process of its
 own for the service, so no API request can stall it; :mod:`.record` stores each session as a

@@ -1,13 +1,13 @@
 """The strategy seam of the loop: a *brain* turns one camera frame into wheel commands.
 
 A brain has a ``name``, ``reset(TeamSetup)`` and ``plan(snapshot) -> Plan``. The snapshot is the
-simulator's :class:`~matchlab.sim.state.Snapshot` built from the filtered vision, in the team's
+simulator's :class:`~matchlab.robots.state.Snapshot` built from the filtered vision, in the team's
 own frame (it attacks +x), so everything that plays the simulator plays the lab unchanged:
 
 - ``1``..``5`` and ``stored:ID``: the representative controller (thesis ch. 5, ``control/``)
   with a built-in Table 5.1 strategy or one made from stored hubs; it decides targets, the
-  shared motion control (:func:`matchlab.sim.motion.drive_to`, through
-  :class:`~matchlab.sim.teams.TargetTeam`) drives the robots there, and its overlay is shown live;
+  shared motion control (:func:`matchlab.robots.motion.drive_to`, through
+  :class:`~matchlab.teams.TargetTeam`) drives the robots there, and its overlay is shown live;
 - ``formation``: a fixed formation (targets), for setting robots out and checking the motion control;
 - ``role`` and ``stationary``: the simulator's teams (thesis Listing 2.1; standing still).
 
@@ -25,8 +25,8 @@ from typing import Protocol
 import numpy as np
 
 from matchlab.lab import LabError
-from matchlab.sim.state import Snapshot
-from matchlab.sim.teams import TargetTeam, TeamSetup, make_team
+from matchlab.robots.state import Snapshot
+from matchlab.teams import TargetTeam, TeamSetup, make_team
 
 BUILTIN = {
     "role": "the simulator's role-based team (thesis Listing 2.1)",

@@ -11,7 +11,7 @@ from matchlab.lab.loop import LabLoop, LoopSettings
 from matchlab.lab.radio import open_radio
 from matchlab.lab.vision import FieldTransform, VisionInput
 from matchlab.lab.watchdog import WatchdogSettings
-from matchlab.sim.constants import league as league_named
+from matchlab.robots.league import league as league_named
 
 
 @dataclass(frozen=True)

@@ -44,9 +44,9 @@ from matchlab.lab.tracking import Estimate, Tracker, TrackerSettings
 from matchlab.lab.vision import Observation
 from matchlab.lab.watchdog import Watchdog, WatchdogSettings
 from matchlab.model.frame import Frame
-from matchlab.sim.constants import League, league as league_named
-from matchlab.sim.state import WorldState, own_view
-from matchlab.sim.teams import TeamSetup
+from matchlab.robots.league import League, league as league_named
+from matchlab.robots.state import WorldState, own_view
+from matchlab.teams import TeamSetup
 
 log = logging.getLogger(__name__)
 

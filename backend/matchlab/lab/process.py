@@ -160,7 +160,7 @@ def _child(config: dict, conn, data_dir: str, database_url: str) -> None:
 
 
 def _open(cfg: LabConfig, send, database_url: str, session) -> LabLoop:
-    from matchlab.sim.clock import RealClock
+    from matchlab.robots.clock import RealClock
 
     def on_session(rec) -> None:  # store off the loop's thread: the robots are stopped already
         def store() -> None:
@@ -283,7 +283,7 @@ def emergency_stop(config: LabConfig, repeats: int = 5) -> None:
 
     from matchlab.lab.endpoints import radio_endpoint
     from matchlab.lab.radio import open_radio
-    from matchlab.sim.constants import league as league_named
+    from matchlab.robots.league import league as league_named
 
     lg = league_named(config.league, config.robots)
     try:

@@ -1,7 +1,7 @@
 """Radio out: one call per cycle sends every robot's wheel command, whatever carries it.
 
 Wheel commands are the radio's own unit, signed pulses -255..255 per wheel (thesis A.3), as
-:func:`matchlab.sim.motion.drive_to` computes them. Three carriers:
+:func:`matchlab.robots.motion.drive_to` computes them. Three carriers:
 
 **Serial radio** (:class:`SerialRadio`, pyserial). One frame per cycle for all robots:
 
@@ -37,8 +37,8 @@ import numpy as np
 
 from matchlab.lab import LabError
 from matchlab.lab.endpoints import Endpoint
-from matchlab.sim.constants import RobotSpec
-from matchlab.sim.motion import motion_from_wheels, pulses_to_speed
+from matchlab.robots.league import RobotSpec
+from matchlab.robots.motion import motion_from_wheels, pulses_to_speed
 from matchlab.wire import fira, grsim
 
 START = 0xA5

@@ -19,9 +19,9 @@ import numpy as np
 from matchlab.io import read_match
 from matchlab.io.tracking import write_tracking_jsonl
 from matchlab.model.match import Match, MatchMeta, TeamInfo
-from matchlab.sim.constants import League
-from matchlab.sim.match import league_constants
-from matchlab.sim.state import WorldState
+from matchlab.robots.league import League
+from matchlab.robots.league import league_constants
+from matchlab.robots.state import WorldState
 
 MIN_FRAMES = 10  # a session shorter than this is not worth a match row
 

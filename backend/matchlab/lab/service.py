@@ -16,7 +16,7 @@ from matchlab.lab.config import LabConfig
 from matchlab.lab.process import LabProcess
 from matchlab.live import ChannelClosed, ChannelMeta, Hub
 from matchlab.model.frame import Frame
-from matchlab.sim.constants import league as league_named
+from matchlab.robots.league import league as league_named
 
 CHANNEL = "lab"
 log = logging.getLogger(__name__)

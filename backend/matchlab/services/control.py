@@ -3,7 +3,7 @@
 against a traditional role-based team"), scored as Tables 5.6-5.8 score it, and stored.
 
 This composes the two pure halves: :mod:`matchlab.control` decides targets from each camera
-frame the simulated vision gives our team, :class:`matchlab.sim.teams.TargetTeam` drives the
+frame the simulated vision gives our team, :class:`matchlab.teams.TargetTeam` drives the
 robots there with the shared motion control, :mod:`matchlab.services.simulation` plays and
 records the match. What the controller decided in every frame (targets, play, whether its
 targets met the representative, its latency) is kept beside the match as a ``control-track``
@@ -140,7 +140,7 @@ def play(strategy: Strategy, settings: ControllerSettings, cfg: MatchConfig, *,
         last["decision"] = d
         return d.targets
 
-    from matchlab.sim.teams import TargetTeam
+    from matchlab.teams import TargetTeam
 
     team = TargetTeam(decide, name=team_name(strategy), on_reset=lambda _setup: controller.reset())
     hook = None

@@ -58,7 +58,7 @@ def simulate(cfg: MatchConfig, *, progress: Callable[[float], None] | None = Non
 def channel_meta(cfg: MatchConfig):
     """What a live channel showing ``cfg``'s match carries (pitch, teams, ids, rate)."""
     from matchlab.live.meta import ChannelMeta
-    from matchlab.sim.match import league_constants
+    from matchlab.robots.league import league_constants
 
     lg = cfg.make_league()
     ids = tuple(range(1, lg.robots_per_team + 1))

@@ -27,9 +27,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from matchlab.sim.constants import MIROSOT, League
-from matchlab.sim.motion import GoToParams, drive_to, strike_one
-from matchlab.sim.state import snapshot_for
+from matchlab.robots.league import MIROSOT, League
+from matchlab.robots.motion import GoToParams, drive_to, strike_one
+from matchlab.robots.state import snapshot_for
 from matchlab.sim.vision import Vision
 from matchlab.sim.world import World
 

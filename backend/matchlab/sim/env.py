@@ -26,10 +26,10 @@ try:
 except ImportError as exc:  # pragma: no cover - depends on the optional extra
     raise ImportError("matchlab.sim.env needs gymnasium: pip install 'matchlab[gym]'") from exc
 
-from matchlab.sim.constants import league as league_named
+from matchlab.robots.league import league as league_named
 from matchlab.sim.referee import Referee
-from matchlab.sim.state import snapshot_for
-from matchlab.sim.teams import TeamSetup, make_team
+from matchlab.robots.state import snapshot_for
+from matchlab.teams import TeamSetup, make_team
 from matchlab.sim.world import World
 
 FRAME_STEPS = 2

@@ -16,19 +16,17 @@ act on what their vision saw. Play modes and scores are the referee's
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass, replace
 from typing import Callable
 
 import numpy as np
 
 from matchlab.model.match import Match, MatchMeta, TeamInfo
-from matchlab.model.pitch import LeagueConstants
-from matchlab.sim.constants import League, VisionSpec, league as league_named
+from matchlab.robots.league import League, VisionSpec, league as league_named, league_constants
 from matchlab.sim.errors import SimError
 from matchlab.sim.referee import Referee
-from matchlab.sim.state import WorldState, snapshot_for
-from matchlab.sim.teams import Team, TeamSetup, make_team
+from matchlab.robots.state import WorldState, snapshot_for
+from matchlab.teams import Team, TeamSetup, make_team
 from matchlab.sim.vision import Vision
 from matchlab.sim.world import World
 
@@ -81,16 +79,6 @@ class MatchConfig:
         return asdict(self)
 
 
-def league_constants(lg: League, frame_s: float) -> LeagueConstants:
-    """The match model's constants for a simulated league (what events/ and concepts/ read)."""
-    r = lg.robot
-    return LeagueConstants(
-        player_radius=r.size / math.sqrt(2.0), ball_radius=lg.ball.radius,
-        kickable_distance=0.08, player_max_speed=r.max_speed, player_max_accel=r.max_tangential_accel,
-        ball_max_speed=4.0, extra={"ball_decay": round(lg.ball.decay(frame_s), 6)},
-    )
-
-
 class Recorder:
     """Frame arrays of a match being played (preallocated for ``frames`` frames)."""
 
@@ -139,7 +127,7 @@ def run_match(config: MatchConfig, *, home: Team | None = None, away: Team | Non
     ``home``/``away`` replace the named teams by team objects (a :class:`TargetTeam` driven
     by the controller, say). ``on_frame(i, state, mode, score)`` sees every recorded frame
     (the live view); ``progress(share)`` is called about a hundred times. ``clock``
-    (:class:`~matchlab.sim.clock.RealClock`) paces the frames in real time; none runs flat out.
+    (:class:`~matchlab.robots.clock.RealClock`) paces the frames in real time; none runs flat out.
     """
     cfg = config.checked()
     lg = cfg.make_league()

@@ -27,8 +27,8 @@ import math
 
 import numpy as np
 
-from matchlab.sim.constants import League
-from matchlab.sim.state import WorldState
+from matchlab.robots.league import League
+from matchlab.robots.state import WorldState
 from matchlab.sim.world import World
 
 START_DISTANCE = 0.02  # m the ball must move after a restart for play to be on

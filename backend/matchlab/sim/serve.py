@@ -32,12 +32,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from matchlab.sim.clock import RealClock
-from matchlab.sim.constants import league as league_named
+from matchlab.robots.clock import RealClock
+from matchlab.robots.league import league as league_named
 from matchlab.sim.errors import SimError
 from matchlab.sim.referee import Referee
-from matchlab.sim.state import WorldState, snapshot_for
-from matchlab.sim.teams import TeamSetup, make_team
+from matchlab.robots.state import WorldState, snapshot_for
+from matchlab.teams import TeamSetup, make_team
 from matchlab.sim.vision import Vision
 from matchlab.sim.world import World
 from matchlab.wire import WireError

@@ -18,7 +18,7 @@ import numpy as np
 from matchlab.events import detect_events
 from matchlab.sim.errors import SimError
 from matchlab.sim.match import MatchConfig, run_match
-from matchlab.sim.teams import make_team
+from matchlab.teams import make_team
 
 MapLike = Callable[..., Iterable]
 

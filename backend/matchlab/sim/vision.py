@@ -14,8 +14,8 @@ from collections import deque
 
 import numpy as np
 
-from matchlab.sim.constants import VisionSpec
-from matchlab.sim.state import WorldState, wrap
+from matchlab.robots.league import VisionSpec
+from matchlab.robots.state import WorldState, wrap
 
 _DIFF_FRAMES = 4
 

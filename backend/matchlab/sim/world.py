@@ -24,10 +24,10 @@ import numpy as np
 import pymunk
 import pymunk.batch as batch
 
-from matchlab.sim.constants import League
+from matchlab.robots.league import League
 from matchlab.sim.errors import SimError
-from matchlab.sim.motion.drive import pulses_to_speed
-from matchlab.sim.state import WorldState
+from matchlab.robots.motion.drive import pulses_to_speed
+from matchlab.robots.state import WorldState
 
 WALL = 0.1  # m, thickness of the static wall blocks
 BALL_TYPE, ROBOT_TYPE, WALL_TYPE = 1, 2, 3

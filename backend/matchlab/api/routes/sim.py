@@ -29,8 +29,8 @@ class SimCatalogueOut(BaseModel):
 @router.get("/catalogue", response_model=SimCatalogueOut)
 def catalogue():
     from matchlab.sim import appendix_a as A
-    from matchlab.sim.constants import LEAGUES
-    from matchlab.sim.teams import TEAMS
+    from matchlab.robots.league import LEAGUES
+    from matchlab.teams import TEAMS
 
     teams = {name: (cls.__doc__ or name).strip().splitlines()[0] for name, cls in sorted(TEAMS.items())}
     leagues = [LeagueOut(name=lg.name, robots_per_team=lg.robots_per_team, max_robots_per_team=lg.max_robots_per_team,

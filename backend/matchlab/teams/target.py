@@ -6,7 +6,7 @@ other robot, GoTo within Appendix A's limits, pulses out. Plug a controller in w
 
     team = TargetTeam(lambda snap: my_targets(snap.ball, snap.own[:, :2], snap.opp[:, :2]), name="rep-3")
 
-The function receives the immutable :class:`~matchlab.sim.state.Snapshot` in the team's own
+The function receives the immutable :class:`~matchlab.robots.state.Snapshot` in the team's own
 frame (home defends -x, so the controller's "home goal at x = -1.10" holds for either side)
 and returns (n, 2) target positions or (n, 3) poses (heading NaN = any), row k for robot k.
 Rows of NaN hold the robot where it is. A function that raises, or returns the wrong shape or
@@ -20,9 +20,9 @@ from typing import Callable
 
 import numpy as np
 
-from matchlab.sim.motion import GoToParams, drive_to
-from matchlab.sim.state import Snapshot
-from matchlab.sim.teams.base import TeamSetup
+from matchlab.robots.motion import GoToParams, drive_to
+from matchlab.robots.state import Snapshot
+from matchlab.robots.team import TeamSetup
 
 TargetFn = Callable[[Snapshot], np.ndarray]
 

@@ -4,10 +4,10 @@ Pure functions of arrays: target poses and current poses/velocities in, rim spee
 pulses out. Nothing here imports the simulator's world, so the lab can drive real robots with
 it (``lab/`` computes poses from vision and sends :func:`drive_to` 's pulses by radio).
 
-- :mod:`~matchlab.sim.motion.drive` -- the speed law (pulses <-> m/s <-> rad/s), (v, omega) <-> wheels.
-- :mod:`~matchlab.sim.motion.goto` -- GoTo(x, y, theta): PD and trajectory-following controllers.
-- :mod:`~matchlab.sim.motion.avoid` -- detours round robots in the way.
-- :mod:`~matchlab.sim.motion.striker` -- get behind the ball and push it at a target.
+- :mod:`~matchlab.robots.motion.drive` -- the speed law (pulses <-> m/s <-> rad/s), (v, omega) <-> wheels.
+- :mod:`~matchlab.robots.motion.goto` -- GoTo(x, y, theta): PD and trajectory-following controllers.
+- :mod:`~matchlab.robots.motion.avoid` -- detours round robots in the way.
+- :mod:`~matchlab.robots.motion.striker` -- get behind the ball and push it at a target.
 """
 
 from __future__ import annotations
@@ -16,13 +16,13 @@ import math
 
 import numpy as np
 
-from matchlab.sim.constants import RobotSpec
-from matchlab.sim.errors import SimError
-from matchlab.sim.motion.avoid import detour, detour_one
-from matchlab.sim.motion.drive import (motion_from_wheels, pulse_of, pulses_to_rad_s, pulses_to_speed, rad_s_to_speed,
+from matchlab.robots.league import RobotSpec
+from matchlab.robots.errors import RobotsError
+from matchlab.robots.motion.avoid import detour, detour_one
+from matchlab.robots.motion.drive import (motion_from_wheels, pulse_of, pulses_to_rad_s, pulses_to_speed, rad_s_to_speed,
                                        speed_to_pulses, wheels_from_motion)
-from matchlab.sim.motion.goto import ONE, CONTROLLERS, GoToParams, rows_of, as_rows, goto_pd, goto_trajectory
-from matchlab.sim.motion.striker import StrikeParams, predict_ball, strike_one, strike_targets
+from matchlab.robots.motion.goto import ONE, CONTROLLERS, GoToParams, rows_of, as_rows, goto_pd, goto_trajectory
+from matchlab.robots.motion.striker import StrikeParams, predict_ball, strike_one, strike_targets
 
 
 def drive_to(poses, vel, targets, spec: RobotSpec, *, obstacles=None, method: str = "trajectory",
@@ -36,7 +36,7 @@ def drive_to(poses, vel, targets, spec: RobotSpec, *, obstacles=None, method: st
     """
     one = ONE.get(method)
     if one is None:
-        raise SimError(f"unknown GoTo method {method!r}; expected one of {sorted(ONE)}")
+        raise RobotsError(f"unknown GoTo method {method!r}; expected one of {sorted(ONE)}")
     P, V, T = as_rows(poses, vel, targets)
     fs = list(final_speed) if isinstance(final_speed, (list, tuple, np.ndarray)) else [float(final_speed)] * len(P)
     obs = [] if obstacles is None else [tuple(o[:2]) for o in rows_of(obstacles, 2)] \

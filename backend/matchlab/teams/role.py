@@ -3,7 +3,7 @@
 Strategy "Basic": the kick-off play at our kick-off, else the Defensive play while the ball is
 in our half (x < 0 in the team's own frame) and the Attacking play otherwise. Each play gives
 its robots roles by priority; each role is a target pose, reached with the shared motion
-control (:func:`matchlab.sim.motion.drive_to`).
+control (:func:`matchlab.robots.motion.drive_to`).
 
 Our readings of the listing, which leaves them open:
 
@@ -29,9 +29,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from matchlab.sim.motion import GoToParams, StrikeParams, drive_to, strike_one
-from matchlab.sim.state import Snapshot
-from matchlab.sim.teams.base import TeamSetup
+from matchlab.robots.motion import GoToParams, StrikeParams, drive_to, strike_one
+from matchlab.robots.state import Snapshot
+from matchlab.robots.team import TeamSetup
 
 
 @dataclass(frozen=True)

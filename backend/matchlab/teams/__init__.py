@@ -6,10 +6,11 @@
 
 from __future__ import annotations
 
-from matchlab.sim.errors import SimError
-from matchlab.sim.teams.base import RandomTeam, StationaryTeam, Team, TeamSetup
-from matchlab.sim.teams.role import RoleBasedTeam, RoleParams
-from matchlab.sim.teams.target import TargetFn, TargetTeam
+from matchlab.robots.errors import RobotsError
+from matchlab.robots.team import Team, TeamSetup
+from matchlab.teams.simple import RandomTeam, StationaryTeam
+from matchlab.teams.role import RoleBasedTeam, RoleParams
+from matchlab.teams.target import TargetFn, TargetTeam
 
 TEAMS = {"role": RoleBasedTeam, "stationary": StationaryTeam, "random": RandomTeam}
 
@@ -18,7 +19,7 @@ def make_team(name: str) -> Team:
     """A fresh team of the built-in kind ``name`` (case-insensitive)."""
     cls = TEAMS.get(str(name).lower())
     if cls is None:
-        raise SimError(f"unknown team {name!r}; expected one of {sorted(TEAMS)}")
+        raise RobotsError(f"unknown team {name!r}; expected one of {sorted(TEAMS)}")
     return cls()
 
 

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from matchlab.sim.constants import RobotSpec
+from matchlab.robots.league import RobotSpec
 
 
 def pulses_to_speed(pulses, spec: RobotSpec) -> np.ndarray:

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from matchlab.sim.constants import RobotSpec
+from matchlab.robots.league import RobotSpec
 
 PI = math.pi
 

@@ -13,8 +13,8 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass, field, replace
 
-from matchlab.model.pitch import FIRA_VSS_PITCH, MIROSOT_PITCH, Pitch
-from matchlab.sim.errors import SimError
+from matchlab.model.pitch import FIRA_VSS_PITCH, MIROSOT_PITCH, LeagueConstants, Pitch
+from matchlab.robots.errors import RobotsError
 
 
 @dataclass(frozen=True)
@@ -98,7 +98,7 @@ class League:
 
     def with_robots(self, n: int) -> "League":
         if not 1 <= n <= self.max_robots_per_team:
-            raise SimError(f"{self.name} plays 1 to {self.max_robots_per_team} robots a side, not {n}")
+            raise RobotsError(f"{self.name} plays 1 to {self.max_robots_per_team} robots a side, not {n}")
         return replace(self, robots_per_team=n)
 
 
@@ -117,7 +117,7 @@ def league(name: str, robots: int | None = None) -> League:
     """The league called ``name`` (mirosot, vss), optionally with another team size."""
     base = LEAGUES.get(name.lower())
     if base is None:
-        raise SimError(f"unknown league {name!r}; expected one of {sorted(LEAGUES)}")
+        raise RobotsError(f"unknown league {name!r}; expected one of {sorted(LEAGUES)}")
     return base if robots is None else base.with_robots(robots)
 
 
@@ -150,3 +150,13 @@ SOURCES: dict[str, str] = {
                        "(+-0.375, +-0.40) m on VSS",
     "half_minutes": "thesis §2.3.1: two 5 minute halves",
 }
+
+
+def league_constants(lg: League, frame_s: float) -> LeagueConstants:
+    """The match model's constants for a simulated league (what events/ and concepts/ read)."""
+    r = lg.robot
+    return LeagueConstants(
+        player_radius=r.size / math.sqrt(2.0), ball_radius=lg.ball.radius,
+        kickable_distance=0.08, player_max_speed=r.max_speed, player_max_accel=r.max_tangential_accel,
+        ball_max_speed=4.0, extra={"ball_decay": round(lg.ball.decay(frame_s), 6)},
+    )
