@@ -21,14 +21,15 @@ def test_strategy_3_decides_targets_and_sends_its_overlay(receiver):
         for _ in range(40):
             rig.frame()
         assert rig.loop.state == "running" and rig.loop.controller_errors == 0
-        plan = rig.loop.plan
-        assert plan.overlay["strategy"] and plan.overlay["play"] in ("IN HOME", "IN AWAY")
-        assert np.isfinite(plan.targets).all() and plan.targets.shape == (5, 2)
+        d = rig.loop.view.decision
+        assert d.overlay["strategy"] and d.overlay["play"] in ("IN HOME", "IN AWAY")
+        assert np.isfinite(d.targets[:, :2]).all() and d.targets.shape == (5, 3)
+        assert d.detail.play == d.overlay["play"] and d.roles == ("shape",) * 5
         f = frames[-1]
-        assert f.control is not None and f.control["play"] == plan.overlay["play"]
+        assert f.control is not None and f.control["play"] == d.overlay["play"]
         # we defend the right goal: the field-frame targets are the controller's turned half a turn
         assert rig.loop.side == 1
-        np.testing.assert_allclose(f.targets[1], -plan.targets)
+        np.testing.assert_allclose(f.targets[1], -d.targets[:, :2])
         assert np.isnan(f.targets[0]).all()
         assert any(c.any() for c in rig.commands())
     finally:

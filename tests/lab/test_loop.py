@@ -8,7 +8,7 @@ import pytest
 
 from lab_helpers import FRAME, Rig
 from matchlab.lab import LabError
-from matchlab.lab.brains import Plan
+from matchlab.robots.decision import decision, stop
 from matchlab.lab.config import LabConfig
 from matchlab.lab.process import emergency_stop
 
@@ -79,11 +79,11 @@ class Failing:
     def reset(self, setup):
         pass
 
-    def plan(self, snap):
+    def decide(self, snap):
         self.calls += 1
         if self.calls == 3:
-            return Plan(np.zeros((snap.n, 2), dtype=np.int64), error="ZeroDivisionError: boom")
-        return Plan(np.full((snap.n, 2), 40, dtype=np.int64))
+            raise ZeroDivisionError("boom")
+        return decision(snap.own[:, :2] + [0.3, 0.0])  # somewhere to drive to
 
 
 def test_a_controller_error_stops_the_robots(receiver):
@@ -145,7 +145,7 @@ def test_the_emergency_stop_from_another_process_reaches_the_radio(receiver):
 def test_our_side_is_found_from_where_our_robots_stand(rig):
     rig.frame()
     assert rig.loop.side == 1  # blue starts on the right in sim serve (as on FIRASim)
-    w = rig.loop.world(rig.loop.estimate)
+    w = rig.loop.world(rig.loop.view.estimate)
     assert (w.robots[1, :, 0] > 0).all() and (w.robots[0, :, 0] < 0).all()
 
 
@@ -172,9 +172,9 @@ def test_the_score_is_ours_for_the_brain_and_left_right_in_the_record(receiver):
         def reset(self, setup):
             pass
 
-        def plan(self, snap):
+        def decide(self, snap):
             seen.append((snap.score, snap.side, snap.own.copy()))
-            return Plan(np.zeros((snap.n, 2), dtype=np.int64))
+            return stop(snap.n)
 
     rig = Rig(receiver, Brain(), referee=True)
     try:

@@ -1,12 +1,6 @@
-"""The representative controller (``control/``, thesis ch. 5) as a lab brain.
-
-``1``..``5`` are Table 5.1's built-in strategies, ``stored:ID`` a strategy made from stored hubs
-(``services/control.py``; the Analyses page makes them). Each camera frame the controller reads
-the ball, our robots and the opponents in our own frame (we defend -x, so ``team=0`` whichever
-goal we really defend), picks the valid play representative and a target per robot; the shared
-motion control drives the robots there (:class:`~matchlab.lab.brains.TargetBrain`), and the
-decision's overlay (regions met or not, candidate and chosen targets) goes to the live pitch.
-A strategy written for another team size is rewritten for ours (``control.hubs.rescaled``).
+"""The representative controller's strategies in the lab: ``1``..``5`` are Table 5.1's built-in
+strategies, ``stored:ID`` a strategy made from stored hubs (``services/control.py``; the
+Analyses page makes them), played by :class:`matchlab.teams.controller.ControllerBrain`.
 """
 
 from __future__ import annotations
@@ -18,40 +12,11 @@ def is_controller_spec(text: str) -> bool:
     return text.isdigit() or text.startswith("stored:")
 
 
-class ControllerBrain:
-    def __init__(self, strategy, settings):
-        from matchlab.lab.brains import TargetBrain
-
-        self.strategy = strategy
-        self.settings = settings
-        self.name = strategy.name
-        self.controller = None
-        self._inner = TargetBrain(self._decide, self.name)
-
-    def reset(self, setup) -> None:
-        from dataclasses import replace
-
-        from matchlab.control import Controller
-        from matchlab.control.hubs import rescaled
-
-        strategy = self.strategy if self.strategy.team_size == setup.n else rescaled(self.strategy, setup.n)
-        self.controller = Controller(strategy, setup.pitch, replace(self.settings, team=0, frame_period=setup.frame_s))
-        self._inner.reset(setup)
-
-    def _decide(self, snap):
-        from matchlab.control.overlay import describe
-
-        d = self.controller(snap.ball, snap.own[:, :2], snap.opp[:, :2], t=snap.t)
-        return d.targets, lambda: describe(d, self.strategy.name)  # described only if looked at
-
-    def plan(self, snap):
-        return self._inner.plan(snap)
-
-
-def controller_brain(spec: str, *, session=None) -> ControllerBrain:
+def controller_brain(spec: str, *, session=None):
     from matchlab.control import ControllerSettings
     from matchlab.errors import MatchlabError
     from matchlab.services.control import resolve_strategy
+    from matchlab.teams.controller import ControllerBrain
 
     try:
         strategy = resolve_strategy(spec, session)

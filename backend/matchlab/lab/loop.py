@@ -21,6 +21,15 @@ operator's messages keep coming (the watchdog's operator timeout); with the stra
 overrides that robot, otherwise the others get zeros. With no vision, manual drive still works
 outside a run (checking a radio before the cameras are up), never inside one.
 
+Per camera frame, one value hands over to the next (STYLE.md's "each stage takes the previous
+stage's immutable snapshot")::
+
+    Observation (vision) -> Estimate (tracker) -> Snapshot (own view) -> brain -> Decision
+        -> motion stage -> Command -> radio
+
+The loop keeps the last of them in one immutable :class:`LoopView` for the page and the status
+(no stage reads it back).
+
 The loop never sleeps: :meth:`cycle` does one step's work with the clock's ``now``; whoever owns
 the loop waits for the vision socket (:mod:`.process`, the CLI), and tests call it by hand.
 """
@@ -37,16 +46,17 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from matchlab.lab import LabError
-from matchlab.lab.brains import Brain, Plan
 from matchlab.lab.record import SessionRecorder
 from matchlab.lab.timing import Timing
 from matchlab.lab.tracking import Estimate, Tracker, TrackerSettings
 from matchlab.lab.vision import Observation
 from matchlab.lab.watchdog import Watchdog, WatchdogSettings
 from matchlab.model.frame import Frame
+from matchlab.robots.decision import Decision, decide
 from matchlab.robots.league import League, league as league_named
+from matchlab.robots.motion.stage import MotionStage
 from matchlab.robots.state import WorldState, own_view
-from matchlab.teams import TeamSetup
+from matchlab.robots.team import Brain, TeamSetup
 
 log = logging.getLogger(__name__)
 
@@ -78,6 +88,16 @@ class LoopSettings:
         return self
 
 
+@dataclass(frozen=True, eq=False)
+class LoopView:
+    """The last frame's values as the page sees them: the tracker's ``estimate``, the brain's
+    ``decision`` (None until the strategy ran) and the ``command`` (n, 2) pulses last sent."""
+
+    estimate: Estimate | None
+    decision: Decision | None
+    command: np.ndarray
+
+
 @dataclass
 class Manual:
     robot: int
@@ -102,11 +122,10 @@ class LabLoop:
         self.tracker = Tracker(self.n, replace(settings.tracker))
         self.watchdog = Watchdog(settings.watchdog)
         self.timing = Timing()
+        self.motion = MotionStage.for_frame(self.league.robot, settings.tracker.frame_s)
         self.state = IDLE
         self.reason = ""
-        self.estimate: Estimate | None = None
-        self.plan: Plan | None = None
-        self.command = np.zeros((self.n, 2), dtype=np.int64)
+        self.view = LoopView(None, None, np.zeros((self.n, 2), dtype=np.int64))
         self.manual: Manual | None = None
         self.recorder: SessionRecorder | None = None
         self.events: deque[dict] = deque(maxlen=200)
@@ -211,8 +230,7 @@ class LabLoop:
         """Read vision, check the watchdog, decide and send (see the module docstring)."""
         now = self.clock.now()
         obs = self.vision.poll()
-        if obs is not None:
-            self._observe(obs, now)
+        est = self._observe(obs, now) if obs is not None else None
         if self.manual is not None and self.watchdog.operator_lost(now):
             self.release(f"watchdog: {self.watchdog.operator_lost(now)}")
         lost = self.watchdog.vision_lost(now)
@@ -220,8 +238,8 @@ class LabLoop:
             self._go(HOLDING, f"watchdog: {lost}", now)
         elif self.state == HOLDING and obs is not None and not lost:
             self._go(RUNNING, "vision back", now)
-        if self.state == RUNNING and obs is not None:
-            self._drive(obs, now)
+        if self.state == RUNNING and est is not None:
+            self._drive(obs, est, now)
         elif self.state in (IDLE, STOPPED) and self.manual is not None:
             if now - self._zero_last >= self.settings.stop_period_s * 0.999:  # at the camera's rate
                 self._zero_last = now
@@ -231,21 +249,23 @@ class LabLoop:
         if obs is not None:
             self._publish(now)
 
-    def _observe(self, obs: Observation, now: float) -> None:
+    def _observe(self, obs: Observation, now: float) -> Estimate:
         self.frames += 1
         self.watchdog.vision(now)
-        self.estimate = self.tracker.update(obs)
+        est = self.tracker.update(obs)
+        self.view = replace(self.view, estimate=est)
         if self.side is None:
-            self._resolve_side()
+            self._resolve_side(est)
         if not self._field_checked and obs.field is not None:
             self._field_checked = True
             p = self.league.pitch
             if abs(obs.field[0] - p.length) > 0.05 or abs(obs.field[1] - p.width) > 0.05:
                 self._event("warning", f"vision's field is {obs.field[0]:.2f} x {obs.field[1]:.2f} m, the "
                                        f"{self.league.name} pitch {p.length:.2f} x {p.width:.2f} m: check --league")
+        return est
 
-    def _resolve_side(self) -> None:
-        xs = self.estimate.robots[self.colour, :, 0]
+    def _resolve_side(self, est: Estimate) -> None:
+        xs = est.robots[self.colour, :, 0]
         xs = xs[np.isfinite(xs)]
         if len(xs):
             self.side = 0 if float(np.mean(xs)) < 0 else 1
@@ -261,24 +281,24 @@ class LabLoop:
         vel = np.stack([ov, tv] if left_first else [tv, ov])
         return WorldState(t=est.t, step=self.frames, ball=est.ball, ball_vel=est.ball_vel, robots=robots, robot_vel=vel)
 
-    def _drive(self, obs: Observation, now: float) -> None:
+    def _drive(self, obs: Observation, est: Estimate, now: float) -> None:
         if self.side is None:  # no robot of ours seen yet: nothing to decide on
             self._send(np.zeros((self.n, 2), dtype=np.int64), now)
             return
-        est = self.estimate
         score = (0, 0) if est.goals is None else self._score(est.goals)
         ours_first = [self.colour, 1 - self.colour]
         snap = own_view(self.side, est.robots[ours_first], est.vel[ours_first], est.ball, est.ball_vel, t=est.t,
                         frame=self.frames, mode="play_on", ours=None, score=score, pitch=self.league.pitch)
         t0 = time.perf_counter()
-        plan = self.brain.plan(snap)
+        decision = decide(self.brain, snap)
+        command = self.motion(decision, snap)
         self.timing.controller(time.perf_counter() - t0)
-        self.plan = plan
-        if plan.error is not None:
+        self.view = replace(self.view, decision=decision)
+        if decision.error is not None:
             self.controller_errors += 1
-            self._go(STOPPED, f"controller error: {plan.error}", now)
+            self._go(STOPPED, f"controller error: {decision.error}", now)
             return
-        pulses = np.asarray(plan.pulses, dtype=np.int64).reshape(self.n, 2)
+        pulses = command.pulses
         if self.manual is not None:
             pulses = pulses.copy()
             pulses[self.manual.robot] = (self.manual.left, self.manual.right)
@@ -286,7 +306,7 @@ class LabLoop:
         self.timing.end_to_end(obs.received_ns, time.time_ns())
         if self.recorder is not None:  # after the send: the record is not on the way to the robots
             left_right = score if self.side != 1 else score[::-1]  # the record's team 0 is the left team
-            self.recorder.add(self.world(est), left_right, self._field_targets(plan))
+            self.recorder.add(self.world(est), left_right, self.field_targets(decision))
 
     def _score(self, goals: tuple[int, int]) -> tuple[int, int]:
         """(ours, theirs) of vision's (blue, yellow) goals."""
@@ -300,7 +320,7 @@ class LabLoop:
 
     # -- radio ----------------------------------------------------------------------------------------
     def _send(self, pulses: np.ndarray, now: float) -> None:
-        self.command = pulses
+        self.view = replace(self.view, command=pulses)
         try:
             self.radio.send(pulses)
             self.sent += 1
@@ -324,24 +344,27 @@ class LabLoop:
         theirs = "yellow" if self.colour == 0 else "blue"
         return (theirs, ours) if self.side == 1 else (ours, theirs)
 
-    def _field_targets(self, plan: Plan | None) -> np.ndarray | None:
-        """(2, N, 2) targets in the field frame (our side's rows), or None."""
-        if plan is None or plan.targets is None or self.side is None:
+    def field_targets(self, decision: Decision | None) -> np.ndarray | None:
+        """(2, N, 2) targets in the field frame (our side's rows), or None (no decision, or not
+        one target in it)."""
+        if decision is None or self.side is None or np.isnan(decision.targets[:, :2]).all():
             return None
         t = np.full((2, self.n, 2), np.nan)
-        own = np.asarray(plan.targets, dtype=float)[: self.n, :2]
+        own = decision.targets[: self.n, :2]
         t[self.side, : len(own)] = own if self.side == 0 else -own
         return t
 
     def frame(self) -> Frame | None:
-        if self.estimate is None:
+        view = self.view
+        if view.estimate is None:
             return None
-        w = self.world(self.estimate)
+        w = self.world(view.estimate)
         from matchlab.lab.overlay import field_overlay
 
-        overlay = None if self.plan is None or self.state != RUNNING else field_overlay(self.plan.overlay, self.side)
+        running = self.state == RUNNING and view.decision is not None
         return Frame(t=w.t, ball=w.ball, players=w.robots[..., :2], cycle=self.frames, playmode=self.state,
-                     targets=self._field_targets(self.plan) if self.state == RUNNING else None, control=overlay)
+                     targets=self.field_targets(view.decision) if running else None,
+                     control=field_overlay(view.decision.overlay, self.side) if running else None)
 
     def _publish(self, now: float) -> None:
         if self.on_frame is None or now - self._published < 1.0 / self.settings.publish_hz:

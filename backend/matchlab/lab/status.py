@@ -21,12 +21,13 @@ def _r(x, nd: int = 4):
 
 
 def robots_status(loop) -> list[dict]:
-    est, n = loop.estimate, loop.n
+    view, n = loop.view, loop.n
+    est = view.estimate
     out = []
-    plan_t = loop._field_targets(loop.plan) if loop.plan is not None else None
+    plan_t = loop.field_targets(view.decision)
     for k in range(n):
         row = {"id": k, "seen": False, "age_ms": None, "pose": None, "velocity": None, "target": None,
-               "command": [int(v) for v in loop.command[k]], "battery": None, "manual": bool(loop.manual and loop.manual.robot == k)}
+               "command": [int(v) for v in view.command[k]], "battery": None, "manual": bool(loop.manual and loop.manual.robot == k)}
         if est is not None:
             c = loop.colour
             pose, vel, age = est.robots[c, k], est.vel[c, k], est.age[c, k]
@@ -43,7 +44,7 @@ def robots_status(loop) -> list[dict]:
 def loop_status(loop) -> dict:
     now = loop.clock.now()
     age = loop.watchdog.vision_age(now)
-    est = loop.estimate
+    est, decision = loop.view.estimate, loop.view.decision
     return {
         "state": loop.state, "reason": loop.reason, "strategy": loop.brain.name,
         "colour": loop.settings.colour, "side": None if loop.side is None else ("left", "right")[loop.side],
@@ -59,7 +60,7 @@ def loop_status(loop) -> dict:
         "manual": None if loop.manual is None else {"robot": loop.manual.robot, "left": loop.manual.left,
                                                      "right": loop.manual.right},
         "recording": None if loop.recorder is None else {"frames": len(loop.recorder), "started": loop.recorder.started},
-        "play": None if loop.plan is None or not loop.plan.overlay else loop.plan.overlay.get("play"),
+        "play": None if decision is None or not decision.overlay else decision.overlay.get("play"),
     }
 
 

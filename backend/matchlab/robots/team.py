@@ -1,10 +1,18 @@
-"""The team interface: called once per camera frame with a :class:`~matchlab.robots.state.Snapshot`.
+"""The two interfaces called once per camera frame with a :class:`~matchlab.robots.state.Snapshot`.
 
-A team is any object with a ``name``, a :meth:`Team.reset` called before a match (or an
-experiment) and a ``__call__(snapshot) -> (n, 2) int`` returning each robot's wheel commands
-(left, right) in pulses, -255..255 (the radio's unit, thesis A.3). The snapshot is immutable
-and in the team's own frame (it attacks +x); the team must not keep references into the
-world, only its own memory between frames.
+A **brain** (:class:`Brain`) decides: ``decide(snapshot) -> Decision`` (targets, final speeds,
+roles, overlay, error: :mod:`matchlab.robots.decision`); the motion stage
+(:mod:`matchlab.robots.motion.stage`) makes the wheel commands. The lab drives real robots with
+brains, the simulator's teams are brains driven by that same stage (``matchlab.teams``).
+
+A **team** (:class:`Team`) answers with wheel commands itself: ``__call__(snapshot) -> (n, 2)
+int`` pulses (left, right), -255..255 (the radio's unit, thesis A.3). The simulator plays teams;
+a brain becomes one with :class:`matchlab.teams.BrainTeam`; a team that drives wheels directly
+(random commands, a learning policy) needs no brain.
+
+Both get a :meth:`reset` before a match (or an experiment). The snapshot is immutable and in the
+team's own frame (it attacks +x); neither keeps references into the world, only its own memory
+between frames.
 """
 
 from __future__ import annotations
@@ -15,6 +23,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from matchlab.model.pitch import Pitch
+from matchlab.robots.decision import Decision
 from matchlab.robots.league import RobotSpec
 from matchlab.robots.state import Snapshot
 
@@ -37,3 +46,13 @@ class Team(Protocol):
     def reset(self, setup: TeamSetup) -> None: ...
 
     def __call__(self, snap: Snapshot) -> np.ndarray: ...
+
+
+@runtime_checkable
+class Brain(Protocol):
+    name: str
+
+    def reset(self, setup: TeamSetup) -> None: ...
+
+    def decide(self, snap: Snapshot) -> Decision: ...
+

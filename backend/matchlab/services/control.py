@@ -2,10 +2,10 @@
 (thesis §5.4's second experiment: "For each of our generated strategies, we run one match
 against a traditional role-based team"), scored as Tables 5.6-5.8 score it, and stored.
 
-This composes the two pure halves: :mod:`matchlab.control` decides targets from each camera
-frame the simulated vision gives our team, :class:`matchlab.teams.TargetTeam` drives the
-robots there with the shared motion control, :mod:`matchlab.services.simulation` plays and
-records the match. What the controller decided in every frame (targets, play, whether its
+This composes the two pure halves: :class:`matchlab.teams.controller.ControllerBrain` (the
+controller of :mod:`matchlab.control`) decides targets from each camera frame the simulated
+vision gives our team, the motion stage drives the robots there, :mod:`matchlab.services.simulation`
+plays and records the match. What the controller decided in every frame (targets, play, whether its
 targets met the representative, its latency) is kept beside the match as a ``control-track``
 artifact, so a replay can show the controller's overlay and the evaluation can be recomputed.
 """
@@ -13,20 +13,20 @@ artifact, so a replay can show the controller's overlay and the evaluation can b
 from __future__ import annotations
 
 import io
-import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
 
-from matchlab.control import Controller, ControllerSettings, Strategy
+from matchlab.control import ControllerSettings, Strategy
 from matchlab.control.evaluate import Reproduction, reproduction
-from matchlab.control.overlay import describe
 from matchlab.errors import NotFoundError
 from matchlab.model.frame import Frame
 from matchlab.model.match import Match
 from matchlab.services import simulation
 from matchlab.sim.match import MatchConfig
+from matchlab.teams import BrainTeam
+from matchlab.teams.controller import ControllerBrain
 
 TRACK_KIND = "control-track"
 # "thesis": Listing 5.4 as worded (a variable counts as overvalued once over its maximum);
@@ -118,46 +118,43 @@ def live_meta(strategy: Strategy, cfg: MatchConfig):
 
 def play(strategy: Strategy, settings: ControllerSettings, cfg: MatchConfig, *,
          progress: Callable[[float], None] | None = None, live: Callable[[Frame], None] | None = None) -> ControlledMatch:
-    """Our team (left, defending x < 0) driven by ``strategy`` against ``cfg.away``."""
+    """Our team (left, defending x < 0) played by :class:`~matchlab.teams.controller.ControllerBrain`
+    with ``strategy`` against ``cfg.away``; every frame's decision kept in the track."""
     cfg = cfg.checked()
     lg = cfg.make_league()
     settings = replace(settings, team=0, frame_period=cfg.frame_s)  # the snapshot is in our own frame
-    controller = Controller(strategy, lg.pitch, settings)
+    team = BrainTeam(ControllerBrain(strategy, settings), name=team_name(strategy))
     frames = int(round(cfg.minutes * 60.0 / cfg.frame_s)) + 1
     n = lg.robots_per_team
     targets = np.full((frames, n, 2), np.nan)
     plays = np.full(frames, "", dtype=object)
     decided = np.zeros(frames, dtype=bool)
     latency = np.zeros(frames)
-    last: dict = {}
+    errors = 0
 
-    def decide(snap):
-        t0 = time.perf_counter()
-        d = controller(snap.ball, snap.own[:, :2], snap.opp[:, :2], t=snap.t)
-        dt = time.perf_counter() - t0
-        i = min(int(snap.frame), frames - 1)
-        targets[i], plays[i], decided[i], latency[i] = d.targets, d.play or "", d.reproduced, dt
-        last["decision"] = d
-        return d.targets
-
-    from matchlab.teams import TargetTeam
-
-    team = TargetTeam(decide, name=team_name(strategy), on_reset=lambda _setup: controller.reset())
-    hook = None
-    if live is not None:
-        def hook(frame: Frame) -> None:
-            d = last.get("decision")
-            if d is not None:
-                t = np.full(frame.players.shape, np.nan)
-                t[0, : len(d.targets)] = d.targets
-                frame = replace(frame, targets=t, control=describe(d, strategy.name))
+    def on_frame(i, st, mode, score, turns) -> None:
+        nonlocal errors
+        frame = simulation.live_frame(i, st, mode, score) if live is not None else None
+        turn = turns.get(0)
+        if turn is not None:
+            d = turn.decision
+            errors += d.error is not None
+            if d.detail is not None:
+                c = d.detail  # the controller's own account: play, requirements met
+                targets[i], plays[i], decided[i], latency[i] = d.targets[:, :2], c.play or "", c.reproduced, turn.think_s
+                if frame is not None:
+                    t = np.full(frame.players.shape, np.nan)
+                    t[0, : d.n] = d.targets[:, :2]
+                    frame = replace(frame, targets=t, control=d.overlay)
+        if frame is not None:
             live(frame)
+
     name = f"control-{cfg.league}-{team.name}-{settings.method}-v-{cfg.away}-seed{cfg.seed}-{cfg.minutes:g}min.jsonl"
-    sim = simulation.simulate(cfg, progress=progress, live=hook, home=team, name=name,
+    sim = simulation.simulate(cfg, progress=progress, on_frame=on_frame, home=team, name=name,
                               extra_meta={"control": {"strategy": strategy.to_dict(), "settings": settings.to_dict()}})
     T = sim.match.n_frames
     track = ControlTrack(targets[:T], plays[:T], decided[:T], latency[:T])
-    return ControlledMatch(sim, strategy, settings, track, evaluate(strategy, sim.match), team.errors)
+    return ControlledMatch(sim, strategy, settings, track, evaluate(strategy, sim.match), errors)
 
 
 def stored_forms(cm: ControlledMatch) -> tuple[bytes, bytes]:

@@ -20,7 +20,7 @@ from matchlab.io import read_match
 from matchlab.io.tracking import write_tracking_jsonl
 from matchlab.model.frame import Frame
 from matchlab.model.match import Match
-from matchlab.sim.match import MatchConfig, run_match
+from matchlab.sim.match import FrameHook, MatchConfig, run_match
 from matchlab.sim.tournament import Standings, play_task, tournament_tasks
 
 MapLike = Callable[[Callable, Iterable], Iterable]
@@ -37,16 +37,24 @@ def log_name(cfg: MatchConfig) -> str:
     return f"sim-{cfg.league}-{cfg.home}-v-{cfg.away}-seed{cfg.seed}-{cfg.minutes:g}min.jsonl"
 
 
+def live_frame(i: int, st, mode: str, score: tuple[int, int]) -> Frame:
+    """The live channel's frame of a simulated state."""
+    return Frame(t=st.t, ball=st.ball, players=st.robots[..., :2], cycle=i, playmode=mode, score=score)
+
+
 def simulate(cfg: MatchConfig, *, progress: Callable[[float], None] | None = None,
              live: Callable[[Frame], None] | None = None, home=None, away=None, clock=None,
-             name: str | None = None, extra_meta: dict | None = None) -> SimulatedMatch:
+             name: str | None = None, extra_meta: dict | None = None, on_frame: FrameHook | None = None
+             ) -> SimulatedMatch:
     """Play ``cfg`` and return the match as its log reads back. ``live(frame)`` sees every frame;
-    ``name`` and ``extra_meta`` (more metadata for the log's header) serve matches played by
-    team objects (a controller's) rather than by name."""
-    hook = None
-    if live is not None:
-        def hook(i, st, mode, score):
-            live(Frame(t=st.t, ball=st.ball, players=st.robots[..., :2], cycle=i, playmode=mode, score=score))
+    ``on_frame`` (:data:`matchlab.sim.match.FrameHook`) every frame with the teams' turns on it
+    (when given, it publishes to the live channel itself); ``name`` and ``extra_meta`` (more
+    metadata for the log's header) serve matches played by team objects (a controller's) rather
+    than by name."""
+    hook = on_frame
+    if hook is None and live is not None:
+        def hook(i, st, mode, score, turns):
+            live(live_frame(i, st, mode, score))
     m = run_match(cfg, progress=progress, on_frame=hook, home=home, away=away, clock=clock)
     buf = io.StringIO()
     write_tracking_jsonl(m, buf, {"sim": cfg.to_dict(), **(extra_meta or {})})

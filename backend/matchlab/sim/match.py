@@ -2,9 +2,9 @@
 
 One camera frame = ``frame_steps`` physics steps of ``step_ms`` (16 ms x 2 = 32 ms by default,
 31.25 Hz, the nearest to the thesis's 30 fps camera on FIRASim's 16 ms step; ``--step-ms
-16.667 --frame-steps 2`` gives exactly 30 Hz). Each frame: the referee applies the rules to
-the true state, the frame is recorded, each team's vision turns the state into its snapshot,
-the teams answer with wheel pulses, the world steps. Everything random draws from one
+16.667 --frame-steps 2`` gives exactly 30 Hz). Each frame (:class:`~matchlab.sim.step.Stepper`):
+the referee applies the rules to the true state, the frame is recorded, each team's vision turns
+the state into its snapshot, the teams answer with wheel pulses, the world steps. Everything random draws from one
 ``numpy`` seed sequence (one stream per team's vision and per team), and pymunk is
 deterministic for the same inputs, so one seed gives one match, byte for byte.
 
@@ -23,12 +23,12 @@ import numpy as np
 
 from matchlab.model.match import Match, MatchMeta, TeamInfo
 from matchlab.robots.league import League, VisionSpec, league as league_named, league_constants
+from matchlab.robots.state import WorldState
 from matchlab.sim.errors import SimError
 from matchlab.sim.referee import Referee
-from matchlab.robots.state import WorldState, snapshot_for
-from matchlab.teams import Team, TeamSetup, make_team
-from matchlab.sim.vision import Vision
+from matchlab.sim.step import Stepper, seeded_sides
 from matchlab.sim.world import World
+from matchlab.teams import Team, Turn, make_team
 
 MAX_MINUTES = 600.0
 
@@ -116,7 +116,7 @@ class Recorder:
         return m
 
 
-FrameHook = Callable[[int, WorldState, str, tuple[int, int]], None]
+FrameHook = Callable[[int, WorldState, str, tuple[int, int], dict[int, Turn | None]], None]
 
 
 def run_match(config: MatchConfig, *, home: Team | None = None, away: Team | None = None,
@@ -124,10 +124,12 @@ def run_match(config: MatchConfig, *, home: Team | None = None, away: Team | Non
               clock=None) -> Match:
     """Play one match and return it as a :class:`Match` (left = ``home``).
 
-    ``home``/``away`` replace the named teams by team objects (a :class:`TargetTeam` driven
-    by the controller, say). ``on_frame(i, state, mode, score)`` sees every recorded frame
-    (the live view); ``progress(share)`` is called about a hundred times. ``clock``
-    (:class:`~matchlab.robots.clock.RealClock`) paces the frames in real time; none runs flat out.
+    ``home``/``away`` replace the named teams by team objects (a
+    :class:`~matchlab.teams.BrainTeam` playing the controller, say). ``on_frame(i, state, mode,
+    score, turns)`` sees every recorded frame with the teams' turns on it (the live view, a
+    controlled match's track; no turns on the last frame); ``progress(share)`` is called about a
+    hundred times. ``clock`` (:class:`~matchlab.robots.clock.RealClock`) paces the frames in
+    real time; none runs flat out.
     """
     cfg = config.checked()
     lg = cfg.make_league()
@@ -135,36 +137,27 @@ def run_match(config: MatchConfig, *, home: Team | None = None, away: Team | Non
     frame_s = cfg.frame_s
     total = int(round(cfg.minutes * 60.0 / frame_s))
     referee = Referee(world, half_s=total * frame_s / 2.0, goal_area_rule=cfg.goal_area_rule)
-    seeds = np.random.SeedSequence(cfg.seed).spawn(4)
     teams = [home or make_team(cfg.home), away or make_team(cfg.away)]
-    visions = []
-    for side in (0, 1):
-        team_seed = int(seeds[2 + side].generate_state(1)[0])
-        teams[side].reset(TeamSetup(n=lg.robots_per_team, pitch=lg.pitch, robot=lg.robot, frame_s=frame_s,
-                                    seed=team_seed))
-        visions.append(Vision(lg.vision, np.random.default_rng(seeds[side]), frame_s))
+    stepper = Stepper(world, seeded_sides(lg, frame_s, cfg.seed, {0: teams[0], 1: teams[1]}), referee=referee,
+                      frame_steps=cfg.frame_steps)
     rec = Recorder(total + 1, lg.robots_per_team)
     referee.start()
     tick = max(1, total // 100)
     t0 = clock.now() if clock is not None else 0.0
+    st = stepper.settle()
     for i in range(total + 1):
         if clock is not None:
             clock.sleep_until(t0 + i * frame_s)
-        st = world.state()
-        if referee.update(st):
-            st = world.state()
-        score = (referee.score[0], referee.score[1])
-        rec.add(st, referee.mode, score)
-        if on_frame is not None:
-            on_frame(i, st, referee.mode, score)
+        mode, score = referee.mode, stepper.score
+        rec.add(st, mode, score)
         if referee.finished:
+            if on_frame is not None:
+                on_frame(i, st, mode, score, {})
             break
-        for side in (0, 1):
-            seen = visions[side].observe(st)
-            snap = snapshot_for(side, seen, frame=i, mode=referee.kind, taker=referee.taker, score=score,
-                                pitch=lg.pitch)
-            world.command(side, _pulses(teams[side](snap), lg))
-        world.step(cfg.frame_steps)
+        turns, nxt = stepper.step(st)
+        if on_frame is not None:
+            on_frame(i, st, mode, score, turns)
+        st = nxt
         if progress is not None and i % tick == 0:
             progress(i / total)
     meta = MatchMeta(
@@ -178,15 +171,3 @@ def run_match(config: MatchConfig, *, home: Team | None = None, away: Team | Non
     if progress is not None:
         progress(1.0)
     return rec.match(meta)
-
-
-def _pulses(cmd, lg: League) -> np.ndarray:
-    """A team's answer as (n, 2) int pulses; anything else stops its robots (robots stop when in doubt)."""
-    if isinstance(cmd, np.ndarray) and cmd.dtype == np.int64 and cmd.shape == (lg.robots_per_team, 2):
-        return cmd  # the usual answer (drive_to's); World.command clips it
-    try:
-        p = np.asarray(cmd, dtype=float).reshape(lg.robots_per_team, 2)
-    except (TypeError, ValueError):
-        return np.zeros((lg.robots_per_team, 2), dtype=np.int64)
-    p = np.where(np.isfinite(p), p, 0.0)
-    return np.clip(np.rint(p), -lg.robot.max_pulses, lg.robot.max_pulses).astype(np.int64)

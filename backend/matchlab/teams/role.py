@@ -2,8 +2,8 @@
 
 Strategy "Basic": the kick-off play at our kick-off, else the Defensive play while the ball is
 in our half (x < 0 in the team's own frame) and the Attacking play otherwise. Each play gives
-its robots roles by priority; each role is a target pose, reached with the shared motion
-control (:func:`matchlab.robots.motion.drive_to`).
+its robots roles by priority; each role is a target pose (a :class:`~matchlab.robots.decision.Decision`),
+reached with the shared motion stage (:mod:`matchlab.robots.motion.stage`).
 
 Our readings of the listing, which leaves them open:
 
@@ -25,11 +25,10 @@ Our readings of the listing, which leaves them open:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
-import numpy as np
-
-from matchlab.robots.motion import GoToParams, StrikeParams, drive_to, strike_one
+from matchlab.robots.decision import Decision, decision
+from matchlab.robots.motion import StrikeParams, strike_one
 from matchlab.robots.state import Snapshot
 from matchlab.robots.team import TeamSetup
 
@@ -46,21 +45,25 @@ class RoleParams:
     switch_margin: float = 0.08  # m nearer another robot must be to take the ball role
 
 
-class RoleBasedTeam:
+@dataclass(frozen=True)
+class RoleMemory:
+    """What the team remembers between frames: who holds the two sticky roles (None: nobody yet)."""
+
+    keeper: int | None = None
+    chaser: int | None = None
+
+
+class RoleBrain:
     """Listing 2.1's role-based team: goalkeeper, arc and line defenders, sweeper, attackers, kick-off play."""
 
     name = "role"
 
-    def __init__(self, params: RoleParams = RoleParams(), *, method: str = "trajectory"):
+    def __init__(self, params: RoleParams = RoleParams()):
         self.params = params
-        self.method = method
         self.strike = StrikeParams()
 
     def reset(self, setup: TeamSetup) -> None:
-        self.setup = setup
-        self.goto = GoToParams(period=setup.frame_s, latency=setup.frame_s)
-        self.keeper: int | None = None
-        self.chaser: int | None = None
+        self.memory = RoleMemory()
         p = setup.pitch
         self.L, self.W, self.g = p.half_length, p.half_width, p.goal_width / 2
 
@@ -75,20 +78,23 @@ class RoleBasedTeam:
             return current
         return best
 
-    def _assign(self, own: list, ball: tuple[float, float]) -> tuple[int, int, list[int]]:
+    def _assign(self, memory: RoleMemory, own: list, ball: tuple[float, float]
+                ) -> tuple[RoleMemory, int, int, list[int]]:
+        """The memory after this frame, its goalkeeper and ball robot (-1: nobody free) and the
+        robots left for the play's other roles."""
         free = [x == x for x, _, _ in own]  # seen this frame
         if not any(free):
-            return -1, -1, []
+            return memory, -1, -1, []
         gx = -self.L
-        self.keeper = self._sticky(self.keeper, [math.hypot(x - gx, y) for x, y, _ in own], free, 0.15)
-        free[self.keeper] = False
+        keeper = self._sticky(memory.keeper, [math.hypot(x - gx, y) for x, y, _ in own], free, 0.15)
+        free[keeper] = False
         if not any(free):
-            return self.keeper, -1, []
+            return replace(memory, keeper=keeper), keeper, -1, []
         bx, by = ball
-        self.chaser = self._sticky(self.chaser, [math.hypot(x - bx, y - by) for x, y, _ in own], free,
-                                   self.params.switch_margin)
-        free[self.chaser] = False
-        return self.keeper, self.chaser, [k for k, f in enumerate(free) if f]
+        chaser = self._sticky(memory.chaser, [math.hypot(x - bx, y - by) for x, y, _ in own], free,
+                              self.params.switch_margin)
+        free[chaser] = False
+        return RoleMemory(keeper, chaser), keeper, chaser, [k for k, f in enumerate(free) if f]
 
     # --- roles (own frame: our goal at x = -L) ---------------------------------------------------
     def _keeper(self, bx, by, bvy):
@@ -120,15 +126,16 @@ class RoleBasedTeam:
         return (x, y, math.nan)
 
     # --- plays -----------------------------------------------------------------------------------
-    def __call__(self, snap: Snapshot) -> np.ndarray:
+    def decide(self, snap: Snapshot) -> Decision:
         own, opp = snap.own.tolist(), snap.opp.tolist()
         (bx, by), (bvx, bvy) = snap.ball.tolist(), snap.ball_vel.tolist()
-        targets = [(x, y, math.nan) for x, y, _ in own]  # hold by default
+        targets = [(x, y, math.nan) for x, y, _ in own]  # hold by default (a robot not seen: a stop)
         final = [0.0] * len(own)
-        keeper, chaser, rest = self._assign(own, (bx, by))
-        if keeper < 0:
-            return np.zeros((snap.n, 2), dtype=np.int64)
-        targets[keeper] = self._keeper(bx, by, bvy)
+        names = ["hold"] * len(own)
+        self.memory, keeper, chaser, rest = self._assign(self.memory, own, (bx, by))
+        if keeper < 0:  # no robot seen: every row a stop
+            return decision(targets, final_speed=final, roles=tuple(names))
+        targets[keeper], names[keeper] = self._keeper(bx, by, bvy), "goalkeeper"
         our_kick_off = snap.mode == "kick_off" and snap.ours is True
         if chaser >= 0:
             if our_kick_off and rest:
@@ -139,16 +146,16 @@ class RoleBasedTeam:
                 aim = self._aim(opp)
             x, y, _ = own[chaser]
             tx, ty, th, pushing = strike_one(x, y, bx, by, bvx, bvy, aim[0], aim[1], self.strike, (self.L, self.W))
-            targets[chaser], final[chaser] = (tx, ty, th), (1.0 if pushing else 0.3)
+            targets[chaser], final[chaser], names[chaser] = (tx, ty, th), (1.0 if pushing else 0.3), "ball"
             if snap.mode in ("kick_off", "free_kick") and snap.ours is False:
                 targets[chaser] = (bx - 0.3, by, 0.0)  # wait outside the centre circle
         p = self.params
         if bx < 0 and not our_kick_off:  # Defensive play
-            roles = [self._arc(bx, by, p.arc_offset), self._arc(bx, by, -p.arc_offset), self._line(bx, by, p.line_x)]
+            roles = [("arc", self._arc(bx, by, p.arc_offset)), ("arc", self._arc(bx, by, -p.arc_offset)),
+                     ("line", self._line(bx, by, p.line_x))]
         else:  # Attacking play (and our kick-off)
-            roles = [self._support(bx, by), self._line(bx, by, -0.1), self._arc(bx, by, 0.0)]
-        for k, role in zip(rest, roles):
-            targets[k] = role
-        obstacles = own + opp
-        return drive_to(snap.own, snap.own_vel, targets, self.setup.robot, obstacles=[o[:2] for o in obstacles],
-                        method=self.method, params=self.goto, final_speed=final)
+            roles = [("support", self._support(bx, by)), ("line", self._line(bx, by, -0.1)),
+                     ("arc", self._arc(bx, by, 0.0))]
+        for k, (name, role) in zip(rest, roles):
+            targets[k], names[k] = role, name
+        return decision(targets, final_speed=final, roles=tuple(names))
