@@ -38,3 +38,16 @@ def test_an_episode_runs_and_a_goal_ends_it():
         if term or trunc:
             break
     assert trunc and steps == int(5.0 / 0.032) + 1
+
+
+def test_the_agent_and_its_opponent_see_through_the_camera_s_noise():
+    # as every team of run_match does (A.1: sigma 3 mm); noise=False gives the true state
+    exact, noisy = MirosotEnv(noise=False), MirosotEnv()
+    obs_exact, _ = exact.reset(seed=5)
+    obs_noisy, _ = noisy.reset(seed=5)
+    L = exact.league.pitch.half_length
+    st = exact.world.state()
+    np.testing.assert_allclose(obs_exact[:2], st.ball / L, rtol=0, atol=1e-6)
+    err = np.abs(obs_noisy[:2] - obs_exact[:2]) * L
+    assert 0 < err.max() < 0.02  # metres: a few sigma of 3 mm
+    assert noisy.stepper.sides.visions[1].spec.sigma_pos == 0.003

@@ -27,11 +27,15 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from matchlab.robots.decision import Decision, decision
 from matchlab.robots.league import MIROSOT, League
-from matchlab.robots.motion import GoToParams, drive_to, strike_one
-from matchlab.robots.state import snapshot_for
+from matchlab.robots.motion import strike_one
+from matchlab.robots.state import Snapshot
+from matchlab.robots.team import TeamSetup
+from matchlab.sim.step import Sides, Stepper
 from matchlab.sim.vision import Vision
 from matchlab.sim.world import World
+from matchlab.teams import BrainTeam
 
 THESIS_GOTO_S = 2.97
 THESIS_GOTO_TABLE = {"GoTo 1": 2.97, "GoTo 2": 3.33, "GoTo 3": 4.43, "GoTo 4": 4.17, "GoTo 5": 4.90,
@@ -54,6 +58,46 @@ def _world(lg: League) -> World:
     return w
 
 
+class GoToBrain:
+    """One robot to one fixed target (A.5)."""
+
+    name = "goto"
+
+    def __init__(self, target):
+        self.target = np.asarray(target, dtype=float).reshape(1, 2)
+
+    def reset(self, setup: TeamSetup) -> None:
+        pass
+
+    def decide(self, snap: Snapshot) -> Decision:
+        return decision(self.target)
+
+
+class StrikeBrain:
+    """One robot striking the ball at ``aim`` (A.6-A.7): through the ball once lined up behind it."""
+
+    name = "striker"
+
+    def __init__(self, aim: tuple[float, float]):
+        self.aim = aim
+
+    def reset(self, setup: TeamSetup) -> None:
+        self.bounds = (setup.pitch.half_length, setup.pitch.half_width)
+
+    def decide(self, snap: Snapshot) -> Decision:
+        (x, y, _), (sbx, sby), (svx, svy) = snap.own[0].tolist(), snap.ball.tolist(), snap.ball_vel.tolist()
+        tx, ty, th, pushing = strike_one(x, y, sbx, sby, svx, svy, self.aim[0], self.aim[1], bounds=self.bounds)
+        return decision([(tx, ty, th)], final_speed=1.0 if pushing else 0.3, roles=("ball",))
+
+
+def _alone(w: World, lg: League, brain, vision: Vision, method: str = "trajectory") -> Stepper:
+    """Robot 0 of team 0 played by ``brain`` through ``vision``, no referee, no obstacles to
+    steer round (the other robot is parked)."""
+    team = BrainTeam(brain, method=method, avoid=False)
+    team.reset(TeamSetup(n=1, pitch=lg.pitch, robot=lg.robot, frame_s=w.step_s * FRAME_STEPS))
+    return Stepper(w, Sides({0: team}, {0: vision}), frame_steps=FRAME_STEPS)
+
+
 @dataclass(frozen=True)
 class GoToResult:
     arrived: bool
@@ -74,21 +118,17 @@ def goto_trial(*, method: str = "trajectory", distance: float = 1.5, seed: int =
     w.place_ball(lg.pitch.half_length - 0.1, -lg.pitch.half_width + 0.1)
     w.place_robot(0, 0, start[0], start[1], math.pi / 2 + rng.normal(0, 0.05))
     frame_s = w.step_s * FRAME_STEPS
-    vision = Vision(lg.vision, rng, frame_s)
-    params = GoToParams(period=frame_s, latency=frame_s)
+    stepper = _alone(w, lg, GoToBrain(target), Vision(lg.vision, rng, frame_s), method)
     path, inside_since, v_prev, a_max = [], None, np.zeros(2), 0.0
+    st = w.state()
     for i in range(int(horizon / frame_s)):
-        st = w.state()
         pos, vel = st.robots[0, 0, :2], st.robot_vel[0, 0, :2]
         a_max = max(a_max, float(np.hypot(*(vel - v_prev))) / frame_s)
         v_prev = vel.copy()
         path.append(pos.copy())
         d = float(np.hypot(*(pos - target)))
         inside_since = (inside_since if inside_since is not None else st.t) if d <= radius else None
-        seen = vision.observe(st)
-        cmd = drive_to(seen.robots[0], seen.robot_vel[0], [target], lg.robot, method=method, params=params)
-        w.command(0, cmd)
-        w.step(FRAME_STEPS)
+        _, st = stepper.step(st)
     final = float(np.hypot(*(w.state().robots[0, 0, :2] - target)))
     return GoToResult(inside_since is not None, inside_since if inside_since is not None else math.inf, final,
                       a_max, np.asarray(path))
@@ -107,12 +147,11 @@ def _strike_run(w: World, lg: League, rng, vision: Vision, horizon: float = 6.0)
     p = lg.pitch
     L, g, r = p.half_length, p.goal_width / 2, lg.ball.radius
     frame_s = w.step_s * FRAME_STEPS
-    params = GoToParams(period=frame_s, latency=frame_s)
-    aim = (L + 0.05, 0.0)
+    stepper = _alone(w, lg, StrikeBrain((L + 0.05, 0.0)), vision)
     hit, v_prev = False, None
     decay = lg.ball.decay(frame_s)
+    st = w.state()
     for _ in range(int(horizon / frame_s)):
-        st = w.state()
         bx, by = st.ball.tolist()
         if v_prev is not None:
             jump = np.hypot(*(st.ball_vel - decay * v_prev))
@@ -124,14 +163,7 @@ def _strike_run(w: World, lg: League, rng, vision: Vision, horizon: float = 6.0)
                 return StrikeResult(False, hit, by, st.t)
             if bx > L + r:
                 return StrikeResult(True, hit, by, st.t)
-        seen = vision.observe(st)
-        snap = snapshot_for(0, seen, frame=0, mode="play_on", taker=-1, score=(0, 0), pitch=p)
-        (x, y, _), (sbx, sby), (svx, svy) = snap.own[0].tolist(), snap.ball.tolist(), snap.ball_vel.tolist()
-        tx, ty, th, pushing = strike_one(x, y, sbx, sby, svx, svy, aim[0], aim[1], bounds=(L, p.half_width))
-        cmd = drive_to(snap.own, snap.own_vel, [(tx, ty, th)], lg.robot, params=params,
-                       final_speed=1.0 if pushing else 0.3)
-        w.command(0, cmd)
-        w.step(FRAME_STEPS)
+        _, st = stepper.step(st)
     return StrikeResult(False, hit, math.nan, horizon)
 
 

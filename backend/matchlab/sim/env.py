@@ -8,7 +8,9 @@ field (or ``league="vss"``), one step per camera frame (32 ms).
   top-speed command, turned into radio pulses (A.3's speed law saturates at 128 pulses).
 - **Observation** ``Box(-5, 5, (4 + 7n + 4n,))`` in the team's own frame (it attacks
   +x), lengths divided by the half-length, speeds by the top speed: ball x, y, vx, vy; each own
-  robot x, y, sin θ, cos θ, vx, vy, ω / 10; each opponent x, y, vx, vy.
+  robot x, y, sin θ, cos θ, vx, vy, ω / 10; each opponent x, y, vx, vy. Seen as every team of a
+  simulated match sees the field: through the camera's noise (A.1, ``noise=False``: the true
+  state); the opponent sees through its own.
 - **Reward** +10 for a goal, -10 against, plus the ball's progress towards the opponents' goal
   (Δx / half-length) each step. **Terminated** at a goal; **truncated** after
   ``episode_seconds``.
@@ -26,11 +28,15 @@ try:
 except ImportError as exc:  # pragma: no cover - depends on the optional extra
     raise ImportError("matchlab.sim.env needs gymnasium: pip install 'matchlab[gym]'") from exc
 
+from dataclasses import replace
+
 from matchlab.robots.league import league as league_named
+from matchlab.robots.team import TeamSetup
 from matchlab.sim.referee import Referee
-from matchlab.robots.state import snapshot_for
-from matchlab.teams import TeamSetup, make_team
+from matchlab.sim.step import Sides, Stepper
+from matchlab.sim.vision import Vision
 from matchlab.sim.world import World
+from matchlab.teams import make_team
 
 FRAME_STEPS = 2
 TOP_PULSES = 128  # the speed law reaches the top speed here (A.3)
@@ -41,9 +47,11 @@ class MirosotEnv(gym.Env):
     metadata = {"render_modes": []}
 
     def __init__(self, *, league: str = "mirosot", robots: int | None = None, opponent: str = "role",
-                 episode_seconds: float = 60.0):
+                 episode_seconds: float = 60.0, noise: bool = True):
         super().__init__()
         self.league = league_named(league, robots)
+        if not noise:
+            self.league = replace(self.league, vision=replace(self.league.vision, sigma_pos=0.0, sigma_theta=0.0))
         self.opponent_name = opponent
         make_team(opponent)  # fail now on an unknown name
         self.n = self.league.robots_per_team
@@ -53,9 +61,7 @@ class MirosotEnv(gym.Env):
         self.world: World | None = None
 
     def _obs(self) -> np.ndarray:
-        st = self.world.state()
-        s = snapshot_for(0, st, frame=0, mode=self.referee.kind, taker=self.referee.taker,
-                         score=tuple(self.referee.score), pitch=self.league.pitch)
+        s = self.stepper.snapshot(0, self.world.state())
         L, v = self.league.pitch.half_length, self.league.robot.max_speed
         own = np.column_stack([s.own[:, :2] / L, np.sin(s.own[:, 2]), np.cos(s.own[:, 2]), s.own_vel[:, :2] / v,
                                s.own_vel[:, 2] / 10.0])
@@ -73,24 +79,22 @@ class MirosotEnv(gym.Env):
         frame_s = self.world.step_s * FRAME_STEPS
         self.opponent.reset(TeamSetup(n=self.n, pitch=self.league.pitch, robot=self.league.robot, frame_s=frame_s,
                                       seed=int(self.np_random.integers(0, 2**31))))
-        self.frames = 0
+        visions = {side: Vision(self.league.vision, np.random.default_rng(int(self.np_random.integers(0, 2**31))),
+                                frame_s) for side in (0, 1)}
+        self.stepper = Stepper(self.world, Sides({1: self.opponent}, visions), referee=self.referee,
+                               frame_steps=FRAME_STEPS)
         return self._obs(), {"score": tuple(self.referee.score)}
 
     def step(self, action):
         a = np.clip(np.asarray(action, dtype=float).reshape(self.n, 2), -1.0, 1.0)
         st = self.world.state()
         ball_x = float(st.ball[0])
-        snap = snapshot_for(1, st, frame=self.frames, mode=self.referee.kind, taker=self.referee.taker,
-                            score=tuple(self.referee.score), pitch=self.league.pitch)
-        self.world.command(0, np.rint(a * TOP_PULSES).astype(np.int64))
-        self.world.command(1, self.opponent(snap))
-        self.world.step(FRAME_STEPS)
-        self.frames += 1
         before = list(self.referee.score)
-        self.referee.update(self.world.state())
+        self.world.command(0, np.rint(a * TOP_PULSES).astype(np.int64))
+        self.stepper.step(st)
         ours, theirs = self.referee.score[0] - before[0], self.referee.score[1] - before[1]
         L = self.league.pitch.half_length
         reward = 10.0 * (ours - theirs) + (float(self.world.state().ball[0]) - ball_x) / L
         terminated = bool(ours or theirs)
-        truncated = self.frames * self.world.step_s * FRAME_STEPS >= self.episode_seconds
+        truncated = self.stepper.frame * self.world.step_s * FRAME_STEPS >= self.episode_seconds
         return self._obs(), float(reward), terminated, truncated, {"score": tuple(self.referee.score)}

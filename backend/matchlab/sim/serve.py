@@ -35,11 +35,11 @@ import numpy as np
 from matchlab.robots.clock import RealClock
 from matchlab.robots.league import league as league_named
 from matchlab.sim.errors import SimError
+from matchlab.robots.state import WorldState
 from matchlab.sim.referee import Referee
-from matchlab.robots.state import WorldState, snapshot_for
-from matchlab.teams import TeamSetup, make_team
-from matchlab.sim.vision import Vision
+from matchlab.sim.step import Stepper, seeded_sides
 from matchlab.sim.world import World
+from matchlab.teams import make_team
 from matchlab.wire import WireError
 from matchlab.wire import fira
 
@@ -120,16 +120,11 @@ class FiraServer:
         self.stats = ServeStats()
         n = self.league.robots_per_team
         self._last_cmd = np.full((2, n), -math.inf)
-        self._teams: dict[int, object] = {}
-        self._visions: dict[int, Vision] = {}
-        seeds = np.random.SeedSequence(cfg.seed).spawn(4)
-        for side, name in ((self.blue, cfg.blue), (1 - self.blue, cfg.yellow)):
-            if name != EXTERNAL:
-                team = make_team(name)
-                team.reset(TeamSetup(n=n, pitch=self.league.pitch, robot=self.league.robot, frame_s=self.frame_s,
-                                     seed=int(seeds[2 + side].generate_state(1)[0])))
-                self._teams[side] = team
-                self._visions[side] = Vision(self.league.vision, np.random.default_rng(seeds[side]), self.frame_s)
+        built_in = {side: make_team(name) for side, name in ((self.blue, cfg.blue), (1 - self.blue, cfg.yellow))
+                    if name != EXTERNAL}
+        self._teams = built_in
+        self.stepper = Stepper(self.world, seeded_sides(self.league, self.frame_s, cfg.seed, built_in),
+                               referee=self.referee)
         self.vision_sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         if _is_multicast(cfg.vision_address):
             self.vision_sock.setsockopt(socket.IPPROTO_IP, socket.IP_MULTICAST_TTL, 1)
@@ -246,18 +241,7 @@ class FiraServer:
 
     def advance(self) -> WorldState:
         """One frame of the world without the sockets: built-in teams act, step, referee."""
-        st = self.world.state()
-        kind = self.referee.kind if self.referee is not None else "play_on"
-        taker = self.referee.taker if self.referee is not None else -1
-        score = tuple(self.referee.score) if self.referee is not None else (0, 0)
-        for side, team in self._teams.items():
-            snap = snapshot_for(side, self._visions[side].observe(st), frame=self.stats.frames, mode=kind,
-                                taker=taker, score=score, pitch=self.league.pitch)
-            self.world.command(side, team(snap))
-        self.world.step()
-        st = self.world.state()
-        if self.referee is not None and self.referee.update(st):
-            st = self.world.state()
+        _, st = self.stepper.step(self.world.state())
         self.stats.frames += 1
         return st
 
