@@ -45,8 +45,7 @@ def test_unknown_controller_strategies_are_refused():
 
 def test_a_strategy_stored_from_hubs_plays_the_lab(tmp_path, sqlite_url):
     from matchlab.control import builtin
-    from matchlab.lab.controller import strategy_choices
-    from matchlab.services.control import save_strategy
+    from matchlab.services.control import load_strategy, save_strategy, strategy_choices
     from matchlab.store.db import session_scope, upgrade
 
     upgrade(sqlite_url)
@@ -54,6 +53,6 @@ def test_a_strategy_stored_from_hubs_plays_the_lab(tmp_path, sqlite_url):
         sid = save_strategy(session, builtin(2))
     specs = [c["spec"] for c in strategy_choices(sqlite_url)]
     assert specs[:5] == ["1", "2", "3", "4", "5"] and f"stored:{sid}" in specs  # what the Lab page offers
-    with session_scope(sqlite_url) as session:
-        brain = make_brain(f"stored:{sid}", session=session)
+    # the application layer loads it; the lab gets the value
+    brain = make_brain(f"stored:{sid}", strategy=load_strategy(sqlite_url, f"stored:{sid}"))
     assert brain.strategy.to_dict() == builtin(2).to_dict()

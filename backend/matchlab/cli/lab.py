@@ -44,6 +44,7 @@ def run(
     from matchlab.lab.status import claim, release
     from matchlab.settings import get_settings
     from matchlab.robots.clock import RealClock
+    from matchlab.teams.spec import StrategySpec
 
     settings = get_settings()
     cfg = LabConfig(vision=vision, radio=radio, strategy=strategy, colour=colour, side=side, league=league,
@@ -57,18 +58,15 @@ def run(
         if not as_json:
             typer.echo(f"{time.strftime('%H:%M:%S', time.localtime(ev['t']))} {ev['kind']}: {ev['message']}", err=True)
 
-    session = None
-    if cfg.strategy.strip().lower().startswith("stored:"):
-        from matchlab.store.db import session_factory, upgrade
+    strategy = None
+    if StrategySpec.parse(cfg.strategy).kind == "stored":  # loaded here: the loop never opens the store
+        from matchlab.services.control import load_strategy
+        from matchlab.store.db import upgrade
 
         upgrade(settings.resolved_database_url)
-        session = session_factory(settings.resolved_database_url)()
-    try:
-        loop = open_loop(cfg, clock=RealClock(), session=session, on_event=say, on_session=sessions.append,
-                         on_frame=pub.send if pub is not None and pub.connected else None)
-    finally:
-        if session is not None:
-            session.close()
+        strategy = load_strategy(settings.resolved_database_url, cfg.strategy)
+    loop = open_loop(cfg, clock=RealClock(), strategy=strategy, on_event=say, on_session=sessions.append,
+                     on_frame=pub.send if pub is not None and pub.connected else None)
     flag = {"stop": False}
 
     def interrupted(*_):

@@ -7,7 +7,7 @@ simulator plays the lab unchanged:
 
 - ``1``..``5`` and ``stored:ID``: the representative controller (thesis ch. 5,
   :class:`matchlab.teams.controller.ControllerBrain`) with a built-in Table 5.1 strategy or one
-  made from stored hubs; its overlay is shown live;
+  made from stored hubs (loaded before the loop opens); its overlay is shown live;
 - ``formation``: a fixed formation, for setting robots out and checking the motion control;
 - ``role`` and ``stationary``: the simulator's brains (thesis Listing 2.1; standing still).
 
@@ -17,9 +17,12 @@ stops the robots (the watchdog's "controller error").
 
 from __future__ import annotations
 
+from matchlab.control import ControllerSettings, Strategy, builtin
 from matchlab.lab import LabError
 from matchlab.robots.team import Brain
-from matchlab.teams import BRAINS, make_brain as builtin_brain
+from matchlab.teams import make_brain as builtin_brain
+from matchlab.teams.controller import ControllerBrain
+from matchlab.teams.spec import StrategyError, StrategySpec
 
 BUILTIN = {
     "role": "the simulator's role-based team (thesis Listing 2.1)",
@@ -28,21 +31,24 @@ BUILTIN = {
 }
 
 
-def label(spec: str) -> str:
+def label(spec) -> str:
     """How a team playing ``spec`` is named (the match record, the live channel): Table 5.1's
     strategies by their thesis name."""
-    text = str(spec).strip()
-    return f"strategy {text}" if text.isdigit() else text
+    return StrategySpec.parse(spec).label
 
 
-def make_brain(spec: str, *, session=None) -> Brain:
-    """The brain named by ``spec`` (see the module docstring)."""
-    text = str(spec).strip().lower()
-    if text in BRAINS:
-        return builtin_brain(text)
-    from matchlab.lab.controller import controller_brain, is_controller_spec
-
-    if is_controller_spec(text):
-        return controller_brain(text, session=session)
-    raise LabError(f"unknown strategy {spec!r}: a built-in controller strategy 1-5 (thesis Table 5.1), "
-                   f"stored:ID, or one of {', '.join(sorted(BUILTIN))}")
+def make_brain(spec, *, strategy: Strategy | None = None) -> Brain:
+    """The brain ``spec`` (a :class:`~matchlab.teams.spec.StrategySpec` or its text) names;
+    ``strategy`` the controller's, loaded by the application layer for ``stored:ID``
+    (``services.control.load_strategy``: the lab never opens the store)."""
+    try:
+        parsed = StrategySpec.parse(spec)
+    except StrategyError as exc:
+        raise LabError(str(exc)) from None
+    if not parsed.controller:
+        return builtin_brain(str(parsed))
+    if strategy is None:
+        if parsed.kind == "stored":
+            raise LabError(f"strategy {parsed}: a stored strategy is loaded from the database first")
+        strategy = builtin(parsed.number)
+    return ControllerBrain(strategy, ControllerSettings())

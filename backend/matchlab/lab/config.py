@@ -12,6 +12,7 @@ from matchlab.lab.radio import open_radio
 from matchlab.lab.vision import FieldTransform, VisionInput
 from matchlab.lab.watchdog import WatchdogSettings
 from matchlab.robots.league import league as league_named
+from matchlab.teams.spec import StrategyError, StrategySpec
 
 
 @dataclass(frozen=True)
@@ -38,6 +39,10 @@ class LabConfig:
         vision_endpoint(self.vision)
         radio_endpoint(self.radio)
         league_named(self.league, self.robots)
+        try:
+            StrategySpec.parse(self.strategy)
+        except StrategyError as exc:
+            raise LabError(str(exc)) from None
         self.loop_settings()
         if self.scale is not None and not 0 < self.scale <= 10:
             raise LabError("scale (metres per vision unit) must be in (0, 10]")
@@ -64,12 +69,13 @@ class LabConfig:
         return replace(cls(), **{k: v for k, v in d.items() if k in known})
 
 
-def open_loop(config: LabConfig, *, clock, session=None, **hooks) -> LabLoop:
-    """Sockets, radio and brain for ``config``, and the loop that owns them (idle)."""
+def open_loop(config: LabConfig, *, clock, strategy=None, **hooks) -> LabLoop:
+    """Sockets, radio and brain for ``config``, and the loop that owns them (idle); ``strategy``
+    the controller's strategy when ``config.strategy`` is ``stored:ID`` (loaded by the caller)."""
     cfg = config.checked()
     settings = cfg.loop_settings()
     lg = league_named(cfg.league, cfg.robots)
-    brain = make_brain(cfg.strategy, session=session)
+    brain = make_brain(cfg.strategy, strategy=strategy)
     vision = VisionInput(vision_endpoint(cfg.vision), cfg.transform())
     try:
         radio = open_radio(radio_endpoint(cfg.radio), yellow=cfg.colour == "yellow", spec=lg.robot)

@@ -113,7 +113,7 @@ def run_loop(loop: LabLoop, *, conn=None, should_stop: Callable[[], bool] = lamb
             write_status(data_dir, loop.status(), owner=owner)
 
 
-def _child(config: dict, conn, data_dir: str, database_url: str) -> None:
+def _child(config: dict, conn, data_dir: str, database_url: str, strategy: dict | None = None) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C goes to the service, which closes us
     stop = threading.Event()
     signal.signal(signal.SIGTERM, lambda *_: stop.set())
@@ -129,13 +129,7 @@ def _child(config: dict, conn, data_dir: str, database_url: str) -> None:
     cfg = LabConfig.from_dict(config)
     try:
         claim(Path(data_dir), owner="service")
-        if cfg.strategy.strip().lower().startswith("stored:"):  # a strategy made from stored hubs
-            from matchlab.store.db import read_scope
-
-            with read_scope(database_url) as session:  # only reads the strategy: no write lock while opening
-                loop = _open(cfg, send, database_url, session)
-        else:
-            loop = _open(cfg, send, database_url, None)
+        loop = _open(cfg, send, database_url, strategy)
     except MatchlabError as exc:
         send("error", str(exc))
         return
@@ -159,7 +153,8 @@ def _child(config: dict, conn, data_dir: str, database_url: str) -> None:
         send("closed", why)
 
 
-def _open(cfg: LabConfig, send, database_url: str, session) -> LabLoop:
+def _open(cfg: LabConfig, send, database_url: str, strategy: dict | None) -> LabLoop:
+    from matchlab.control import Strategy
     from matchlab.robots.clock import RealClock
 
     def on_session(rec) -> None:  # store off the loop's thread: the robots are stopped already
@@ -177,7 +172,8 @@ def _open(cfg: LabConfig, send, database_url: str, session) -> LabLoop:
 
         threading.Thread(target=store, name="lab-store").start()
 
-    return open_loop(cfg, clock=RealClock(), session=session, on_event=lambda e: send("event", e),
+    return open_loop(cfg, clock=RealClock(), strategy=None if strategy is None else Strategy.from_dict(strategy),
+                     on_event=lambda e: send("event", e),
                      on_frame=lambda f: send("frame", f.to_dict()), on_session=on_session)
 
 
@@ -185,7 +181,7 @@ class LabProcess:
     """The parent's handle on a lab loop running in a child process."""
 
     def __init__(self, config: LabConfig, *, data_dir: Path, database_url: str,
-                 on_message: Callable[[str, object], None], open_timeout: float = 15.0):
+                 on_message: Callable[[str, object], None], open_timeout: float = 15.0, strategy=None):
         self.config = config.checked()
         ctx = mp.get_context("spawn")  # a clean interpreter: no threads or sockets of the service
         self.conn, child_conn = ctx.Pipe()
@@ -195,7 +191,9 @@ class LabProcess:
         self._lock = threading.Lock()
         self._opened = threading.Event()
         self._error: str | None = None
-        self.proc = ctx.Process(target=_child, args=(config.to_dict(), child_conn, str(data_dir), database_url),
+        # a stored strategy travels loaded (the application layer read it): the child never opens the store
+        self.proc = ctx.Process(target=_child, args=(config.to_dict(), child_conn, str(data_dir), database_url,
+                                                     None if strategy is None else strategy.to_dict()),
                                 name="matchlab-lab", daemon=True)
         self.proc.start()
         child_conn.close()

@@ -11,6 +11,7 @@ from collections import deque
 from pathlib import Path
 
 from matchlab.errors import ConflictError, MatchlabError
+from matchlab.lab import LabError
 from matchlab.lab.brains import label
 from matchlab.lab.config import LabConfig
 from matchlab.lab.process import LabProcess
@@ -80,12 +81,25 @@ class LabService:
             if self.open:
                 raise ConflictError("a lab is already open: close it first")
             cfg = config.checked()
+            strategy = self._stored_strategy(cfg)  # before the child starts: a bad one is refused here
             self.config = cfg
             self._side = None
             self._close_channel()
             self.proc = LabProcess(cfg, data_dir=self.data_dir, database_url=self.database_url,
-                                   on_message=self._on_message)
+                                   on_message=self._on_message, strategy=strategy)
             return self.status()
+
+    def _stored_strategy(self, cfg: LabConfig):
+        """The strategy a ``stored:ID`` spec names, from the database (None for any other spec)."""
+        from matchlab.services.control import load_strategy
+        from matchlab.teams.spec import StrategySpec
+
+        if StrategySpec.parse(cfg.strategy).kind != "stored":
+            return None
+        try:
+            return load_strategy(self.database_url, cfg.strategy)
+        except MatchlabError as exc:
+            raise LabError(f"strategy {cfg.strategy!r}: {exc}") from None
 
     def _open_channel(self, cfg: LabConfig, side: str) -> None:
         if self.hub is None:

@@ -280,24 +280,54 @@ def list_strategies(session) -> list[dict]:
 
 
 def resolve_strategy(spec, session=None) -> Strategy:
-    """``1``..``5`` (Table 5.1) or ``stored:ID`` (needs a session) -> a strategy."""
+    """A controller's strategy: ``spec`` (a :class:`~matchlab.teams.spec.StrategySpec` or its
+    text) ``1``..``5`` (Table 5.1) or ``stored:ID`` (needs a session)."""
     import json
 
     from matchlab.control import builtin
     from matchlab.errors import AnalysisError
     from matchlab.store.artifacts import get_artifact_by_id
+    from matchlab.teams.spec import StrategyError, StrategySpec
 
-    text = str(spec).strip()
-    if text.isdigit():
-        return builtin(int(text))
-    if text.startswith("stored:") and text[7:].isdigit():
-        if session is None:
-            raise AnalysisError("a stored strategy needs the database")
-        row = get_artifact_by_id(session, STRATEGY_KIND, int(text[7:]))
-        if row is None:
-            raise NotFoundError(f"strategy {text} not found")
-        return Strategy.from_dict(json.loads(row.payload))
-    raise AnalysisError(f"unknown strategy {text!r}: a built-in number 1-5 (thesis Table 5.1) or stored:ID")
+    try:
+        parsed = StrategySpec.parse(spec)
+    except StrategyError:
+        parsed = None
+    if parsed is None or not parsed.controller:
+        raise AnalysisError(f"unknown strategy {str(spec).strip()!r}: a built-in number 1-5 (thesis Table 5.1) or "
+                            f"stored:ID")
+    if parsed.kind == "builtin":
+        return builtin(parsed.number)
+    if session is None:
+        raise AnalysisError("a stored strategy needs the database")
+    row = get_artifact_by_id(session, STRATEGY_KIND, parsed.id)
+    if row is None:
+        raise NotFoundError(f"strategy {parsed} not found")
+    return Strategy.from_dict(json.loads(row.payload))
+
+
+def load_strategy(database_url: str, spec) -> Strategy:
+    """:func:`resolve_strategy` in a read transaction of its own, opened only for a stored one
+    (the lab's owners load a strategy before the loop starts: the loop never opens the store)."""
+    from matchlab.teams.spec import StrategySpec
+
+    parsed = StrategySpec.parse(spec)
+    if parsed.kind != "stored":
+        return resolve_strategy(parsed)
+    from matchlab.store.db import read_scope
+
+    with read_scope(database_url) as session:  # a read: no write lock while a lab opens
+        return resolve_strategy(parsed, session)
+
+
+def strategy_choices(database_url: str) -> list[dict]:
+    """The controller's strategies for the Lab page: Table 5.1's and those made from stored hubs."""
+    from matchlab.store.db import read_scope
+
+    with read_scope(database_url) as session:  # a read: no write lock for a page's options
+        rows = list_strategies(session)
+    return [{"spec": r["spec"], "name": f"{r['spec']}: {r['name']}" if r.get("builtin") else f"{r['spec']} ({r['name']})",
+             "description": r.get("description", "")} for r in rows]
 
 
 # -- Table 5.6: the controller alone and in simulation, beside the thesis ------------------------

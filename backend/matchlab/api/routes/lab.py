@@ -166,7 +166,7 @@ def get_lab(request: Request, since: Annotated[int, Query(ge=0)] = 0):
 @router.get("/api/lab/options", response_model=LabOptionsOut)
 def lab_options(request: Request):
     from matchlab.lab.brains import BUILTIN
-    from matchlab.lab.controller import strategy_choices
+    from matchlab.services.control import strategy_choices
 
     strategies = [Choice(**c) for c in strategy_choices(request.app.state.settings.resolved_database_url)]
     strategies += [Choice(spec=k, name=k, description=v) for k, v in BUILTIN.items()]
