@@ -11,6 +11,7 @@ comparisons across levels and leagues are in :mod:`matchlab.services.multilevel`
 from __future__ import annotations
 
 import io
+import math
 import json
 import time
 from collections.abc import Callable, Sequence
@@ -20,6 +21,7 @@ import numpy as np
 
 from matchlab.concepts.catalogue import catalogue as get_catalogue
 from matchlab.concepts.classify.labels import DESIRABLE, INDIFFERENT, UNDESIRABLE, classify_by_comparison, classify_by_criteria
+from matchlab.concepts.classify.leakage import GuardSettings, LeakageReport, screen
 from matchlab.concepts.classify.variables import VariableClasses, classify_variables
 from matchlab.concepts.measure import Measurement, measure
 from matchlab.concepts.measure.primitives import get_concept
@@ -49,6 +51,10 @@ class AbstractionSettings:
     each: bool | None = None
     common_tolerance: float = 0.05
     include_outcome_variables: bool = False
+    # the leakage guard (classify/leakage.py): variables whose values differ by class in a way no
+    # play explains are flagged with the evidence and left out unless keep_flagged
+    guard: bool = True
+    keep_flagged: bool = False
     # ranked exact search (§4.3.4 hub sizes; broadness >= 20 % as hub 'A'); None = only when the
     # closed hubs cannot all be listed (more than auto_closed_limit desirable primitives): on a
     # handful of primitives nearly every combination passes the broadness floor.
@@ -95,7 +101,7 @@ class AbstractionResult:
     labels: np.ndarray  # (P,) int8: +1 desirable, -1 undesirable, 0 indifferent (rows of X)
     X: np.ndarray  # (P, V) the matrix that was classified (with the opposite concept's rows if any)
     variables: tuple[str, ...]
-    excluded: tuple[str, ...]  # variables left out (outcome-revealing)
+    excluded: tuple[str, ...]  # variables left out (outcome-revealing, flagged by the guard)
     classes: VariableClasses
     closed: HubSet | None
     closed_truncated: bool
@@ -107,6 +113,8 @@ class AbstractionResult:
     timings: dict = field(default_factory=dict)
     notes: tuple[str, ...] = ()
     validation_spread: ValidationSpread | None = None
+    leakage: LeakageReport | None = None
+    outcome_revealing: tuple[str, ...] = ()  # left out by definition (catalogue's reveals_outcome)
 
     @property
     def counts(self) -> dict:
@@ -145,6 +153,8 @@ class AbstractionResult:
             **self.counts,
             "variables": len(self.variables),
             "excluded_variables": list(self.excluded),
+            "outcome_revealing": list(self.outcome_revealing),
+            "leakage": self._leakage(),
             "significant": [{"name": s.name, "relation": s.relation, "threshold": s.threshold}
                             for s in self.classes.significant],
             "common": [{"name": c.name, "value": c.value} for c in self.classes.common],
@@ -160,6 +170,12 @@ class AbstractionResult:
             "timings_s": self.timings,
             "notes": list(self.notes),
         }
+
+    def _leakage(self) -> dict | None:
+        if self.leakage is None:
+            return None
+        return {**self.leakage.to_dict(), "left_out": not self.settings.keep_flagged,
+                "names": list(self.leakage.names)}
 
     def matrix_npz(self) -> bytes:
         buf = io.BytesIO()
@@ -255,8 +271,8 @@ def abstract(matches: Sequence[Match], settings: AbstractionSettings | None = No
     progress(0.3, "classifying primitives and variables")
 
     cat = get_catalogue(measurement.catalogue)
-    drop = set() if s.include_outcome_variables else {v.name for v in cat.variables if v.reveals_outcome}
-    keep = [i for i, n in enumerate(measurement.variables) if n not in drop]
+    revealing = set() if s.include_outcome_variables else {v.name for v in cat.variables if v.reveals_outcome}
+    keep = [i for i, n in enumerate(measurement.variables) if n not in revealing]
     names = tuple(measurement.variables[i] for i in keep)
     if opposite is not None:
         if opposite.variables != measurement.variables:
@@ -267,6 +283,18 @@ def abstract(matches: Sequence[Match], settings: AbstractionSettings | None = No
     n_des, n_und = int((labels == DESIRABLE).sum()), int((labels == UNDESIRABLE).sum())
     if n_des == 0 or n_und == 0:
         raise AnalysisError(f"{s.concept}: need desirable and undesirable primitives, got {n_des} and {n_und}")
+    leakage = screen(X, labels, names, GuardSettings(seed=s.seed)) if s.guard else None
+    flagged = set(leakage.names) if leakage is not None else set()
+    if leakage is not None and not leakage.applied:
+        notes.append(f"leakage guard not applied: {leakage.reason}")
+    elif flagged:
+        notes.append(f"leakage guard: {', '.join(leakage.names)} "
+                     + ("kept as asked" if s.keep_flagged else "left out")
+                     + " (values that differ by class in a way no play explains; see leakage)")
+    if flagged and not s.keep_flagged:
+        cols = [j for j, n in enumerate(names) if n not in flagged]
+        X, names = X[:, cols], tuple(names[j] for j in cols)
+    drop = revealing | (set() if s.keep_flagged else flagged)
     t = time.perf_counter()
     classes = classify_variables(X, labels, names, s.common_tolerance)
     inc = labelled_incidence(X, labels, classes)
@@ -318,7 +346,8 @@ def abstract(matches: Sequence[Match], settings: AbstractionSettings | None = No
     progress(1.0, "done")
     return AbstractionResult(s, measurement, labels, X, names, tuple(sorted(drop & set(measurement.variables))),
                              classes, closed, truncated, ranked, validation, reps, hyps, chance,
-                             {k: round(v, 3) for k, v in timings.items()}, tuple(notes), spread)
+                             {k: round(v, 3) for k, v in timings.items()}, tuple(notes), spread, leakage,
+                             tuple(sorted(revealing & set(measurement.variables))))
 
 
 def store_run(session, result: AbstractionResult, match_ids: Sequence[int], *, job_id: int | None = None,
@@ -361,3 +390,84 @@ def _json_default(o):
         return o.tolist()
     raise TypeError(type(o).__name__)
 
+
+
+# -- how far one corpus's figure goes: the same run over every k-match sub-corpus -----------------
+
+@dataclass(frozen=True)
+class CorpusFigure:
+    """The nested best single of one sub-corpus (None where its test half was too small)."""
+
+    matches: tuple[str, ...]  # match names
+    accuracy: float | None
+    interval: tuple[float, float] | None
+    variables: tuple[str, ...]
+    flagged: tuple[str, ...]
+
+    def to_dict(self) -> dict:
+        return {"matches": list(self.matches), "accuracy": self.accuracy,
+                "interval": None if self.interval is None else list(self.interval),
+                "variables": list(self.variables), "flagged": list(self.flagged)}
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """:func:`sweep`'s answer: one figure per sub-corpus run, the highest first."""
+
+    k: int
+    combinations: int  # how many k-match corpora there are
+    figures: tuple[CorpusFigure, ...]
+
+    @property
+    def highest(self) -> CorpusFigure | None:
+        return self.figures[0] if self.figures and self.figures[0].accuracy is not None else None
+
+    def to_dict(self) -> dict:
+        got = np.array([f.accuracy for f in self.figures if f.accuracy is not None], dtype=float)
+        return {"k": self.k, "combinations": self.combinations, "corpora": len(self.figures),
+                "with_figure": int(got.size), "highest": None if self.highest is None else self.highest.to_dict(),
+                "median": float(np.median(got)) if got.size else None,
+                "lowest": float(got.min()) if got.size else None,
+                "at_least_95": int((got >= 0.95).sum()),
+                "flagged": sorted({n for f in self.figures for n in f.flagged}),
+                "figures": [f.to_dict() for f in self.figures]}
+
+
+def sweep(measurement: Measurement, k: int, settings: AbstractionSettings | None = None, *,
+          limit: int | None = None, seed: int = 0, progress: Progress = lambda f, m: None) -> Sweep:
+    """The nested best single of the run on every ``k``-match sub-corpus of ``measurement`` (or on
+    ``limit`` of them drawn at random with ``seed``), validation only (no ranked search of the
+    whole corpus, which the figure does not use)."""
+    import itertools
+    from dataclasses import replace
+
+    shas = measurement.match_sha256s
+    if not 1 <= k <= len(shas):
+        raise AnalysisError(f"a sweep of {k}-match corpora needs 1 <= k <= {len(shas)} matches")
+    names = {p.match_sha256: p.match_name for p in measurement.primitives}
+    combos = list(itertools.combinations(range(len(shas)), k))
+    if limit is not None and limit < len(combos):
+        pick = np.random.default_rng(seed).choice(len(combos), size=limit, replace=False)
+        combos = [combos[i] for i in sorted(pick)]
+    s = replace(settings or AbstractionSettings(concept=measurement.concept), ranked=False, validation_samples=1,
+                representatives=0)
+    figures = []
+    for i, combo in enumerate(combos):
+        progress(i / len(combos), f"corpus {i + 1} of {len(combos)}")
+        sub = measurement.of_matches([shas[j] for j in combo])
+        label = tuple(names.get(shas[j], shas[j][:12]) for j in combo)
+        try:
+            r = abstract((), s, measurement=sub)
+        except AnalysisError:
+            figures.append(CorpusFigure(label, None, None, (), ()))
+            continue
+        n = r.validation.nested if r.validation is not None else None
+        got = n.best.get(1) if n is not None else None
+        flagged = r.leakage.names if r.leakage is not None else ()
+        if got is None or not n.meaningful:
+            figures.append(CorpusFigure(label, None, None, () if got is None else got.hub.variables, flagged))
+        else:
+            figures.append(CorpusFigure(label, got.accuracy, got.interval, got.hub.variables, flagged))
+    progress(1.0, "done")
+    figures.sort(key=lambda f: (f.accuracy is None, -(f.accuracy or 0.0)))
+    return Sweep(k, math.comb(len(shas), k), tuple(figures))

@@ -7,7 +7,8 @@ loop over frames or primitives. Means skip NaN values (an absent player's area).
 
 Per-primitive indices into a column's trailing axes are given as *keys*: ``"home"`` (the
 primitive's team), ``"away"``, a role (``"passer_team"``, ``"passer"``, ``"receiver_team"``,
-``"receiver"``, from the primitive's detail) or a constant integer.
+``"receiver"``, ``"intended"`` (the intended receiver's slot in the passer's team), from the
+primitive's detail) or a constant integer.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ import numpy as np
 from matchlab.concepts.catalogue.frames import FrameTable
 from matchlab.errors import AnalysisError
 
-ROLES = ("passer_team", "passer", "receiver_team", "receiver")
+ROLES = ("passer_team", "passer", "receiver_team", "receiver", "intended")
 
 
 class Batch:
@@ -54,6 +55,27 @@ class Batch:
                        for r in ROLES}
         self._cums: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         self._memo: dict[str, object] = {}
+
+    def flight(self) -> "Batch":
+        """The same primitives without each one's last frame (a pass's arrival), where a
+        primitive has more than one: the frames of a pass's flight (catalogue/passes.py)."""
+        if "_flight" not in self._memo:
+            out = Batch.__new__(Batch)
+            out.__dict__.update(self.__dict__)
+            last = np.r_[self.iv_prim[1:] != self.iv_prim[:-1], True] if self.iv_prim.size else np.zeros(0, bool)
+            cut = last & (self.n_frames[self.iv_prim] > 1)
+            out.iv_b = self.iv_b - cut
+            out.pos_b = self.pos_b - cut
+            keep = out.iv_b > out.iv_a
+            out.iv_prim, out.iv_a, out.iv_b = self.iv_prim[keep], self.iv_a[keep], out.iv_b[keep]
+            out.pos_a, out.pos_b = self.pos_a[keep], out.pos_b[keep]
+            out.n_frames = np.bincount(out.iv_prim, weights=out.iv_b - out.iv_a, minlength=len(self))
+            out.has_frames = out.n_frames > 0
+            out.last_pos = np.where(self.n_frames > 1, self.last_pos - 1, self.last_pos)
+            out.last_frame = self.table.frames[out.last_pos] if self.table.n else self.last_frame
+            out._memo = {}  # shares the table's cumulative sums (self._cums), not the memos
+            self._memo["_flight"] = out
+        return self._memo["_flight"]
 
     def memo(self, key: str, build):
         """``build()`` once per batch: per-primitive quantities several variables share."""

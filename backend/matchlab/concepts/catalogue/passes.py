@@ -31,14 +31,24 @@ from matchlab.concepts.catalogue.geometry import attack_sign, lane_radius, point
 from matchlab.concepts.catalogue.spec import TeamSize, Variable
 from matchlab.concepts.catalogue.strategy import ordinal
 
-VERSION = "pass-1"
+VERSION = "pass-2"
 
 HOME = TeamSize(counts="home")
 OPP = TeamSize(counts="opponent")
 
 
+def _during(compute):
+    """Measure over the ball's flight: the pass's frames but its arrival (module docstring)."""
+    def flight(b: Batch) -> np.ndarray:
+        return compute(b.flight())
+
+    return flight
+
+
 def _v(alias, name, description, units, aggregate, controllable, compute, *, size=None, region=None,
        columns=(), table="pass table", reveals_outcome=False):
+    if aggregate in ("mean", "percent", "ratio"):
+        compute = _during(compute)
     return Variable(name=name, alias=alias, description=description, units=units, aggregate=aggregate,
                     controllable=controllable, compute=compute, team_size=size or TeamSize(), region=region,
                     source=f"{table} {alias}", columns=tuple(columns), reveals_outcome=reveals_outcome)
@@ -82,10 +92,22 @@ def _ball_abs_y(where: str):
     return compute
 
 
+# The players a variable is about, as (team key, slot key) of Batch: the receiver is the
+# intended receiver, a team-mate of the passer (module docstring)
+KEYS = {"passer": ("passer_team", "passer"), "receiver": ("passer_team", "intended")}
+
+
+def _slots(b: Batch, role: str) -> tuple[np.ndarray, np.ndarray]:
+    """(P,) team and (P,) slot of the passer or the (intended) receiver; -1 where unknown."""
+    t, s = KEYS[role]
+    return b.role(t), b.role(s)
+
+
 def _player_at(b: Batch, pos: np.ndarray, role: str) -> np.ndarray:
-    """(P, 2) position of the passer/receiver at table rows ``pos``."""
-    t, s = b.role(f"{role}_team"), b.role(role)
-    return b.table.players[pos, np.maximum(t, 0), np.maximum(s, 0)]
+    """(P, 2) position of the passer/receiver at table rows ``pos`` (NaN where unknown)."""
+    t, s = _slots(b, role)
+    out = b.table.players[pos, np.maximum(t, 0), np.maximum(s, 0)]
+    return np.where(((t >= 0) & (s >= 0))[:, None], out, np.nan)
 
 
 def _passer_receiver_distance(b: Batch) -> np.ndarray:
@@ -126,8 +148,9 @@ def _path(who: str):
     def compute(b: Batch) -> np.ndarray:
         rows, prim = b.rows()
         t = b.table
-        rt, rs = b.role("receiver_team")[prim], b.role("receiver")[prim]
+        rt, rs = (k[prim] for k in _slots(b, "receiver"))
         rec = t.players[rows, np.maximum(rt, 0), np.maximum(rs, 0)]
+        rec[rs < 0] = np.nan
         ball = t.ball[rows]
         team = b.team[prim] if who == "home" else 1 - b.team[prim]
         pl = t.players[rows, team]  # (R, N, 2)
@@ -141,17 +164,25 @@ def _path(who: str):
 
 def _receiver_counts(b: Batch) -> np.ndarray:
     """(P, K) mean over each pass of the home players (the receiver left out) closer to the
-    receiver than the k-th closest opponent (the receiver left out), k = 1..11.
+    receiver than the k-th closest opponent, k = 1..11.
+
+    The receiver is the intended one, a home player, so every pass counts the same sides: the
+    other home players against every opponent on the pitch (with the player who got the ball,
+    a failed pass's receiver was an opponent taken out of his side, leaving no 11th opponent:
+    issue 29).
 
     Computed on the pass's own frames only, in one call of
     :func:`matchlab.spatial.closer_than_kth_opponent` over every (pass, frame) row.
     """
     rows, prim = b.rows()
     t = b.table
-    rt, rs = np.maximum(b.role("receiver_team")[prim], 0), np.maximum(b.role("receiver")[prim], 0)
+    rt, rs = (k[prim] for k in _slots(b, "receiver"))
+    known = rs >= 0
+    rt, rs = np.maximum(rt, 0), np.maximum(rs, 0)
     R = rows.size
     players = t.players[rows].copy()
     target = players[np.arange(R), rt, rs].copy()
+    target[~known] = np.nan
     players[np.arange(R), rt, rs] = np.nan  # the receiver is neither a home player nor an opponent
     present = ~np.isnan(players[..., 0])
     counts = ranks(spatial.closer_than_kth_opponent(players, target), present)  # (R, 2, K)
@@ -171,8 +202,9 @@ def _opponents_nearer_receiver_than_ball(b: Batch) -> np.ndarray:
     """Mean over the pass of opponents closer to the receiver than the ball is."""
     rows, prim = b.rows()
     t = b.table
-    rt, rs = b.role("receiver_team")[prim], b.role("receiver")[prim]
+    rt, rs = (k[prim] for k in _slots(b, "receiver"))
     rec = t.players[rows, np.maximum(rt, 0), np.maximum(rs, 0)]
+    rec[rs < 0] = np.nan
     opp = t.players[rows, 1 - b.team[prim]]
     d_ball = np.linalg.norm(t.ball[rows] - rec, axis=1)
     d = np.linalg.norm(opp - rec[:, None, :], axis=-1)
@@ -196,7 +228,7 @@ def _relational(target: str, column: str, words: str, first: int, keys: tuple, *
 
 def _role_vars(role: str, first: int, where: str) -> list[Variable]:
     """Six structure variables of the passer (at the kick) or receiver (at the arrival)."""
-    keys = (f"{role}_team", role)
+    keys = KEYS[role]
     when = "at the kick" if where == "start" else "at the arrival"
     return [
         _v(f"x{first}", f"{role}_area_{where}", f"Area controlled by the {role} {when}", "m²", where, True,
@@ -218,8 +250,7 @@ def _role_vars(role: str, first: int, where: str) -> list[Variable]:
 
 
 def pass_variables() -> tuple[Variable, ...]:
-    rec = ("receiver_team", "receiver")
-    pas = ("passer_team", "passer")
+    rec, pas = KEYS["receiver"], KEYS["passer"]
     v = [
         _v("x1", "pass_duration", "Duration (in frames) of the pass", "frames", "frames", False, _duration,
            table="Table 4.14"),

@@ -36,6 +36,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from matchlab.concepts.catalogue.geometry import in_home_half
+from matchlab.concepts.measure.intended import intended_receivers
 from matchlab.errors import AnalysisError
 from matchlab.events.detect import MatchEvents, detect_events
 from matchlab.model.match import Match
@@ -269,12 +270,16 @@ def _pass_primitives(inp: ConceptInput, team: int):
     p = inp.events.passes
     ids = inp.match.meta.teams
     rows = np.flatnonzero(p.passer_team == team)
+    # the variables describe the intended receiver, read from the kick whatever the outcome
+    # (measure/intended.py); the receiver is who got the ball, the outcome itself
+    aim = intended_receivers(inp.match, p.start[rows], p.passer_team[rows], p.passer[rows])
     out = []
-    for i in rows:
+    for i, ai in zip(rows, aim):
         pt, rt = int(p.passer_team[i]), int(p.receiver_team[i])
         ps, rs = int(p.passer[i]), int(p.receiver[i])
         detail = {"passer_team": pt, "passer": ps, "passer_unum": int(ids[pt].player_ids[ps]),
                   "receiver_team": rt, "receiver": rs, "receiver_unum": int(ids[rt].player_ids[rs]),
+                  "intended": int(ai), "intended_unum": int(ids[pt].player_ids[ai]) if ai >= 0 else 0,
                   "restart": p.restart[i]}
         extra = {"success": float(p.success[i]), "duration": float(p.end[i] - p.start[i])}
         out.append((((int(p.start[i]), int(p.end[i]) + 1),), extra, detail))
