@@ -160,8 +160,9 @@ def test_pass_variables(a_pass):
 def test_pass_variables_around_passer_receiver_and_ball(a_pass):
     _, x, _ = a_pass
     cells = _shapely_cells(list(PASSERS.values()))
-    # the ball moves 1.5 m a frame (15 m/s) from the kick to frame 6, 0.1 m from frame 7 on
-    assert x["x3"] == pytest.approx(15.0) and x["x72"] == pytest.approx((6 * 15.0 + 1.0) / 7)
+    # the ball moves 1.5 m a frame (15 m/s) from the kick to frame 6, 0.1 m from frame 7 on; means
+    # are over the flight, frames 1-6 (the arrival, frame 7, is the outcome: catalogue/passes.py)
+    assert x["x3"] == pytest.approx(15.0) and x["x72"] == pytest.approx(15.0)
     assert x["x6"] == 0.0 and x["x8"] == 0.0
     # passer l1 and receiver l2: both neighbour each other and r1; r1 is 20 / 22.36 m away
     assert x["x11"] == pytest.approx(cells[0].area) and x["x17"] == pytest.approx(cells[1].area)
@@ -177,8 +178,9 @@ def test_pass_variables_around_passer_receiver_and_ball(a_pass):
     # l1 is goal side of the ball and behind it, and inside the ball-posts triangle; l2 never
     assert (x["x65"], x["x66"], x["x67"]) == (50.0, 50.0, 50.0)
     assert (x["x68"], x["x69"], x["x70"]) == (100.0, 0.0, 0.0)
-    # l1 is within 5.25 m of the ball-receiver line while the ball is at 0.5, 2, 3.5 and 5 m
-    assert x["x95"] == 0.0 and x["x96"] == pytest.approx(4 / 7)
+    # l1 is within 5.25 m of the ball-receiver line while the ball is at 0.5, 2, 3.5 and 5 m: 4 of
+    # the 6 frames of the flight
+    assert x["x95"] == 0.0 and x["x96"] == pytest.approx(4 / 6)
     assert (x["x97"], x["x98"], x["x99"], x["x100"]) == (0.0, 2.0, 2.0, 0.0)
 
 

@@ -122,13 +122,13 @@ def test_pass_measurement(two):
 
 
 def test_receiver_counts_agree_with_the_per_player_column(two):
-    """x80-x90 are computed on each pass's (frame, receiver) rows; the frame table's column for
-    every target player, aggregated over the pass, must give the same numbers."""
+    """x80-x90 are computed on each pass's (frame, intended receiver) rows; the frame table's column
+    for every target player, aggregated over the pass's flight, must give the same numbers."""
     ms, evs, _ = two
     m, ev = ms[1], evs[1]
     prims = cut(m, "PASS", events=ev)
     batch = Batch(FrameTable(m, ev, frames_of(prims, m.n_frames)), prims)
-    by_column = np.stack([batch.mean("closer_player", "home", "receiver_team", "receiver", k) for k in range(11)], 1)
+    by_column = np.stack([batch.flight().mean("closer_player", "home", "passer_team", "intended", k) for k in range(11)], 1)
     r = measure([m], "PASS", events={0: ev})
     by_rows = np.stack([r.column(f"x{80 + k}") for k in range(11)], 1)
     assert np.array_equal(by_column, by_rows)

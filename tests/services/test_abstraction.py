@@ -49,14 +49,14 @@ def test_pass_abstraction_on_all_shared_logs(corpus):
 
 
 def test_one_match_is_too_small_for_a_nested_figure(shared_matches):
-    # m04 (164 good, 51 bad passes): every size reaches 100 % on the 26 + 26 held-out passes that chose it
+    # m04 (164 good, 51 bad passes): pairs and triples reach 100 % on the 26 + 26 held-out passes that chose them
     match = next(m for name, m in shared_matches.items() if name.startswith("m04_"))
     seen = []
     r = abstract([match], AbstractionSettings(concept="PASS"), progress=lambda f, m: seen.append((f, m)))
     rep = r.report()
     v = rep["validation"]
     t = v["thesis_protocol"]
-    assert t["best_single"] == t["best_pair"] == t["best_triple"] == 1.0 and t["n_test"] == [26, 26]
+    assert t["best_single"] == 0.875 and t["best_pair"] == t["best_triple"] == 1.0 and t["n_test"] == [26, 26]
     n = v["nested"]
     assert not n["meaningful"] and n["n_test"] == [13, 13] and "too small" in n["reason"]
     assert all(n[k]["accuracy"] is None and n[k]["interval"] is None for k in ("best_single", "best_pair", "best_triple"))
@@ -69,8 +69,16 @@ def test_one_match_is_too_small_for_a_nested_figure(shared_matches):
 
 
 def test_including_outcome_variables_is_an_explicit_choice(corpus):
+    x99 = "closer_to_ball_than_opponent_1_end"
     r = abstract(corpus[:3], AbstractionSettings(concept="PASS", include_outcome_variables=True, validate=False))
-    assert "closer_to_ball_than_opponent_1_end" in r.variables and r.excluded == ()
+    # asked for, the outcome-revealing x99 is measured, and the leakage guard still leaves it out
+    # on the evidence: intercepted passes end with no home player nearest the ball
+    assert r.outcome_revealing == () and r.excluded == (x99,) and x99 not in r.variables
+    assert [(f.name, f.test) for f in r.leakage.flagged] == [(x99, "confined"), (x99, "separates")]
+    assert r.leakage.flagged[0].reason == "90 % of the undesirable primitives take one value (0) that 2 of 486 desirable ones take"
+    kept = abstract(corpus[:3], AbstractionSettings(concept="PASS", include_outcome_variables=True, keep_flagged=True,
+                                                    validate=False))
+    assert x99 in kept.variables and kept.excluded == () and kept.leakage.names == (x99,)
 
 
 def test_plays_classified_by_goal_difference_and_by_comparison(corpus):

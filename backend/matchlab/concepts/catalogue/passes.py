@@ -1,11 +1,33 @@
 """The pass-level catalogue: 100 variables for the PASS concept (thesis §4.7, Table 4.14).
 
-"Home" is the passer's team; the *receiver* is whoever received the ball, so for an
-interception it is the intercepting opponent (the thesis measures "the receiving player").
-"Mean" variables average over the pass's frames, from the kick to the arrival; "start" ones
-are measured at the kick, "end" ones at the arrival (§4.7: "some variables are measured and
-averaged over the pass duration, whilst others are measured purely at the moment the ball is
-kicked, or received").
+Every variable is computed the same way whatever the pass's outcome: a variable measured on
+different players for the two classes separates them by construction, and a classifier built
+on it learns the label, not the play (:mod:`matchlab.concepts.classify.leakage` screens for
+that). The thesis's wording, and how each variable reads it:
+
+- "A pass is defined as the sequence of a ball leaving one player and arriving at another. It is
+  successful if the receiving player is on the same team as the passer" (§4.3.4): that is the
+  label (the primitive's ``success``). No variable reads who got the ball.
+- "the receiving player" (x73, x76, x89 of Table 4.14; x17-x22, x74-x79 here) is the **intended
+  receiver**: the passer's team-mate the kick sent the ball to, read from the state at the kick
+  (:mod:`matchlab.concepts.measure.intended`). Who got the ball is the outcome itself (for a
+  failed pass an opponent), so a variable about him would count other sides' players for each
+  class.
+- x89 "players closer to the receiving player than the 10th closest opponent" (x80-x90: k =
+  1..11): the home players but the intended receiver against every opponent on the pitch, the
+  same sides for every pass. (With the player who got the ball taken out of his own side, a
+  failed pass has ten opponents left and "the 11th" exists for successful passes only.)
+- "Some variables are measured and averaged over the pass duration" ("mean", "percent",
+  "ratio"): averaged over the ball's flight, from the kick to the frame before the arrival. In
+  the arrival frame the player at the ball is the one who received it.
+- "whilst others are measured purely at the moment the ball is kicked, or received" (§4.7):
+  "start" variables at the kick; "end" variables at the arrival, kept because the concept
+  names them, and marked ``outcome_side`` in the catalogue with x1, the duration, which ends at
+  the arrival too. x99, home players closer to the ball than the closest opponent at the
+  arrival, is the receiver himself (1 or more for a completed pass, 0 for an intercepted one):
+  marked ``reveals_outcome`` and left out of classification.
+- "Home" is the passer's team and the opponents all players of the other team on the pitch (an
+  absent one is infinitely far, as in Table 4.4's counts), for both classes alike.
 
 The eight variables of Table 4.14 keep their numbers: x1 duration, x27 players closer to the
 ball than the closest opponent (x27-x37: k = 1..11), x40, x41, x47 players closer to the home
@@ -51,7 +73,8 @@ def _v(alias, name, description, units, aggregate, controllable, compute, *, siz
         compute = _during(compute)
     return Variable(name=name, alias=alias, description=description, units=units, aggregate=aggregate,
                     controllable=controllable, compute=compute, team_size=size or TeamSize(), region=region,
-                    source=f"{table} {alias}", columns=tuple(columns), reveals_outcome=reveals_outcome)
+                    source=f"{table} {alias}", columns=tuple(columns), reveals_outcome=reveals_outcome,
+                    outcome_side=aggregate in ("end", "frames"))
 
 
 # -- custom measurements ---------------------------------------------------------------------

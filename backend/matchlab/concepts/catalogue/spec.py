@@ -77,6 +77,10 @@ class Variable:
     # pass arrives is who received it): fine to describe a concept, but a classifier trained
     # on it learns the label, so the abstraction leaves such variables out unless asked.
     reveals_outcome: bool = False
+    # True when the value is read once the outcome is decided (a pass's arrival, its duration):
+    # the concept allows it (§4.7: "measured ... at the moment the ball is kicked, or received")
+    # and it is kept, but it describes how the primitive ended, not the play that led there.
+    outcome_side: bool = False
 
     def __post_init__(self):
         if self.aggregate not in AGGREGATES:
@@ -87,6 +91,7 @@ class Variable:
             "name": self.name, "alias": self.alias, "description": self.description, "units": self.units,
             "aggregate": self.aggregate, "controllable": self.controllable, "team_size": self.team_size.to_dict(),
             "has_region": self.region is not None, "source": self.source, "reveals_outcome": self.reveals_outcome,
+            "outcome_side": self.outcome_side,
         }
 
 
