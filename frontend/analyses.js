@@ -44,11 +44,12 @@ async function openRun(id) {
   document.querySelectorAll(".play-only").forEach(el => el.hidden = !isPlay);
   $("#strategy-panel").hidden = true;
   const pairs = [["matches", r.match_ids.join(", ")], ["primitives", `${r.primitives}: ${r.desirable} desirable, ${r.undesirable} undesirable, ${rep.indifferent} indifferent`],
-    ["variables", `${r.variables} measured; ${r.significant} significant, ${r.common} common` + (rep.excluded_variables.length ? `; left out as outcome-revealing: ${rep.excluded_variables.join(", ")}` : "")],
+    ["variables", `${r.variables} measured; ${r.significant} significant, ${r.common} common` + ((rep.outcome_revealing || rep.excluded_variables).length ? `; left out as outcome-revealing: ${(rep.outcome_revealing || rep.excluded_variables).join(", ")}` : "")],
+    ["leakage guard", guardText(rep.leakage), "leakage"],
     ["maximal hubs", rep.hubs ? `${rep.hubs.count}${rep.hubs.truncated ? " (truncated)" : ""}` : "not enumerated (large corpus; ranked search below)"]];
   const n = v && v.nested, t = v && v.thesis_protocol;
   if (n && n.meaningful) pairs.push(["held-out accuracy, nested", SIZES.map(k => `best ${NAMES[k]} ${figure(n[k])}` +
-      (n[k] && n[k].contained !== null ? ` of ${n[k].contained}` : "")).join(", ") + ` test primitives (${Math.round(100 * n.confidence)} % Wilson interval);
+      (n[k] && n[k].contained !== null ? ` of ${n[k].contained}` : "") + (n[k] && n[k].variables ? ` ⟨${n[k].variables.join(", ")}⟩` : "")).join(", ") + ` test primitives (${Math.round(100 * n.confidence)} % Wilson interval);
       chosen on ${n.n_selection[0]} + ${n.n_selection[1]} held-out primitives, measured on ${n.n_test[0]} + ${n.n_test[1]} others it never saw`, "nested"]);
   else if (n) pairs.push(["held-out accuracy, nested", `not given: ${n.reason}`, "nested"]);
   if (t) pairs.push(["thesis protocol (§4.3.4)", `best single ${pct(t.best_single)} (thesis ${pct(THESIS.single)}), pair ${pct(t.best_pair)} (${pct(THESIS.pair)}),
@@ -79,6 +80,14 @@ async function openRun(id) {
     : h("div", { class: "empty" }, "None."));
 }
 
+// the leakage guard's verdict (classify/leakage.py): flagged variables, why, and whether they were left out
+function guardText(g) {
+  if (!g) return "off";
+  if (!g.applied) return `not applied: ${g.reason}`;
+  if (!g.flagged.length) return `none of ${g.checked} variables flagged`;
+  return `${g.names.length} flagged, ${g.left_out ? "left out" : "kept as asked"}: ` + g.flagged.map(f => `${f.name} (${f.test}): ${f.reason}`).join("; ");
+}
+
 async function loadHubs(reset) {
   if (reset) { offset = 0; fill($("#hubs tbody")); }
   const f = Object.fromEntries([...new FormData($("#filters")).entries()].filter(([, v]) => v !== ""));
@@ -92,7 +101,8 @@ async function loadHubs(reset) {
       h("td", {}, h("code", {}, x.variables.map((n, i) =>
         `${n} ${x.relations[i]} ${x.thresholds[i] === null ? "" : (+x.thresholds[i]).toFixed(2)}`).join(", "))),
       h("td", { class: "muted" }, x.source),
-      h("td", { class: "play-only" }, isPlay ? h("button", { class: "secondary", dataset: { hub: x.id } }, "→ strategy") : null))));
+      h("td", { class: "play-only" }, isPlay ? h("button", { class: "secondary", dataset: { hub: x.id, warning: x.warning || "" },
+        title: x.warning || "" }, x.warning ? "→ strategy (thin evidence)" : "→ strategy") : null))));
     offset += page.items.length;
     $("#hub-count").textContent = `${page.total} hubs`;
     $("#more").hidden = offset >= page.total;
@@ -116,7 +126,7 @@ $("#hubs").addEventListener("click", ev => {
   strategyHub = +id;
   $("#strategy-hub").textContent = `#${id}`;
   $("#strategy-play").textContent = playOf;
-  fill($("#strategy-out")); showMessage($("#strategy-msg"), "");
+  fill($("#strategy-out")); showMessage($("#strategy-msg"), ev.target.dataset.warning || "");
   $("#strategy-panel").hidden = false;
   $("#strategy-panel").scrollIntoView({ behavior: "smooth", block: "nearest" });
 });
@@ -128,7 +138,7 @@ $("#strategy-form").addEventListener("submit", async ev => {
     const s = await api("/api/control/strategies", { method: "POST", headers: { "Content-Type": "application/json" },
       body: JSON.stringify({ hubs: [{ analysis: runId, hub: strategyHub }], base: +f.get("base"), name: f.get("name") || null }) });
     const play = h("button", { id: "strategy-play-match" }, "Play a controlled match");
-    fill($("#strategy-out"),
+    fill($("#strategy-out"), ...(s.warnings || []).map(w => h("div", { class: "msg" }, "warning: " + w)),
       h("div", { class: "msg ok" }, "Stored as ", h("code", { id: "strategy-spec" }, s.spec), "."),
       s.plays.map(p => h("div", {}, h("strong", {}, p.play), " ",
         h("code", {}, p.requirements.map(q => q.label + q.relation + q.robots).join(" ")), " ",

@@ -56,6 +56,10 @@ def test_launch_pass_abstraction_from_the_dashboard(served, browser):
         nested_text = page.inner_text("#run-facts dd[data-field=nested]")
         assert f"best pair {shown} of {pair['contained']}" in nested_text, nested_text
         assert f"measured on {n['n_test'][0]} + {n['n_test'][1]} others it never saw" in nested_text
+        # the best hubs are named by their variables, and the leakage guard's verdict is shown
+        assert f"of {pair['contained']} ⟨{', '.join(pair['variables'])}⟩" in nested_text, nested_text
+        guard = page.inner_text("#run-facts dd[data-field=leakage]")
+        assert guard.startswith("none of ") and guard.endswith(" variables flagged"), guard
         thesis_text = page.inner_text("#run-facts dd[data-field=thesis]")
         assert f"pair {100 * v['thesis_protocol']['best_pair']:.1f} %" in thesis_text and "chosen on the same" in thesis_text
         labels = page.locator("#run-facts dt").all_inner_texts()

@@ -107,6 +107,12 @@ def test_a_strategy_from_a_stored_analysis_hub(shared_rcg, db, tmp_path):
         st = r.json()
         home = next(p for p in st["plays"] if p["play"] == "IN HOME")
         assert home["source"] == f"analysis {run_id} hub {hub['id']}"
+        # one winning team: every hub rests on one primitive, and says so wherever it is offered
+        thin = ("thin evidence: the hub is shared by 1 desirable primitive (fewer than 10); it may describe a few "
+                "passes or plays, not the concept (§4.7, §4.8)")
+        assert hub["support"] == 1 and hub["warning"] == thin
+        assert st["warnings"] == [f"IN HOME (analysis {run_id} hub {hub['id']}): {thin}"]
+        assert home["notes"][0] == f"warning: {thin}"
         # §5.2: 11 a side rescaled to 5 -- every count fits a team of five, ranks only up to 5
         assert all(0 <= q["robots"] <= 5 for q in home["requirements"])
         assert all(int(q["name"].rsplit("_", 1)[1]) <= 5 for q in home["requirements"] if q["name"].startswith("closer"))
@@ -120,6 +126,11 @@ def test_a_strategy_from_a_stored_analysis_hub(shared_rcg, db, tmp_path):
             assert r.status_code == 422 and "no variable a controller can rebuild" in r.json()["detail"]
     with session_scope(db) as s:
         assert control.resolve_strategy(st["spec"], s).play("IN HOME").source == home["source"]
+    p = _cli("control", "strategy", "--analysis", str(run_id), "--hub", str(hub["id"]), "--json",
+             env={"MATCHLAB_DATABASE_URL": db, "MATCHLAB_DATA_DIR": str(tmp_path / "var")})
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout)["warnings"] == st["warnings"]
+    assert f"warning: IN HOME (analysis {run_id} hub {hub['id']}): {thin}" in p.stderr
 
 
 def _cli(*args, env=None):

@@ -42,6 +42,13 @@ def abstract(
         min=1, help="smallest test half (primitives per class) the nested accuracy is given for (default 30)")] = None,
     matrix_out: Annotated[Path | None, typer.Option(help="write the classified matrix (.npz: X, labels, "
                                                      "names) for other tools or benchmarks/hubs.py")] = None,
+    keep_flagged: Annotated[bool, typer.Option(
+        help="keep the variables the leakage guard flags (they are listed either way)")] = False,
+    guard: Annotated[bool, typer.Option(help="screen variables for outcome leakage before classifying")] = True,
+    sweep: Annotated[int | None, typer.Option(
+        min=1, help="instead: the nested best single of every K-match sub-corpus of FILES, highest first")] = None,
+    sweep_limit: Annotated[int | None, typer.Option(
+        min=1, help="with --sweep: this many K-match corpora drawn at random (seed SEED), not all")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
 ):
     """Primitives, significant and common variables, hubs and held-out validation of a concept."""
@@ -51,8 +58,12 @@ def abstract(
                                    compare_with=compare_with, min_broadness=min_broadness, n_train=n_train,
                                    seed=seed, validation_samples=samples,
                                    include_outcome_variables=include_outcome_variables,
+                                   guard=guard, keep_flagged=keep_flagged,
                                    **({} if ranked_budget is None else {"ranked_time_budget_s": ranked_budget}),
                                    **({} if min_test is None else {"min_test": min_test}))
+    if sweep is not None:
+        _sweep(_read(files, as_json), settings, sweep, sweep_limit, as_json)
+        return
     result = run(_read(files, as_json), settings)
     rep = result.report(top=top)
     if matrix_out is not None:
@@ -83,8 +94,43 @@ def abstract(
     if v:
         for line in validation_lines(v):
             typer.echo(line)
+    for line in leakage_lines(rep["leakage"]):
+        typer.echo(line)
     for note in rep["notes"]:
         typer.echo(f"note: {note}", err=True)
+
+
+def leakage_lines(g: dict | None) -> list[str]:
+    """The leakage guard's verdict: each flagged variable with the evidence (classify/leakage.py)."""
+    if g is None:
+        return ["leakage guard: off"]
+    if not g["applied"]:
+        return [f"leakage guard not applied: {g['reason']}"]
+    if not g["flagged"]:
+        return [f"leakage guard: none of {g['checked']} variables flagged"]
+    lines = [f"leakage guard: {len(g['names'])} of {g['checked']} variables flagged, "
+             + ("left out" if g["left_out"] else "kept as asked") + ":"]
+    lines += [f"  {f['name']} ({f['test']}): {f['reason']}" for f in g["flagged"]]
+    return lines
+
+
+def _sweep(matches, settings, k: int, limit: int | None, as_json: bool) -> None:
+    from matchlab.concepts.measure import measure
+    from matchlab.services.abstraction import sweep
+
+    measured = measure(matches, settings.concept, each=settings.each)
+    found = sweep(measured, k, settings, limit=limit, seed=settings.seed)
+    out = found.to_dict()
+    if as_json:
+        echo_json(out)
+        return
+    typer.echo(f"{out['corpora']} of {out['combinations']} {k}-match corpora; nested best single given for "
+               f"{out['with_figure']}: highest {_pct(out['highest'] and out['highest']['accuracy'])}, median "
+               f"{_pct(out['median'])}, lowest {_pct(out['lowest'])}; {out['at_least_95']} at 95 % or more")
+    for f in out["figures"][:5]:
+        lo_hi = "" if f["interval"] is None else f" [{_pct(f['interval'][0])} - {_pct(f['interval'][1])}]"
+        typer.echo(f"  {_pct(f['accuracy'])}{lo_hi}  {'+'.join(m[:3] for m in f['matches'])}  "
+                   f"<{', '.join(f['variables'])}; R>" + (f"  flagged: {', '.join(f['flagged'])}" if f["flagged"] else ""))
 
 
 def validation_lines(v: dict) -> list[str]:

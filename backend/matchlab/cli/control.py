@@ -265,7 +265,9 @@ def strategy(
     with _session() as s:
         st = control.strategy_from_hubs(s, list(zip(analysis, hub)), base=base, name=name)
         sid = control.save_strategy(s, st)
-    out = {"spec": f"stored:{sid}", "id": sid, **st.to_dict()}
+    out = {"spec": f"stored:{sid}", "id": sid, **st.to_dict(), "warnings": control.strategy_warnings(st)}
+    for w in out["warnings"]:
+        typer.echo(f"warning: {w}", err=True)
     if as_json:
         echo_json(out)
         return

@@ -18,6 +18,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from matchlab.concepts.mining.hubs import thin_evidence
 from matchlab.control import ControllerSettings, Strategy
 from matchlab.control.evaluate import Reproduction, reproduction
 from matchlab.errors import NotFoundError
@@ -234,8 +235,16 @@ def hub_representative(session, run_id: int, hub_id: int):
     summary = json.loads(run.summary_json or "{}")
     common = [HubVariable(c["name"], "=", float(c["value"])) for c in summary.get("common", [])
               if c.get("value") is not None]
-    return representative_from_hub(run.concept, hub_vars, common, sizes=_sizes(session, run),
-                                   source=f"analysis {run.id} hub {hub.id}")
+    rep = representative_from_hub(run.concept, hub_vars, common, sizes=_sizes(session, run),
+                                  source=f"analysis {run.id} hub {hub.id}")
+    warning = thin_evidence(hub.support)
+    return rep if warning is None else replace(rep, notes=(f"warning: {warning}", *rep.notes))
+
+
+def strategy_warnings(strategy: Strategy) -> list[str]:
+    """The warnings its plays carry (a hub with thin evidence), each with the play it concerns."""
+    return [f"{p.play} ({p.source}): {n.removeprefix('warning: ')}" for p in strategy.plays for n in p.notes
+            if n.startswith("warning: ")]
 
 
 def strategy_from_hubs(session, picks, *, base: int = 1, name: str | None = None) -> Strategy:

@@ -14,6 +14,7 @@ from pydantic import BaseModel, Field
 from matchlab.api.deps import Offset, SessionDep, SettingsDep, TokenDep, WriteSessionDep, WriteTokenDep
 from matchlab.api.jobs import queue_job
 from matchlab.api.schemas import ValidationOut
+from matchlab.concepts.mining.hubs import thin_evidence
 from matchlab.store import analyses
 from matchlab.store.models import AnalysisRunRow
 
@@ -56,6 +57,7 @@ class HubOut(BaseModel):
     variables: list[str]
     relations: list[str]
     thresholds: list[float | None]
+    warning: str | None = Field(None, description="thin evidence: support below 10 desirable primitives")
 
 
 class HubPage(BaseModel):
@@ -135,7 +137,7 @@ def list_hubs(
     items = [HubOut(id=h.id, source=h.source, size=h.size, support=h.support, undesirable=h.undesirable,
                     specificity=h.specificity, broadness=h.broadness, rectangle_number=h.rectangle_number,
                     variables=json.loads(h.variables_json), relations=json.loads(h.relations_json),
-                    thresholds=json.loads(h.thresholds_json)) for h in rows]
+                    thresholds=json.loads(h.thresholds_json), warning=thin_evidence(h.support)) for h in rows]
     return HubPage(items=items, total=total, offset=offset, limit=limit)
 
 

@@ -38,7 +38,8 @@ def create_strategy(body: StrategyIn, session: WriteSessionDep, _: WriteTokenDep
     """A strategy from stored hubs (rebuildable variables only, rescaled 11 -> 5 a side)."""
     st = control.strategy_from_hubs(session, [(h.analysis, h.hub) for h in body.hubs], base=body.base, name=body.name)
     sid = control.save_strategy(session, st)
-    return {"spec": f"stored:{sid}", "id": sid, "builtin": False, **st.to_dict()}
+    return {"spec": f"stored:{sid}", "id": sid, "builtin": False, **st.to_dict(),
+            "warnings": control.strategy_warnings(st)}
 
 
 @router.get("/matches/{match_id}")

@@ -24,6 +24,19 @@ from matchlab.errors import AnalysisError
 
 RANKINGS = ("rectangle", "specificity", "broadness", "support", "size")
 
+# A hub shared by fewer desirable primitives than this is thin evidence: §4.7's largest hubs
+# (28/28) describe "particular instances of the concept", and a handful of primitives can
+# share a hub by chance (§4.8). Offered as a strategy, it carries the warning below.
+THIN_SUPPORT = 10
+
+
+def thin_evidence(support: int) -> str | None:
+    """The warning for a hub of ``support`` desirable primitives, or None when it has enough."""
+    if support >= THIN_SUPPORT:
+        return None
+    return (f"thin evidence: the hub is shared by {support} desirable primitive{'s' if support != 1 else ''} "
+            f"(fewer than {THIN_SUPPORT}); it may describe a few passes or plays, not the concept (§4.7, §4.8)")
+
 
 @dataclass(frozen=True)
 class Hub:
