@@ -11,12 +11,12 @@ _register_all()
 def test_hubs_json_on_table_4_8(reference_dir):
     result = runner.invoke(app, ["hubs", "--incidence", str(reference_dir / "table_4_8_incidence.csv"), "--json"])
     assert result.exit_code == 0, result.output
-    hubs = json.loads(result.stdout)["hubs"]
+    hubs = [json.loads(line) for line in result.stdout.splitlines()]  # JSON Lines, one hub a line
     assert len(hubs) == 91
     assert {"variables": ["x25", "x26", "x27", "x28", "x29", "x30"], "support": 6} in hubs
     again = runner.invoke(app, ["hubs", "--incidence", str(reference_dir / "table_4_8_incidence.csv"),
                                 "--json", "--min-support", "5", "--engine", "pyfim"])
-    assert all(h["support"] >= 5 for h in json.loads(again.stdout)["hubs"])
+    assert all(json.loads(line)["support"] >= 5 for line in again.stdout.splitlines())
 
 
 def test_malformed_csv_names_file_and_line(tmp_path):

@@ -1,5 +1,10 @@
 """``matchlab hubs``: star-hub analysis of a 0/1 incidence matrix (thesis §4.3.3, Listing 4.8).
 
+``--format jsonl`` (or ``--json``) and ``--format fimi`` stream every maximal hub to stdout, one a
+line, while it is mined (:mod:`matchlab.concepts.mining.stream`): memory stays one chunk however
+many hubs there are, and a progress bar goes to stderr. ``--format text`` prints Table 4.9's
+summary, the largest hub of each support.
+
 The CSV has a header row (``primitive,<variable>,...``) and one row per desirable primitive:
 its name, then a 0 or 1 per variable (Table 4.8 is such a file).
 """
@@ -8,13 +13,14 @@ from __future__ import annotations
 
 import csv
 import io
+import sys
 from pathlib import Path
 from typing import Annotated
 
 import numpy as np
 import typer
 
-from matchlab.cli.output import command, echo_json, fail
+from matchlab.cli.output import command, fail, progress_bar
 from matchlab.errors import LogFormatError
 
 
@@ -50,11 +56,20 @@ def hubs(
     max_size: Annotated[int | None, typer.Option(help="most variables in a hub")] = None,
     engine: Annotated[str | None, typer.Option(
         help="c (matchlab's LCM kernel, the default when built), bitset (numpy) or pyfim")] = None,
-    json_out: Annotated[bool, typer.Option("--json", help="print JSON")] = False,
+    fmt: Annotated[str, typer.Option("--format", help="text (Table 4.9's summary), jsonl (one hub a line: "
+                                     "variables and support) or fimi ('i j k (support)', 0-based columns)")] = "text",
+    json_out: Annotated[bool, typer.Option("--json", help="the same as --format jsonl")] = False,
+    show_progress: Annotated[bool, typer.Option("--progress/--no-progress",
+                                                help="a progress bar on stderr (when it is a terminal)")] = True,
 ):
-    """Mine all maximal hubs (closed variable sets) of an incidence matrix."""
-    from matchlab.concepts.mining.closed import DEFAULT_ENGINE, mine_hubs
+    """Mine all maximal hubs (closed variable sets) of an incidence matrix, streamed as they are found."""
+    from matchlab.concepts.mining.closed import DEFAULT_ENGINE
+    from matchlab.concepts.mining.stream import FORMATS, largest_per_support, write_closed
 
+    if json_out:
+        fmt = "jsonl"
+    if fmt not in ("text", *FORMATS):
+        fail(f"--format must be text, jsonl or fimi, got {fmt!r}")
     try:
         text = incidence.read_text(encoding="utf-8")
     except OSError as exc:
@@ -62,15 +77,25 @@ def hubs(
     except UnicodeDecodeError:
         fail(f"{incidence}: not a UTF-8 text file")
     _, variables, matrix = parse_incidence_csv(text, source=str(incidence))
-    found = mine_hubs(matrix, min_support, min_size=min_size, max_size=max_size,
-                      engine=engine or DEFAULT_ENGINE, variables=variables, relations=["1"] * len(variables))
-    hubs_out = [{"variables": list(h.variables), "support": h.support} for h in found.hubs]
-    if json_out:
-        echo_json({"hubs": hubs_out, "n_primitives": int(matrix.shape[0]), "n_variables": len(variables)})
+    engine = engine or DEFAULT_ENGINE
+    if fmt == "text":
+        count, largest = largest_per_support(matrix, min_support, min_size=min_size, max_size=max_size, engine=engine)
+        typer.echo(f"{count} maximal hubs over {matrix.shape[0]} primitives x {len(variables)} variables")
+        for support, cols in largest.items():
+            typer.echo(f"  support {support}: largest hub has {len(cols)} variables: "
+                       f"{' '.join(variables[j] for j in cols)}")
         return
-    typer.echo(f"{len(hubs_out)} maximal hubs over {matrix.shape[0]} primitives x {len(variables)} variables")
-    for support, hub in found.largest_per_support().items():
-        typer.echo(f"  support {support}: largest hub has {hub.size} variables: {' '.join(hub.variables)}")
+    out = sys.stdout.buffer
+    with progress_bar("mining hubs", enabled=show_progress) as update:
+        def report(sets: int, done: int, total: int) -> None:
+            update(done / total if total else 0.0, f"{sets:,} hubs written")
+
+        written = write_closed(matrix, out, min_support=min_support, fmt=fmt, variables=variables,
+                               min_size=min_size, max_size=max_size, engine=engine, progress=report)
+    out.flush()
+    if show_progress and sys.stderr.isatty():
+        typer.echo(f"{written.sets} maximal hubs ({written.bytes / 1e6:.1f} MB) over {matrix.shape[0]} primitives x "
+                   f"{len(variables)} variables", err=True)
 
 
 def register(app: typer.Typer) -> None:

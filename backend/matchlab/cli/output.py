@@ -75,9 +75,10 @@ def progress(items: Iterable[T], label: str, *, enabled: bool = True, total: int
     if not enabled or not sys.stderr.isatty():
         yield from items
         return
+    from rich.console import Console
     from rich.progress import Progress
 
-    with Progress(transient=True) as bar:
+    with Progress(transient=True, console=Console(stderr=True)) as bar:
         task = bar.add_task(label, total=total if total is not None else (len(items) if hasattr(items, "__len__") else None))
         for item in items:
             yield item
@@ -85,14 +86,20 @@ def progress(items: Iterable[T], label: str, *, enabled: bool = True, total: int
 
 
 @contextmanager
-def progress_bar(label: str, *, enabled: bool = True) -> Iterator[Callable[[float], None]]:
-    """A rich progress bar on stderr for work that reports the share done (0..1) through the
-    function it yields (which does nothing when disabled or when stderr is not a terminal)."""
+def progress_bar(label: str, *, enabled: bool = True) -> Iterator[Callable[..., None]]:
+    """A rich progress bar on stderr for work that reports the share done (0..1), and optionally
+    a new label, through the function it yields (``update(share, label=None)``; it does nothing
+    when disabled or when stderr is not a terminal)."""
     if not enabled or not sys.stderr.isatty():
-        yield lambda _share: None
+        yield lambda _share, _label=None: None
         return
+    from rich.console import Console
     from rich.progress import Progress
 
-    with Progress(transient=True) as bar:
+    with Progress(transient=True, console=Console(stderr=True)) as bar:
         task = bar.add_task(label, total=1.0)
-        yield lambda share: bar.update(task, completed=min(max(float(share), 0.0), 1.0))
+
+        def update(share: float, label: str | None = None) -> None:
+            bar.update(task, completed=min(max(float(share), 0.0), 1.0), **({"description": label} if label else {}))
+
+        yield update

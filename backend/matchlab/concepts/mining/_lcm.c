@@ -28,9 +28,24 @@
  * ceil(support / 64) words instead of ceil(n / 64). compress=False (or a CPU without them) runs the
  * portable build of the same search, uncompressed; the tests run both. Working memory is one node
  * per depth: at most (depth + 1) * (mined items) * ceil(n / 64) words, far less once compressed.
+ *
+ * format_sets(masks, supports, count, k, kind, tokens, min_size=0, max_size=-1) writes such a chunk
+ * as text, one closed set a line, in C (the hubs CLI streams it: formatting in Python would cost
+ * more than the search): kind 0 is the FIMI format "i j k (support)", kind 1 JSON Lines
+ * {"variables": [...], "support": s}; tokens[j] is column j's text (its index for FIMI, its JSON
+ * string for JSON Lines). Returns (bytes, lines written); sets outside [min_size, max_size] are skipped.
+ *
+ * Compiled with -DLCM_NO_PYTHON the file is the bare search and formatter, no Python: the plain-C
+ * reference driver of benchmarks/hubs.py (benchmarks/lcm_driver.c) includes it as it is.
  */
+#ifndef LCM_NO_PYTHON
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
+#else
+#include <stddef.h>
+typedef ptrdiff_t Py_ssize_t;
+#define PyObject_HEAD
+#endif
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -311,6 +326,7 @@ fail:
     return -1;
 }
 
+#ifndef LCM_NO_PYTHON
 static void miner_free_buffers(Miner *M) {
     if (M->levels) {
         for (int d = 0; d <= M->nmined + 1; d++) {
@@ -339,7 +355,94 @@ static void miner_free_buffers(Miner *M) {
     M->out = NULL;
     M->out_sup = NULL;
 }
+#endif
 
+/* ---- text: one closed set a line ---- */
+
+typedef struct {
+    char *buf;
+    size_t len, cap;
+} Text;
+
+static int text_reserve(Text *t, size_t more) {
+    if (t->len + more <= t->cap) return 0;
+    size_t cap = t->cap ? t->cap : 1 << 16;
+    while (cap < t->len + more) cap *= 2;
+    char *p = realloc(t->buf, cap);
+    if (!p) return -1;
+    t->buf = p;
+    t->cap = cap;
+    return 0;
+}
+
+INLINE char *put_int(char *p, int64_t v) {
+    char tmp[24];
+    int n = 0;
+    if (v < 0) {
+        *p++ = '-';
+        v = -v;
+    }
+    do {
+        tmp[n++] = (char)('0' + v % 10);
+        v /= 10;
+    } while (v);
+    while (n) *p++ = tmp[--n];
+    return p;
+}
+
+/* Appends the sets of one chunk to out; returns the lines written or -1 when out of memory.
+   masks (count, kw) uint64, tok/toklen (k,) column texts; max_size < 0: no upper bound. */
+static Py_ssize_t format_sets(const uint64_t *masks, const int64_t *sup, Py_ssize_t count, int k, int kw, int kind,
+                              const char *const *tok, const int *toklen, int min_size, int max_size, Text *out) {
+    static const char open[] = "{\"variables\": [", close[] = "], \"support\": ";
+    size_t longest = 64;
+    for (int j = 0; j < k; j++) longest += (size_t)toklen[j] + 2;
+    Py_ssize_t lines = 0;
+    for (Py_ssize_t r = 0; r < count; r++) {
+        const uint64_t *m = masks + (size_t)r * kw;
+        int size = 0;
+        for (int i = 0; i < kw; i++) size += __builtin_popcountll(m[i]);
+        if (size < min_size || (max_size >= 0 && size > max_size)) continue;
+        if (text_reserve(out, longest) < 0) return -1;
+        char *p = out->buf + out->len;
+        if (kind == 1) {
+            memcpy(p, open, sizeof open - 1);
+            p += sizeof open - 1;
+        }
+        int first = 1;
+        for (int i = 0; i < kw; i++) {
+            uint64_t w = m[i];
+            while (w) {
+                int j = (i << 6) + __builtin_ctzll(w);
+                w &= w - 1;
+                if (!first) {
+                    if (kind == 1) *p++ = ',';
+                    *p++ = ' ';
+                }
+                first = 0;
+                memcpy(p, tok[j], (size_t)toklen[j]);
+                p += toklen[j];
+            }
+        }
+        if (kind == 1) {
+            memcpy(p, close, sizeof close - 1);
+            p += sizeof close - 1;
+            p = put_int(p, sup[r]);
+            *p++ = '}';
+        } else {
+            *p++ = ' ';
+            *p++ = '(';
+            p = put_int(p, sup[r]);
+            *p++ = ')';
+        }
+        *p++ = '\n';
+        out->len = (size_t)(p - out->buf);
+        lines++;
+    }
+    return lines;
+}
+
+#ifndef LCM_NO_PYTHON
 /* ---- the Python type ---- */
 
 static void miner_dealloc(Miner *M) {
@@ -436,8 +539,19 @@ static PyObject *miner_get_compressed(Miner *M, void *closure) {
     return PyBool_FromLong(use_fast && M->compress);
 }
 
+/* (root candidates done, root candidates): how far the search is, by its top-level subtrees */
+static PyObject *miner_get_progress(Miner *M, void *closure) {
+    (void)closure;
+    if (M->nmined < 0 || !M->levels) return Py_BuildValue("(ii)", 0, 0);
+    int total = M->levels[0].nitems;
+    /* a root candidate below which the search still is (depth > 0) is not done yet */
+    int done = M->done || M->depth < 0 ? total : M->levels[0].next - (M->depth > 0 ? 1 : 0);
+    return Py_BuildValue("(ii)", done < 0 ? 0 : done, total);
+}
+
 static PyGetSetDef miner_getset[] = {
     {"compressed", (getter)miner_get_compressed, NULL, "whether the popcnt/BMI2 search (compressed children) runs", NULL},
+    {"progress", (getter)miner_get_progress, NULL, "(root candidates done, root candidates)", NULL},
     {NULL, NULL, NULL, NULL, NULL},
 };
 
@@ -455,7 +569,75 @@ static PyTypeObject MinerType = {
     .tp_new = miner_new,
 };
 
-static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_lcm", "LCM closed item sets over bitsets", -1, NULL};
+static PyObject *py_format_sets(PyObject *self, PyObject *args, PyObject *kwds) {
+    (void)self;
+    static char *kwlist[] = {"masks", "supports", "count", "k", "kind", "tokens", "min_size", "max_size", NULL};
+    Py_buffer mv, sv;
+    Py_ssize_t count, k;
+    int kind, min_size = 0, max_size = -1;
+    PyObject *tokens;
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "y*y*nniO|ii", kwlist, &mv, &sv, &count, &k, &kind, &tokens,
+                                     &min_size, &max_size))
+        return NULL;
+    PyObject *result = NULL, *seq = NULL;
+    const char **tok = NULL;
+    int *toklen = NULL;
+    Text out = {NULL, 0, 0};
+    int kw = (int)((k + 63) / 64);
+    if (kw == 0) kw = 1;
+    if (k < 0 || count < 0 || (kind != 0 && kind != 1) || mv.len != count * kw * (Py_ssize_t)sizeof(uint64_t) ||
+        sv.len != count * (Py_ssize_t)sizeof(int64_t)) {
+        PyErr_SetString(PyExc_ValueError, "masks must be (count, ceil(k/64)) uint64, supports (count,) int64, kind 0 or 1");
+        goto done;
+    }
+    seq = PySequence_Fast(tokens, "tokens must be a sequence of bytes");
+    if (!seq) goto done;
+    if (PySequence_Fast_GET_SIZE(seq) != k) {
+        PyErr_SetString(PyExc_ValueError, "one token per column");
+        goto done;
+    }
+    tok = malloc((k ? k : 1) * sizeof(char *));
+    toklen = malloc((k ? k : 1) * sizeof(int));
+    if (!tok || !toklen) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    for (Py_ssize_t j = 0; j < k; j++) {
+        PyObject *t = PySequence_Fast_GET_ITEM(seq, j);
+        char *b;
+        Py_ssize_t n;
+        if (PyBytes_AsStringAndSize(t, &b, &n) < 0) goto done;
+        tok[j] = b;
+        toklen[j] = (int)n;
+    }
+    Py_ssize_t lines;
+    Py_BEGIN_ALLOW_THREADS
+    lines = format_sets((const uint64_t *)mv.buf, (const int64_t *)sv.buf, count, (int)k, kw, kind, tok, toklen,
+                        min_size, max_size, &out);
+    Py_END_ALLOW_THREADS
+    if (lines < 0) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    result = Py_BuildValue("(y#n)", out.buf ? out.buf : "", (Py_ssize_t)out.len, lines);
+done:
+    free(out.buf);
+    free(tok);
+    free(toklen);
+    Py_XDECREF(seq);
+    PyBuffer_Release(&mv);
+    PyBuffer_Release(&sv);
+    return result;
+}
+
+static PyMethodDef methods[] = {
+    {"format_sets", (PyCFunction)(void (*)(void))py_format_sets, METH_VARARGS | METH_KEYWORDS,
+     "format_sets(masks, supports, count, k, kind, tokens, min_size=0, max_size=-1) -> (bytes, lines): "
+     "kind 0 FIMI 'i j (s)', kind 1 JSON Lines"},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_lcm", "LCM closed item sets over bitsets", -1, methods};
 
 PyMODINIT_FUNC PyInit__lcm(void) {
     use_fast = have_fast();
@@ -470,3 +652,4 @@ PyMODINIT_FUNC PyInit__lcm(void) {
     }
     return m;
 }
+#endif /* LCM_NO_PYTHON */
