@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from matchlab.concepts.catalogue.batch import Batch
+from matchlab.concepts.catalogue.passes import _flight_frames
 from matchlab.concepts.catalogue.frames import FrameTable
 from matchlab.concepts.measure import Measurement, frames_of, input_hash, measure, measure_concepts
 from matchlab.concepts.measure.primitives import cut
@@ -128,7 +129,7 @@ def test_receiver_counts_agree_with_the_per_player_column(two):
     m, ev = ms[1], evs[1]
     prims = cut(m, "PASS", events=ev)
     batch = Batch(FrameTable(m, ev, frames_of(prims, m.n_frames)), prims)
-    by_column = np.stack([batch.flight().mean("closer_player", "home", "passer_team", "intended", k) for k in range(11)], 1)
+    by_column = np.stack([batch.head(_flight_frames(batch)).mean("closer_player", "home", "passer_team", "intended", k) for k in range(11)], 1)
     r = measure([m], "PASS", events={0: ev})
     by_rows = np.stack([r.column(f"x{80 + k}") for k in range(11)], 1)
     assert np.array_equal(by_column, by_rows)

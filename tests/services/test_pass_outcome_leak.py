@@ -32,7 +32,7 @@ def test_four_logs_best_single_is_below_95(four):
     # both classes spread over the same values now (it took only 8 and 11 on failed passes, 11 never
     # on successful ones), at most 10, the intended receiver's ten team-mates, for both
     bad, good = x90[r.labels == -1], x90[r.labels == 1]
-    assert (len(set(bad)), len(set(good))) == (34, 45) and bad.max() == good.max() == 10.0
+    assert (len(set(bad)), len(set(good))) == (32, 44) and bad.max() == good.max() == 10.0
     assert np.isin(np.arange(5, 11), bad).all() and np.isin(np.arange(5, 11), good).all()
 
 

@@ -56,26 +56,24 @@ class Batch:
         self._cums: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         self._memo: dict[str, object] = {}
 
-    def flight(self) -> "Batch":
-        """The same primitives without each one's last frame (a pass's arrival), where a
-        primitive has more than one: the frames of a pass's flight (catalogue/passes.py)."""
-        if "_flight" not in self._memo:
-            out = Batch.__new__(Batch)
-            out.__dict__.update(self.__dict__)
-            last = np.r_[self.iv_prim[1:] != self.iv_prim[:-1], True] if self.iv_prim.size else np.zeros(0, bool)
-            cut = last & (self.n_frames[self.iv_prim] > 1)
-            out.iv_b = self.iv_b - cut
-            out.pos_b = self.pos_b - cut
-            keep = out.iv_b > out.iv_a
-            out.iv_prim, out.iv_a, out.iv_b = self.iv_prim[keep], self.iv_a[keep], out.iv_b[keep]
-            out.pos_a, out.pos_b = self.pos_a[keep], out.pos_b[keep]
-            out.n_frames = np.bincount(out.iv_prim, weights=out.iv_b - out.iv_a, minlength=len(self))
-            out.has_frames = out.n_frames > 0
-            out.last_pos = np.where(self.n_frames > 1, self.last_pos - 1, self.last_pos)
-            out.last_frame = self.table.frames[out.last_pos] if self.table.n else self.last_frame
-            out._memo = {}  # shares the table's cumulative sums (self._cums), not the memos
-            self._memo["_flight"] = out
-        return self._memo["_flight"]
+    def head(self, keep: np.ndarray) -> "Batch":
+        """The same primitives cut to their first ``keep`` (P,) frames (at least one where a
+        primitive has frames; primitives of one interval, as passes): e.g. a pass's flight
+        before the ball is received (catalogue/passes.py). Shares the table's cumulative sums."""
+        keep = np.clip(np.asarray(keep, dtype=np.int64), 1, np.maximum(self.n_frames.astype(np.int64), 1))
+        if np.any(np.bincount(self.iv_prim, minlength=len(self)) > 1):
+            raise AnalysisError("head() cuts primitives of one interval only")
+        out = Batch.__new__(Batch)
+        out.__dict__.update(self.__dict__)
+        k = keep[self.iv_prim]
+        out.iv_b = np.minimum(self.iv_b, self.iv_a + k)
+        out.pos_b = np.minimum(self.pos_b, self.pos_a + k)
+        out.n_frames = np.bincount(self.iv_prim, weights=out.iv_b - out.iv_a, minlength=len(self))
+        out.has_frames = out.n_frames > 0
+        out.last_pos = np.where(self.has_frames, self.first_pos + keep - 1, self.last_pos)
+        out.last_frame = self.table.frames[out.last_pos] if self.table.n else self.last_frame
+        out._memo = {}
+        return out
 
     def memo(self, key: str, build):
         """``build()`` once per batch: per-primitive quantities several variables share."""

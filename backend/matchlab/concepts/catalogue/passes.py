@@ -18,8 +18,11 @@ that). The thesis's wording, and how each variable reads it:
   same sides for every pass. (With the player who got the ball taken out of his own side, a
   failed pass has ten opponents left and "the 11th" exists for successful passes only.)
 - "Some variables are measured and averaged over the pass duration" ("mean", "percent",
-  "ratio"): averaged over the ball's flight, from the kick to the frame before the arrival. In
-  the arrival frame the player at the ball is the one who received it.
+  "ratio"): averaged over the ball's flight, from the kick to the frame before "it is received by
+  another player" (§4.7), which is when the ball first comes within the kickable distance of a
+  player other than the passer, whoever he is (or the arrival, when sooner). From then on the
+  player at the ball is the one who received it, often for a few frames before the kick that
+  the log's arrival marks (1.8 frames on the shared logs).
 - "whilst others are measured purely at the moment the ball is kicked, or received" (§4.7):
   "start" variables at the kick; "end" variables at the arrival, kept because the concept
   names them, and marked ``outcome_side`` in the catalogue with x1, the duration, which ends at
@@ -53,16 +56,35 @@ from matchlab.concepts.catalogue.geometry import attack_sign, lane_radius, point
 from matchlab.concepts.catalogue.spec import TeamSize, Variable
 from matchlab.concepts.catalogue.strategy import ordinal
 
-VERSION = "pass-2"
+VERSION = "pass-3"
 
 HOME = TeamSize(counts="home")
 OPP = TeamSize(counts="opponent")
 
 
+def _flight_frames(b: Batch) -> np.ndarray:
+    """(P,) frames of each pass's flight: from the kick to the frame before the ball first comes
+    within the kickable distance of a player other than the passer (it is received then, whoever
+    he is), at most all but the arrival, at least the kick (module docstring)."""
+    rows, prim = b.rows()
+    t = b.table
+    d = np.linalg.norm(t.players[rows] - t.ball[rows][:, None, None, :], axis=-1)  # (R, 2, N)
+    pt, ps = b.role("passer_team")[prim], b.role("passer")[prim]
+    d[np.arange(rows.size), np.maximum(pt, 0), np.maximum(ps, 0)] = np.inf
+    with np.errstate(invalid="ignore"):
+        reach = np.nanmin(d.reshape(rows.size, -1), axis=1, initial=np.inf) <= t.match.meta.constants.kickable_distance
+    start = np.r_[0, np.cumsum(b.n_frames.astype(np.int64))[:-1]]
+    at = np.arange(rows.size) - start[prim]  # frame index within the pass
+    keep = np.maximum(b.n_frames.astype(np.int64) - 1, 1)
+    hit = reach & (at >= 1)  # the kick frame's own neighbours do not end the flight
+    np.minimum.at(keep, prim[hit], at[hit])
+    return keep
+
+
 def _during(compute):
-    """Measure over the ball's flight: the pass's frames but its arrival (module docstring)."""
+    """Measure over the ball's flight (:func:`_flight_frames`; module docstring)."""
     def flight(b: Batch) -> np.ndarray:
-        return compute(b.flight())
+        return compute(b.memo("flight", lambda: b.head(_flight_frames(b))))
 
     return flight
 
