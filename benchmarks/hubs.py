@@ -4,6 +4,7 @@
     python benchmarks/hubs.py --matrix passes.npz   # arrays X (n, m) float and labels (n,) int (1 / -1 / 0)
     python benchmarks/hubs.py --matrix passes.npz --supports 15,10 --count-only
     python benchmarks/hubs.py --curve-only          # the per-corpus-size curve on the shared logs only
+    python benchmarks/hubs.py --whole-process F.csv --supports 30,25   # `matchlab hubs` as a whole process
 
 ``passes.npz`` is what ``matchlab abstract ../shared/data/rcg/*.rcg.gz --concept PASS
 --matrix-out passes.npz`` writes. ``--count-only`` skips the ranked search and the numpy miner
@@ -23,6 +24,16 @@ Then it prints wall times and, for enumeration, the ratios of the numpy bitset m
 (engine "c", when built) to pyfim's fastest closed-set miner measured in the same run (the machine
 is shared: read ratios, not seconds).
 
+``--whole-process F.csv`` times ``matchlab hubs --incidence F.csv --format fimi|jsonl`` as a whole
+process (start-up, reading the CSV, mining, writing every hub to a file) against the plain-C
+reference doing the same work: ``benchmarks/lcm_driver.c``, a thin C driver of the same kernel
+(compiled here with ``cc -O2``). The anchor is that driver; it also prints the kernel's own
+figure (the in-process mining call, masks decoded to numpy, nothing written) and the goal:
+the CLI end to end within 1.5 x the kernel's figure. Wall and CPU (user + system) seconds and
+peak memory (max RSS) of each process, by /usr/bin/time (read CPU ratios on a shared machine); outputs are checked to hold the same number of lines (and, for FIMI, the same
+bytes once sorted when under 50 MB). ``F.csv`` is the desirable incidence matrix; ``--matrix
+passes.npz --write-csv F.csv`` writes the one of a classified PASS matrix.
+
 Synthetic corpus: n primitives, half desirable; m variables in 12 groups, each variable a mix of
 its group's latent Gaussian (within-group correlation drawn from 0.2-0.9, like the chains of
 'players closer to the ball than the k-th opponent') and its own noise; class effects on both.
@@ -35,6 +46,8 @@ import dataclasses
 import glob
 import os
 import random
+import subprocess
+import sys
 import time
 
 import numpy as np
@@ -139,6 +152,76 @@ def count_only(matrix: np.ndarray, supports: str, memory_gb: float) -> None:
                   "address-space cap; no ratio")
 
 
+def _run(cmd: list[str], out_path: str) -> tuple[float, float, float]:
+    """(wall s, CPU s = user + system, max RSS MB) of one process writing its stdout to out_path,
+    measured by /usr/bin/time (the rusage of a child forked from this Python would count its pages)."""
+    stats = out_path + ".time"
+    with open(out_path, "wb") as out:
+        subprocess.run(["/usr/bin/time", "-f", "%e %U %S %M", "-o", stats, *cmd], stdout=out,
+                       stderr=subprocess.DEVNULL, check=True)
+    with open(stats) as f:
+        wall, user, system, rss_kb = f.read().split()[-4:]
+    os.remove(stats)
+    return float(wall), float(user) + float(system), float(rss_kb) / 1024
+
+
+def _lines(path: str) -> int:
+    with open(path, "rb") as f:
+        return sum(chunk.count(b"\n") for chunk in iter(lambda: f.read(1 << 24), b""))
+
+
+def whole_process(csv_path: str, supports: str, out_dir: str | None = None) -> None:
+    import shutil
+    import tempfile
+
+    from matchlab.cli.hubs import parse_incidence_csv
+
+    here = os.path.dirname(os.path.abspath(__file__))
+    work = tempfile.mkdtemp(prefix="hubs-bench-", dir=out_dir)
+    try:
+        driver = os.path.join(work, "lcm_driver")
+        subprocess.run(["cc", "-O2", "-o", driver, os.path.join(here, "lcm_driver.c")], check=True)
+        with open(csv_path, encoding="utf-8") as f:
+            _, variables, matrix = parse_incidence_csv(f.read(), source=csv_path)
+        cli = [sys.executable, "-m", "matchlab", "hubs", "--incidence", csv_path, "--no-progress"]
+        print(f"whole process, {csv_path}: {matrix.shape[0]} primitives x {matrix.shape[1]} variables; every hub "
+              f"written to a file in {work}")
+        for pct in sorted((float(x) for x in supports.split(",")), reverse=True):
+            minsup = resolve_support(pct / 100, len(matrix))
+            t_cpu = time.process_time()
+            found, dt_kernel = timed(lambda: count_closed(matrix, minsup, "c"))
+            cpu_kernel = time.process_time() - t_cpu
+            print(f"  support {pct:g} % ({minsup} primitives): {found} hubs; kernel's own figure (in-process "
+                  f"mining call) {dt_kernel:.2f} s wall, {cpu_kernel:.2f} s CPU")
+            for fmt in ("fimi", "jsonl"):
+                ref_out, cli_out = os.path.join(work, f"c.{fmt}"), os.path.join(work, f"cli.{fmt}")
+                dt_c, cpu_c, mb_c = _run([driver, csv_path, str(minsup), fmt], ref_out)
+                dt_cli, cpu_cli, mb_cli = _run(cli + ["--min-support", str(minsup), "--format", fmt], cli_out)
+                size = os.path.getsize(cli_out)
+                agree = _lines(ref_out) == _lines(cli_out) == found
+                if fmt == "fimi" and size < 50e6:
+                    with open(ref_out, "rb") as a, open(cli_out, "rb") as b:
+                        agree &= sorted(a.read().splitlines()) == sorted(b.read().splitlines())
+                print(f"    {fmt:5s}: plain-C driver {dt_c:6.2f} s wall {cpu_c:6.2f} s CPU {mb_c:5.0f} MB; matchlab hubs "
+                      f"{dt_cli:6.2f} s wall {cpu_cli:6.2f} s CPU {mb_cli:5.0f} MB; {size / 1e6:.0f} MB written; "
+                      f"same hubs: {agree}")
+                print(f"    ratio_cli_vs_c_driver_{fmt}: {dt_cli / dt_c:.2f} wall, {cpu_cli / max(cpu_c, 1e-9):.2f} CPU; "
+                      f"cli / kernel figure {dt_cli / max(dt_kernel, 1e-9):.2f} wall, "
+                      f"{cpu_cli / max(cpu_kernel, 1e-9):.2f} CPU (goal <= 1.5)")
+                os.remove(ref_out)
+                os.remove(cli_out)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+
+
+def write_csv(inc, path: str) -> None:
+    """The desirable incidence matrix as `matchlab hubs --incidence`'s CSV."""
+    with open(path, "w", encoding="utf-8") as f:
+        f.write("primitive," + ",".join(inc.variables) + "\n")
+        for i, row in enumerate(inc.desirable):
+            f.write(f"p{i}," + ",".join("1" if v else "0" for v in row) + "\n")
+
+
 CURVE_SIZES = (1, 2, 3, 6, 12)
 CURVE_CONCEPTS = ("PASS", "WINNING STRATEGY", "IN HOME", "IN AWAY", "IN POSSESSION", "OUT OF POSSESSION",
                   "IHIP", "IAIP", "IHOP", "IAOP")
@@ -221,7 +304,14 @@ def main() -> None:
                     help="shared logs for the per-corpus-size curve")
     ap.add_argument("--no-curve", action="store_true", help="skip the per-corpus-size curve")
     ap.add_argument("--curve-only", action="store_true", help="only the per-corpus-size curve")
+    ap.add_argument("--whole-process", metavar="CSV", help="time `matchlab hubs` end to end against the C driver")
+    ap.add_argument("--out-dir", help="where --whole-process writes its outputs (default: the temp dir)")
+    ap.add_argument("--write-csv", metavar="CSV", help="write the desirable incidence matrix of --matrix and stop")
     args = ap.parse_args()
+
+    if args.whole_process:
+        whole_process(args.whole_process, args.supports, args.out_dir)
+        return
 
     if not args.no_curve and not args.matrix and not args.count_only:
         corpus_curve(args.logs, args.seed)
@@ -240,6 +330,10 @@ def main() -> None:
         source = f"synthetic {args.n} x {args.m} (seed {args.seed})"
     classes, dt = timed(lambda: classify_variables(X, labels, names))
     inc = labelled_incidence(X, labels, classes)
+    if args.write_csv:
+        write_csv(inc, args.write_csv)
+        print(f"{args.write_csv}: {inc.desirable.shape[0]} x {inc.desirable.shape[1]} desirable incidence matrix")
+        return
     print(f"corpus: {source}: {len(X)} primitives ({inc.desirable.shape[0]} desirable, "
           f"{inc.undesirable.shape[0]} undesirable), {X.shape[1]} variables, "
           f"{len(classes.significant)} significant; classification {dt:.3f} s")

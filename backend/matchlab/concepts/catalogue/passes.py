@@ -213,8 +213,7 @@ def _receiver_counts(b: Batch) -> np.ndarray:
 
     The receiver is the intended one, a home player, so every pass counts the same sides: the
     other home players against every opponent on the pitch (with the player who got the ball,
-    a failed pass's receiver was an opponent taken out of his side, leaving no 11th opponent:
-    issue 29).
+    a failed pass's receiver would be an opponent taken out of his side, leaving no 11th opponent).
 
     Computed on the pass's own frames only, in one call of
     :func:`matchlab.spatial.closer_than_kth_opponent` over every (pass, frame) row.

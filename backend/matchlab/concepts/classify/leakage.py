@@ -4,7 +4,7 @@ A variable should describe play, not the label. When its definition depends on t
 (a failed pass's receiver is an opponent, so the players counted change side; a value read at
 the moment the outcome is decided), its values differ between desirable and undesirable
 primitives in a way no play explains, and any classifier built on it reaches 100 % by
-construction (issue 29). The thesis's own best classifiers are nowhere near that: the best
+construction. The thesis's own best classifiers are nowhere near that: the best
 single variable classifies 80 % of held-out passes, the best triple 93.9 % (§4.3.4).
 
 Before classification (§4.3.2) every variable is screened for two shapes of evidence:
@@ -19,9 +19,11 @@ Before classification (§4.3.2) every variable is screened for two shapes of evi
   threshold that best separates one half (balanced accuracy, either direction) also separates
   the other half with a balanced accuracy of at least ``separation`` (90 %), both ways round.
 
-The lines are far from both sides on the shared logs: over corpora of four logs the corrected
-PASS variables stay below 35 % confined and 81 % balanced accuracy, where the variables of
-issue 29 reached 84-100 % and 92-100 %.
+The lines are far from both sides on the shared logs (``tests/services/test_pass_outcome_leak.py``):
+the PASS variables reach at most 17 % confined and 73 % balanced accuracy on the 12 logs (24 %
+and 74 % on m01+m04+m14+m17), while a variable counted around the player who got the ball
+("closer to the receiver than the 11th opponent", with a failed pass's receiver taken out of
+the opponents) is 84 % confined and separates at 92 % on the 12 logs, 100 % and 100 % on those four.
 
 The guard needs evidence: each test is applied only when both classes have at least
 ``min_class`` primitives (the 20 strategies of §4.4 are too few to tell a leak from a strong

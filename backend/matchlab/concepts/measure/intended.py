@@ -5,7 +5,7 @@ known only once the pass is over, and it is the outcome itself: for a failed pas
 opponent (§4.3.4: "unsuccessful if it is on the opposing team"). A variable about him is
 therefore computed on a different side's players depending on the label (his "opponents" are
 the passer's team-mates; taken out of his own side, he leaves 10 opponents instead of 11), so it
-separates the classes by construction (issue 29: "closer to the receiver than the 11th
+separates the classes by construction ("closer to the receiver than the 11th
 opponent" took one value, 11, on most failed passes and never on a successful one).
 
 matchlab's PASS variables describe instead the **intended receiver**, the same way for every
@@ -23,8 +23,7 @@ the kick frame ``s`` only:
   nearer to his meeting point).
 
 On the 12 shared logs it is the player who received a successful pass 89 % of the time
-(``tests/concepts/test_intended_receiver.py``); for a failed pass it is the team-mate the
-interceptor took the ball from.
+(``tests/concepts/test_intended_receiver.py``, which also checks an intercepted pass by hand).
 """
 
 from __future__ import annotations
