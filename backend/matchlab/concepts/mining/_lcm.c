@@ -569,6 +569,11 @@ static PyTypeObject MinerType = {
     .tp_new = miner_new,
 };
 
+/* One text buffer kept between calls, so a stream of chunks does not grow a new one each time;
+   claimed and released with the GIL held, a concurrent call formats into its own. */
+static Text kept;
+static int kept_busy;
+
 static PyObject *py_format_sets(PyObject *self, PyObject *args, PyObject *kwds) {
     (void)self;
     static char *kwlist[] = {"masks", "supports", "count", "k", "kind", "tokens", "min_size", "max_size", NULL};
@@ -582,7 +587,13 @@ static PyObject *py_format_sets(PyObject *self, PyObject *args, PyObject *kwds) 
     PyObject *result = NULL, *seq = NULL;
     const char **tok = NULL;
     int *toklen = NULL;
+    int own = kept_busy;
     Text out = {NULL, 0, 0};
+    if (!own) {
+        kept_busy = 1;
+        out = kept;
+        out.len = 0;
+    }
     int kw = (int)((k + 63) / 64);
     if (kw == 0) kw = 1;
     if (k < 0 || count < 0 || (kind != 0 && kind != 1) || mv.len != count * kw * (Py_ssize_t)sizeof(uint64_t) ||
@@ -621,7 +632,12 @@ static PyObject *py_format_sets(PyObject *self, PyObject *args, PyObject *kwds) 
     }
     result = Py_BuildValue("(y#n)", out.buf ? out.buf : "", (Py_ssize_t)out.len, lines);
 done:
-    free(out.buf);
+    if (own) {
+        free(out.buf);
+    } else {
+        kept = out;
+        kept_busy = 0;
+    }
     free(tok);
     free(toklen);
     Py_XDECREF(seq);
