@@ -42,3 +42,17 @@ def test_guard_leaves_the_thesis_best_classifiers_in(shared_matches):
     assert r.leakage.applied and r.leakage.flagged == ()
     assert set(TABLE_4_14) <= set(r.leakage.checked) and set(TABLE_4_14) <= set(r.variables)
     assert r.excluded == r.outcome_revealing == ("closer_to_ball_than_opponent_1_end",)
+
+
+def test_a_sweep_reuses_one_measurement_for_every_sub_corpus(four):
+    from matchlab.concepts.measure import measure
+    from matchlab.services.sweep import sweep
+
+    measured = measure(four, "PASS")
+    whole = sweep(measured, 4)
+    assert whole.combinations == 1 and whole.highest.variables == ("closer_to_ball_than_opponent_1",)
+    assert whole.highest.accuracy == pytest.approx(0.884, abs=5e-4)  # the same run as above
+    threes = sweep(measured, 3).to_dict()
+    assert threes["combinations"] == threes["corpora"] == 4 and threes["flagged"] == []
+    got = [f["accuracy"] for f in threes["figures"] if f["accuracy"] is not None]
+    assert got == sorted(got, reverse=True) and threes["highest"]["accuracy"] == got[0] < 0.95

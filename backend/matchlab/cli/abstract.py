@@ -116,7 +116,7 @@ def leakage_lines(g: dict | None) -> list[str]:
 
 def _sweep(matches, settings, k: int, limit: int | None, as_json: bool) -> None:
     from matchlab.concepts.measure import measure
-    from matchlab.services.abstraction import sweep
+    from matchlab.services.sweep import sweep
 
     measured = measure(matches, settings.concept, each=settings.each)
     found = sweep(measured, k, settings, limit=limit, seed=settings.seed)

@@ -126,11 +126,12 @@ class Measurement:
     def of_matches(self, match_sha256s: Sequence[str]) -> "Measurement":
         """The primitives of some of the matches only (in this measurement's order), e.g. to
         compare corpora without measuring again."""
-        want = [s for s in self.match_sha256s if s in set(match_sha256s)]
-        missing = set(match_sha256s) - set(want)
+        asked = set(match_sha256s)
+        want = [s for s in self.match_sha256s if s in asked]
+        missing = asked - set(want)
         if missing:
             raise AnalysisError(f"{len(missing)} match(es) not in this measurement")
-        rows = np.array([p.match_sha256 in set(want) for p in self.primitives], dtype=bool)
+        rows = np.array([p.match_sha256 in asked for p in self.primitives], dtype=bool).reshape(-1)
         digest = hashlib.sha256(json.dumps([self.input_hash, want]).encode()).hexdigest()
         return Measurement(self.concept, self.catalogue, self.catalogue_version, self.variables, self.aliases,
                            tuple(p for p, r in zip(self.primitives, rows) if r), self.matrix[rows].copy(), digest,
