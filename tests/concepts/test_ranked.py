@@ -119,11 +119,12 @@ def test_the_tie_case_on_a_lopsided_match(lopsided_passes):
     inc = lopsided_passes
     result = top_hubs(inc, range(1, 9), top=20, min_broadness=0.2)
     assert result.proven_exact
-    # every size from 2 up is led by hubs that no undesirable pass contains: the tie the bound
-    # on specificity alone could not cut
+    # every size from 3 up is led by hubs that no undesirable pass contains (19 of the best 20
+    # pairs): the tie the bound on specificity alone could not cut
+    assert sum(h.specificity == 1.0 for h in result.by_size[2]) == 19
     for size in range(2, 9):
         hubs = result.by_size[size]
-        assert len(hubs) == 20 and all(h.specificity == 1.0 for h in hubs)
+        assert len(hubs) == 20 and all(h.specificity == 1.0 for h in hubs) == (size >= 3)
         keys = [(-h.specificity, -h.contained, h.indices) for h in hubs]
         assert keys == sorted(keys)
         # counts are those of the primitives themselves
