@@ -72,6 +72,7 @@ class Decision:
     problems: tuple[str, ...] = ()
     complete: bool = True
     kept: bool = False  # last frame's targets stood: no search ran (no candidates)
+    pinned: np.ndarray | None = None  # (N,) bool: robots ball play placed (held here), None: none
 
     @property
     def labels(self) -> tuple[str, ...]:
@@ -97,11 +98,21 @@ class Decision:
 
 def decide(strategy: Strategy, pitch: Pitch, ball, home, away, *, t: float | None = None,
            settings: ControllerSettings = ControllerSettings(),
-           state: ControlState | None = None) -> tuple[Decision, ControlState]:
+           state: ControlState | None = None, pinned=None) -> tuple[Decision, ControlState]:
     """One frame (see the module docstring). ``ball`` (2,), ``home`` (N, 2) our robots in slot
-    order, ``away`` (m, 2) the opponents, metres; ``t`` s (default: frames ``frame_period`` apart)."""
+    order, ``away`` (m, 2) the opponents, metres; ``t`` s (default: frames ``frame_period`` apart).
+    ``pinned`` (N,) bool: robots another stage (ball play, :mod:`.ballplay`) places; they hold
+    here, count where they stand, and the others rebuild what is left of the representative
+    (:func:`remainder`). None or none pinned: the controller as without that stage."""
     state = state or ControlState()
     obs = observe(ball, home, away, pitch, n_home=strategy.team_size)
+    pins = None
+    if pinned is not None:
+        pins = np.asarray(pinned, dtype=bool).reshape(-1)[: len(obs.usable)] & obs.usable
+        if pins.any():
+            obs = replace(obs, usable=obs.usable & ~pins)
+        else:
+            pins = None
     now = float(t) if t is not None else state.frame * settings.frame_period
     ball_track = track(state.ball, obs.ball, now)
     seen = obs.ball if obs.ball is not None else (None if ball_track is None else np.asarray(ball_track.position))
@@ -111,12 +122,17 @@ def decide(strategy: Strategy, pitch: Pitch, ball, home, away, *, t: float | Non
                        [pitch.half_length, pitch.half_width])
     hold = obs.home.copy()
     if used is None or not obs.usable.any():
-        why = "no ball position seen yet" if used is None else "no robot with a usable position"
+        why = "no ball position seen yet" if used is None else (
+            "every robot plays the ball" if pins is not None else "no robot with a usable position")
         d = _hold(hold, obs, settings, why)
         return d, replace(state, frame=state.frame + 1, ball=ball_track, targets=hold, plan=())
     rep = strategy.select(float(used[0]), settings.team)
     robots = obs.home[obs.usable]
     model = pitch_model(rep, pitch, settings.team, used, robots, obs.opponents)
+    fixed = None
+    if pins is not None:  # the pinned robots count where they stand; the rest is to rebuild
+        fixed = model.evaluate(obs.home[pins])[0].sum(axis=0).astype(np.int64)
+        model = replace(model, representative=remainder(rep, fixed, len(robots)))
     prev = state if (settings.hysteresis and state.play == rep.play) else None
     kept = still_good(model, robots, obs, settings, prev) if settings.targets == "segments" else None
     searched, best = state.searched, state.best
@@ -139,9 +155,12 @@ def decide(strategy: Strategy, pitch: Pitch, ball, home, away, *, t: float | Non
     else:
         point_keys, _, clear = classify(model, points, settings.segments.scaled(pitch.length))
         counts = unpack(point_keys, model.n_regions).sum(axis=0).astype(np.int64)
-    met = rep.met(counts, len(points))
+    if fixed is not None:
+        counts = counts + fixed
+        model = replace(model, representative=rep)
+    met = rep.met(counts, len(points) + (0 if pins is None else int(pins.sum())))
     decision = Decision(rep.play, rep, targets, placed, counts, met, candidates, vertices, model, used,
-                        settings.method, None, obs.problems, complete, kept is not None)
+                        settings.method, None, obs.problems, complete, kept is not None, pins)
     depth = np.full(len(hold), np.nan)
     if kept is not None and state.depth is not None:
         depth = state.depth  # a kept target keeps the depth it was chosen with
@@ -149,6 +168,17 @@ def decide(strategy: Strategy, pitch: Pitch, ball, home, away, *, t: float | Non
         depth[slots] = clear
     return decision, ControlState(state.frame + 1, rep.play, targets, tuple(sorted(keys)), ball_track, searched, best,
                                   depth)
+
+
+def remainder(rep: PlayRepresentative, fixed: np.ndarray, n: int) -> PlayRepresentative:
+    """What ``n`` free robots must still rebuild of ``rep`` when others already give the counts
+    ``fixed`` (R,): each requirement's robots less the fixed count, within 0..n (a '<' bound the
+    fixed robots already break asks the free ones for none; a '>' or '=' they cannot reach asks
+    for all), and its value likewise (the exact selection's aim)."""
+    reqs = []
+    for r, c in zip(rep.requirements, np.asarray(fixed).tolist()):
+        reqs.append(replace(r, robots=min(max(r.robots - int(c), 0), n), value=min(max(r.value - c, 0.0), float(n))))
+    return replace(rep, requirements=tuple(reqs))
 
 
 def _ahead(strategy: Strategy, pitch: Pitch, settings: ControllerSettings, ball_track, used: np.ndarray,
@@ -196,9 +226,9 @@ class Controller:
         self.settings = settings
         self.state = ControlState()
 
-    def __call__(self, ball, home, away, t: float | None = None) -> Decision:
+    def __call__(self, ball, home, away, t: float | None = None, pinned=None) -> Decision:
         decision, self.state = decide(self.strategy, self.pitch, ball, home, away, t=t, settings=self.settings,
-                                      state=self.state)
+                                      state=self.state, pinned=pinned)
         return decision
 
     def reset(self) -> None:

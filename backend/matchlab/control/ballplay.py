@@ -1,0 +1,310 @@
+"""Ball play: the robots a situation pins to the ball -- a goalkeeper and a ball carrier -- with
+their targets, before the representative is rebuilt by the others.
+
+The thesis's controller places every robot by the representative (§5.3) and says it "has not
+produced a fully functional football strategy" (§5.4); its further work 10 asks for short-term
+prediction. This stage is that missing part, one frame at a time and pure: the frame (own frame,
+we defend x = -L) and the state the previous frame left in, a :class:`BallPlay` and the next
+:class:`BallPlayState` out.
+
+- **Goalkeeper** (the robot nearest our goal, kept by a margin): on the line ``keeper_inset``
+  in front of our goal, where the bisector of the angle the ball sees our goal posts under
+  crosses it (between the ball and the goal centre, covering both posts alike). A ball rolling
+  at the goal is intercepted where its predicted path (rolling loss and side-wall bounces
+  included, :func:`crossing`) crosses that line. A slow ball in front of our goal is cleared
+  to the side.
+- **Ball carrier** (the field robot that reaches the ball soonest, :func:`reach_times`, kept
+  until another is ``switch_margin`` s sooner, so two robots at equal distance never swap):
+  intercepts where the ball will be, gets behind it on the line to the aim and drives through it
+  (:func:`matchlab.robots.motion.strike_one`; robots cannot kick, §2.3.1). The aim is the point
+  of the opponents' goal mouth furthest from every opponent's path (:func:`shot_aim`); when
+  every shot is blocked and a team-mate stands free further up, the aim is a pass into its
+  Voronoi cell (:func:`pass_aim`, :mod:`matchlab.spatial`'s team space).
+
+Restarts: at the opponents' kick-off or free kick the carrier waits outside the centre circle.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from matchlab.model.pitch import Pitch
+from matchlab.robots.motion.striker import StrikeParams, predict_ball, strike_one
+
+ROLES = ("goalkeeper", "ball")
+
+
+@dataclass(frozen=True)
+class BallPlaySettings:
+    """How ball play works. Lengths in m on the Mirosot pitch, times in s."""
+
+    keeper: bool = True
+    carrier: bool = True
+    keeper_inset: float = 0.055  # m the keeper's line lies in front of our goal line
+    post_margin: float = 0.02  # m the keeper stays inside the posts
+    keeper_margin: float = 0.15  # m nearer our goal another robot must be to become keeper
+    shot_horizon: float = 1.5  # s ahead a ball's path counts as a shot at our goal
+    clear_depth: float = 0.22  # m in front of our goal line the keeper clears a slow ball
+    clear_speed: float = 0.4  # m/s: a ball slower than this is cleared, not waited for
+    switch_margin: float = 0.35  # s sooner another robot must reach the ball to take it
+    approach_speed: float = 1.2  # m/s a robot's run to the ball is reckoned at
+    wrong_side: float = 0.5  # s added for a robot on the far side of the ball from the aim
+    push_speed: float = 1.2  # m/s the carrier drives through the ball
+    run_up_speed: float = 0.4  # m/s it still has at the run-up point
+    shot_lanes: int = 7  # aims tried across the opponents' goal mouth
+    blocked: float = 0.06  # m: an opponent this near the path blocks the shot
+    passes: bool = True  # pass into a free team-mate's cell when every shot is blocked
+    ball_damping: float = 0.45  # 1/s, the ball's speed-proportional rolling loss (BallSpec.damping)
+    wait_back: float = 0.3  # m behind the ball the carrier waits at the opponents' restarts
+    strike: StrikeParams = field(default_factory=StrikeParams)
+
+
+@dataclass(frozen=True)
+class BallPlayState:
+    """Who played which role last frame (-1: nobody yet)."""
+
+    keeper: int = -1
+    carrier: int = -1
+
+
+@dataclass(frozen=True, eq=False)
+class BallPlay:
+    """One frame's ball play for ``n`` robots: ``pinned`` (n,) bool, the robots it plays;
+    ``targets`` (n, 3) x, y m and heading rad (NaN rows for robots not pinned, NaN heading =
+    any); ``final_speed`` (n,) m/s at the target (0: arrive and stop, > 0: go through it);
+    ``roles`` per robot ("goalkeeper", "ball" or ""); ``aim`` (2,) where the carrier pushes
+    the ball (None without a carrier) and ``passing`` whether that is a pass."""
+
+    pinned: np.ndarray
+    targets: np.ndarray
+    final_speed: np.ndarray
+    roles: tuple[str, ...]
+    keeper: int = -1
+    carrier: int = -1
+    aim: np.ndarray | None = None
+    passing: bool = False
+
+    @classmethod
+    def none(cls, n: int) -> "BallPlay":
+        """Nobody pinned: the representative places every robot."""
+        return cls(np.zeros(n, dtype=bool), np.full((n, 3), np.nan), np.zeros(n), ("",) * n)
+
+
+# --- prediction (further work 10) --------------------------------------------------------------
+
+def travelled(speed: float, t: float, damping: float) -> float:
+    """m a ball rolling at ``speed`` m/s covers in ``t`` s under the speed-proportional loss."""
+    return speed * (1.0 - math.exp(-damping * t)) / damping if damping > 0 else speed * t
+
+
+def fold(y: float, half_width: float) -> float:
+    """``y`` reflected into [-half_width, half_width] (a ball bouncing off the side walls)."""
+    period = 4.0 * half_width
+    u = (y + half_width) % period
+    return (u if u <= 2.0 * half_width else period - u) - half_width
+
+
+def crossing(ball, vel, x_line: float, pitch: Pitch, damping: float, horizon: float) -> tuple[float, float] | None:
+    """(y, t): where and when the ball's predicted path crosses ``x = x_line`` (our goal side,
+    the ball rolling towards -x), within ``horizon`` s; None when it stops short or rolls away."""
+    bx, by = float(ball[0]), float(ball[1])
+    vx, vy = float(vel[0]), float(vel[1])
+    gap = bx - x_line
+    if vx >= -1e-3 or gap <= 0:
+        return None
+    if damping > 0:
+        share = damping * gap / -vx  # of the distance the ball can still roll in x
+        if share >= 1.0:
+            return None
+        t = -math.log(1.0 - share) / damping
+    else:
+        t = gap / -vx
+    if t > horizon:
+        return None
+    return fold(by + travelled(vy, t, damping), pitch.half_width), t
+
+
+# --- roles ---------------------------------------------------------------------------------------
+
+def _sticky(current: int, cost: np.ndarray, margin: float) -> int:
+    """The index of the least ``cost`` (NaN/inf = unavailable), keeping ``current`` unless another
+    is better by more than ``margin`` (hysteresis: no flip-flop between equal costs)."""
+    ok = np.isfinite(cost)
+    if not ok.any():
+        return -1
+    best = int(np.argmin(np.where(ok, cost, np.inf)))
+    if 0 <= current < len(cost) and ok[current] and cost[current] <= cost[best] + margin:
+        return current
+    return best
+
+
+def reach_times(own: np.ndarray, ball, vel, aim, s: BallPlaySettings) -> np.ndarray:
+    """(n,) s each robot needs to reach the ball where it will be (the strike's look-ahead),
+    plus ``wrong_side`` for a robot standing between the ball and the aim (it must go round)."""
+    pos = own[:, :2]
+    ahead = predict_ball(ball, vel, np.nan_to_num(pos), s.strike)
+    d = np.hypot(*(ahead - pos).T)
+    u = np.asarray(aim, float)[None] - ahead
+    u /= np.maximum(np.hypot(*u.T), 1e-9)[:, None]
+    along = ((pos - ahead) * u).sum(axis=1)  # > 0: in front of the ball
+    return d / s.approach_speed + np.where(along > 0, s.wrong_side, 0.0)
+
+
+def keeper_target(ball, vel, pitch: Pitch, s: BallPlaySettings) -> tuple[float, float, float]:
+    """(x, y, heading) of the goalkeeper: the shot's crossing of its line if the ball rolls at our
+    goal, else the bisector of the posts' angle seen from the ball; it faces along the line."""
+    L, g = pitch.half_length, pitch.goal_width / 2
+    x = -L + s.keeper_inset
+    lim = g - s.post_margin
+    shot = crossing(ball, vel, x, pitch, s.ball_damping, s.shot_horizon)
+    if shot is not None and abs(shot[0]) < g + 0.1:
+        return x, min(max(shot[0], -lim), lim), math.pi / 2
+    bx, by = float(ball[0]), float(ball[1])
+    if bx <= x + 1e-3:
+        return x, min(max(by, -lim), lim), math.pi / 2
+    u1 = np.array([-L - bx, g - by])
+    u2 = np.array([-L - bx, -g - by])
+    b = u1 / np.hypot(*u1) + u2 / np.hypot(*u2)
+    y = by + b[1] * (x - bx) / b[0] if abs(b[0]) > 1e-9 else by
+    return x, min(max(y, -lim), lim), math.pi / 2
+
+
+def _segment_gap(p, q, pts: np.ndarray) -> np.ndarray:
+    """(m,) distance of each point to the segment p-q."""
+    d = np.asarray(q, float) - np.asarray(p, float)
+    L2 = float(d @ d) or 1e-12
+    t = np.clip(((pts - p) @ d) / L2, 0.0, 1.0)
+    return np.hypot(*(pts - (p + t[:, None] * d)).T)
+
+
+def shot_aim(ball, opp: np.ndarray, pitch: Pitch, s: BallPlaySettings) -> tuple[np.ndarray, float]:
+    """(aim (2,), clearance m): the point across the opponents' goal mouth whose path from the
+    ball passes furthest from every opponent (the open side of the goal)."""
+    L, g = pitch.half_length, pitch.goal_width / 2
+    ys = np.linspace(-0.6 * g, 0.6 * g, s.shot_lanes)
+    seen = opp[np.isfinite(opp[:, :2]).all(axis=1), :2] if len(opp) else np.zeros((0, 2))
+    b = np.asarray(ball, float)
+    if not len(seen):
+        return np.array([L + 0.05, 0.0]), math.inf
+    gaps = np.array([_segment_gap(b, (L, y), seen).min() for y in ys])
+    # prefer the middle among equally open lanes: a push is not precise
+    k = int(np.argmax(gaps - 0.1 * np.abs(ys)))
+    return np.array([L + 0.05, ys[k]]), float(gaps[k])
+
+
+def pass_aim(ball, own: np.ndarray, opp: np.ndarray, carrier: int, keeper: int, pitch: Pitch,
+             s: BallPlaySettings) -> np.ndarray | None:
+    """A pass into the cell of the free team-mate furthest up: the centroid of the receiver's
+    Voronoi cell among every robot on the pitch (thesis §3.4.1's team space,
+    :func:`matchlab.spatial.voronoi.cell_polygons`), kept only if it lies ahead of the ball and
+    the path to it passes no opponent nearer than twice ``blocked``; None when there is none."""
+    from matchlab.spatial.voronoi import cell_polygons
+
+    pos = own[:, :2]
+    seen_opp = opp[np.isfinite(opp).all(axis=1)]
+    b = np.asarray(ball, float)
+    mates = [k for k in range(len(pos)) if k not in (carrier, keeper) and np.isfinite(pos[k]).all()
+             and pos[k, 0] > b[0] + 0.1]
+    if not mates or not len(seen_opp):
+        return None
+    L, W = pitch.half_length, pitch.half_width
+    cells = cell_polygons(np.vstack([pos[mates], seen_opp]), (-L, -W, L, W))
+    best, best_x = None, -math.inf
+    for i in range(len(mates)):
+        if cells[i] is None:
+            continue
+        c = cells[i].mean(axis=0)  # the cell's vertex centroid: inside it (cells are convex)
+        if c[0] <= b[0] + 0.1 or _segment_gap(b, c, seen_opp).min() < 2 * s.blocked:
+            continue
+        if c[0] > best_x:
+            best, best_x = c, float(c[0])
+    return best
+
+
+# --- the stage -----------------------------------------------------------------------------------
+
+def ball_play(ball, ball_vel, own, opp, pitch: Pitch, *, mode: str = "play_on", ours: bool | None = None,
+              settings: BallPlaySettings = BallPlaySettings(),
+              state: BallPlayState | None = None) -> tuple[BallPlay, BallPlayState]:
+    """One frame (see the module docstring). ``ball`` (2,) m and ``ball_vel`` (2,) m/s; ``own``
+    (n, 3) our poses, ``opp`` (m, 3) or (m, 2) the opponents, own frame (we defend x = -L), NaN
+    rows for robots not seen; ``mode``/``ours`` the play mode's kind and whether the restart is
+    ours."""
+    s, state = settings, state or BallPlayState()
+    own = _poses(own)
+    opp = np.asarray(opp, float).reshape(len(opp), -1)[:, :2] if len(opp) else np.zeros((0, 2))
+    n = len(own)
+    b = np.asarray(ball, float).reshape(2)
+    v = np.nan_to_num(np.asarray(ball_vel, float).reshape(2))
+    seen = np.isfinite(own[:, :2]).all(axis=1)
+    if not np.isfinite(b).all() or not seen.any() or mode not in ("play_on", "kick_off", "free_kick", "drop_ball"):
+        return BallPlay.none(n), state
+    L = pitch.half_length
+    targets = np.full((n, 3), np.nan)
+    final = np.zeros(n)
+    roles = [""] * n
+    keeper = -1
+    if s.keeper:
+        to_goal = np.where(seen, np.hypot(own[:, 0] + L, own[:, 1]), np.inf)
+        keeper = _sticky(state.keeper, to_goal, s.keeper_margin)
+        targets[keeper] = keeper_target(b, v, pitch, s)
+        roles[keeper] = "goalkeeper"
+        if _clears(b, v, pitch, s) and not (mode != "play_on" and ours is False):
+            aim = np.array([0.0, math.copysign(pitch.half_width, b[1] if b[1] != 0 else 1.0)])
+            targets[keeper], final[keeper] = _strike(own[keeper], b, v, aim, pitch, s)
+    carrier, aim, passing = -1, None, False
+    field_robots = seen.copy()
+    if keeper >= 0:
+        field_robots[keeper] = False
+    if s.carrier and field_robots.any():
+        aim, clearance = shot_aim(b, opp, pitch, s)
+        cost = np.where(field_robots, reach_times(own, b, v, aim, s), np.inf)
+        carrier = _sticky(state.carrier, cost, s.switch_margin)
+        if s.passes and clearance < s.blocked and b[0] > -0.2 * L:
+            through = pass_aim(b, own, opp, carrier, keeper, pitch, s)
+            if through is not None:
+                aim, passing = through, True
+        if mode in ("kick_off", "free_kick") and ours is False:
+            targets[carrier] = (b[0] - s.wait_back, b[1], 0.0)  # outside the centre circle
+        else:
+            targets[carrier], final[carrier] = _strike(own[carrier], b, v, aim, pitch, s)
+        roles[carrier] = "ball"
+    pinned = np.array([r != "" for r in roles])
+    return (BallPlay(pinned, targets, final, tuple(roles), keeper, carrier, aim, passing),
+            BallPlayState(keeper, carrier))
+
+
+def _poses(own) -> np.ndarray:
+    """(n, 3) poses from (n, 3) or (n, 2) positions (heading NaN: unknown)."""
+    a = np.asarray(own, float)
+    a = a.reshape(len(a), -1)
+    return a[:, :3] if a.shape[1] >= 3 else np.column_stack([a[:, :2], np.full(len(a), np.nan)])
+
+
+def _clears(b, v, pitch: Pitch, s: BallPlaySettings) -> bool:
+    """A slow ball in front of our goal: the keeper pushes it away instead of waiting."""
+    L, g = pitch.half_length, pitch.goal_width / 2
+    return bool(b[0] < -L + s.clear_depth and abs(b[1]) < g + 0.15 and math.hypot(*v) < s.clear_speed)
+
+
+def _strike(pose, b, v, aim, pitch: Pitch, s: BallPlaySettings) -> tuple[tuple[float, float, float], float]:
+    x, y = float(pose[0]), float(pose[1])
+    tx, ty, th, pushing = strike_one(x, y, float(b[0]), float(b[1]), float(v[0]), float(v[1]), float(aim[0]),
+                                     float(aim[1]), s.strike, (pitch.half_length, pitch.half_width))
+    return (tx, ty, th), (s.push_speed if pushing else s.run_up_speed)
+
+
+def team_targets(play: BallPlay, placed: np.ndarray) -> np.ndarray:
+    """(n, 4) x, y, heading, final speed for the whole team: ball play's rows where it pins a
+    robot, the representative's ``placed`` (n, 2) or (n, 3) targets for the others (speed 0)."""
+    placed = np.asarray(placed, float)
+    n = len(play.pinned)
+    out = np.full((n, 4), np.nan)
+    out[:, 3] = 0.0
+    out[:, : placed.shape[1]] = placed[:n]
+    out[play.pinned, :3] = play.targets[play.pinned]
+    out[play.pinned, 3] = play.final_speed[play.pinned]
+    return out
