@@ -34,7 +34,7 @@ import numpy as np
 from matchlab.model.pitch import Pitch
 from matchlab.robots.motion.striker import StrikeParams, predict_ball, strike_one
 
-ROLES = ("goalkeeper", "ball")
+ROLES = ("goalkeeper", "ball", "defender")
 
 
 @dataclass(frozen=True)
@@ -43,6 +43,10 @@ class BallPlaySettings:
 
     keeper: bool = True
     carrier: bool = True
+    defender: bool = True  # with the ball in our half, one more robot covers the goal
+    cover: float = 0.32  # m from our goal centre the defender stands, on the line to the ball
+    cover_gap: float = 0.15  # m the defender keeps from the ball
+    defender_margin: float = 0.1  # m nearer the cover point another robot must be to take it
     keeper_inset: float = 0.055  # m the keeper's line lies in front of our goal line
     post_margin: float = 0.02  # m the keeper stays inside the posts
     keeper_margin: float = 0.15  # m nearer our goal another robot must be to become keeper
@@ -56,7 +60,8 @@ class BallPlaySettings:
     run_up_speed: float = 0.4  # m/s it still has at the run-up point
     shot_lanes: int = 7  # aims tried across the opponents' goal mouth
     blocked: float = 0.06  # m: an opponent this near the path blocks the shot
-    passes: bool = True  # pass into a free team-mate's cell when every shot is blocked
+    passes: bool = False  # pass into a free team-mate's cell when every shot is blocked
+    pass_lead: float = 0.12  # m ahead of the receiver the pass is aimed
     ball_damping: float = 0.45  # 1/s, the ball's speed-proportional rolling loss (BallSpec.damping)
     wait_back: float = 0.3  # m behind the ball the carrier waits at the opponents' restarts
     strike: StrikeParams = field(default_factory=StrikeParams)
@@ -68,6 +73,7 @@ class BallPlayState:
 
     keeper: int = -1
     carrier: int = -1
+    defender: int = -1
 
 
 @dataclass(frozen=True, eq=False)
@@ -172,55 +178,64 @@ def keeper_target(ball, vel, pitch: Pitch, s: BallPlaySettings) -> tuple[float, 
     return x, min(max(y, -lim), lim), math.pi / 2
 
 
-def _segment_gap(p, q, pts: np.ndarray) -> np.ndarray:
-    """(m,) distance of each point to the segment p-q."""
-    d = np.asarray(q, float) - np.asarray(p, float)
-    L2 = float(d @ d) or 1e-12
-    t = np.clip(((pts - p) @ d) / L2, 0.0, 1.0)
-    return np.hypot(*(pts - (p + t[:, None] * d)).T)
+def _gap(bx: float, by: float, ex: float, ey: float, pts: list) -> float:
+    """m from the segment (bx, by)-(ex, ey) to the nearest of ``pts`` [(x, y), ...] (inf: none);
+    scalar: five opponents and a handful of lanes a frame."""
+    dx, dy = ex - bx, ey - by
+    d2 = dx * dx + dy * dy or 1e-12
+    best = math.inf
+    for ox, oy in pts:
+        t = min(max(((ox - bx) * dx + (oy - by) * dy) / d2, 0.0), 1.0)
+        best = min(best, math.hypot(ox - bx - t * dx, oy - by - t * dy))
+    return best
+
+
+def _seen(xy: np.ndarray) -> list:
+    return [(x, y) for x, y in np.asarray(xy, float).reshape(-1, 2).tolist() if x == x and y == y]
 
 
 def shot_aim(ball, opp: np.ndarray, pitch: Pitch, s: BallPlaySettings) -> tuple[np.ndarray, float]:
     """(aim (2,), clearance m): the point across the opponents' goal mouth whose path from the
     ball passes furthest from every opponent (the open side of the goal)."""
     L, g = pitch.half_length, pitch.goal_width / 2
-    ys = np.linspace(-0.6 * g, 0.6 * g, s.shot_lanes)
-    seen = opp[np.isfinite(opp[:, :2]).all(axis=1), :2] if len(opp) else np.zeros((0, 2))
-    b = np.asarray(ball, float)
-    if not len(seen):
+    pts = _seen(opp)
+    if not pts:
         return np.array([L + 0.05, 0.0]), math.inf
-    gaps = np.array([_segment_gap(b, (L, y), seen).min() for y in ys])
-    # prefer the middle among equally open lanes: a push is not precise
-    k = int(np.argmax(gaps - 0.1 * np.abs(ys)))
-    return np.array([L + 0.05, ys[k]]), float(gaps[k])
+    bx, by = float(ball[0]), float(ball[1])
+    lanes = [(-0.6 + 1.2 * k / max(s.shot_lanes - 1, 1)) * g for k in range(s.shot_lanes)]
+    gaps = [_gap(bx, by, L, y, pts) for y in lanes]
+    # among lanes about as open, the middle one: a push is not precise
+    k = max(range(len(lanes)), key=lambda i: gaps[i] - 0.1 * abs(lanes[i]))
+    return np.array([L + 0.05, lanes[k]]), gaps[k]
 
 
 def pass_aim(ball, own: np.ndarray, opp: np.ndarray, carrier: int, keeper: int, pitch: Pitch,
              s: BallPlaySettings) -> np.ndarray | None:
-    """A pass into the cell of the free team-mate furthest up: the centroid of the receiver's
-    Voronoi cell among every robot on the pitch (thesis §3.4.1's team space,
-    :func:`matchlab.spatial.voronoi.cell_polygons`), kept only if it lies ahead of the ball and
-    the path to it passes no opponent nearer than twice ``blocked``; None when there is none."""
-    from matchlab.spatial.voronoi import cell_polygons
-
-    pos = own[:, :2]
-    seen_opp = opp[np.isfinite(opp).all(axis=1)]
-    b = np.asarray(ball, float)
-    mates = [k for k in range(len(pos)) if k not in (carrier, keeper) and np.isfinite(pos[k]).all()
-             and pos[k, 0] > b[0] + 0.1]
-    if not mates or not len(seen_opp):
-        return None
+    """A pass into a free team-mate's Voronoi cell (thesis §3.4.1's team space: the points
+    nearer that robot than any other robot on the pitch), away from the opponents' cells: of
+    the points ``pass_lead`` ahead of each team-mate further up than the ball (straight on and
+    turned towards the goal) those in the mate's own cell whose path from the ball clears every
+    opponent by twice ``blocked``; the one furthest up. None when there is none."""
     L, W = pitch.half_length, pitch.half_width
-    cells = cell_polygons(np.vstack([pos[mates], seen_opp]), (-L, -W, L, W))
+    bx, by = float(ball[0]), float(ball[1])
+    them = _seen(opp)
+    if not them:
+        return None
+    sites = _seen(own[:, :2]) + them
     best, best_x = None, -math.inf
-    for i in range(len(mates)):
-        if cells[i] is None:
+    for k, (mx, my) in enumerate(np.asarray(own[:, :2], float).tolist()):
+        if k in (carrier, keeper) or not (mx == mx and my == my) or mx <= bx + 0.1:
             continue
-        c = cells[i].mean(axis=0)  # the cell's vertex centroid: inside it (cells are convex)
-        if c[0] <= b[0] + 0.1 or _segment_gap(b, c, seen_opp).min() < 2 * s.blocked:
-            continue
-        if c[0] > best_x:
-            best, best_x = c, float(c[0])
+        gx, gy = L - mx, -my
+        norm = math.hypot(gx, gy) or 1e-9
+        for ux, uy in ((1.0, 0.0), (gx / norm, gy / norm)):
+            px = min(max(mx + s.pass_lead * ux, -L + 0.1), L - 0.1)
+            py = min(max(my + s.pass_lead * uy, -W + 0.1), W - 0.1)
+            mine = (px - mx) ** 2 + (py - my) ** 2
+            if any((px - x) ** 2 + (py - y) ** 2 < mine - 1e-12 for x, y in sites):
+                continue  # not in the mate's cell: someone else gets there first
+            if px > best_x and _gap(bx, by, px, py, them) >= 2 * s.blocked:
+                best, best_x = np.array([px, py]), px
     return best
 
 
@@ -272,9 +287,28 @@ def ball_play(ball, ball_vel, own, opp, pitch: Pitch, *, mode: str = "play_on", 
         else:
             targets[carrier], final[carrier] = _strike(own[carrier], b, v, aim, pitch, s)
         roles[carrier] = "ball"
+    defender = -1
+    if carrier >= 0:
+        field_robots[carrier] = False
+    if s.defender and field_robots.any() and b[0] < 0.0:
+        spot = cover_point(b, pitch, s)
+        cost = np.where(field_robots, np.hypot(own[:, 0] - spot[0], own[:, 1] - spot[1]), np.inf)
+        defender = _sticky(state.defender, cost, s.defender_margin)
+        targets[defender] = (spot[0], spot[1], math.nan)
+        roles[defender] = "defender"
     pinned = np.array([r != "" for r in roles])
     return (BallPlay(pinned, targets, final, tuple(roles), keeper, carrier, aim, passing),
-            BallPlayState(keeper, carrier))
+            BallPlayState(keeper, carrier, defender))
+
+
+def cover_point(b, pitch: Pitch, s: BallPlaySettings) -> tuple[float, float]:
+    """Where the defender stands: on the line from our goal centre to the ball, ``cover`` from
+    the goal, but never nearer the ball than ``cover_gap`` (it blocks, the carrier strikes)."""
+    gx = -pitch.half_length
+    dx, dy = float(b[0]) - gx, float(b[1])
+    dist = math.hypot(dx, dy) or 1e-9
+    r = max(min(s.cover, dist - s.cover_gap), 0.5 * s.cover)
+    return gx + dx / dist * r, dy / dist * r
 
 
 def _poses(own) -> np.ndarray:
