@@ -63,6 +63,7 @@ class BallPlaySettings:
     passes: bool = False  # pass into a free team-mate's cell when every shot is blocked
     pass_lead: float = 0.12  # m ahead of the receiver the pass is aimed
     ball_damping: float = 0.45  # 1/s, the ball's speed-proportional rolling loss (BallSpec.damping)
+    stall_radius: float = 0.05  # m: a carrier this near a target that is no push has stalled
     wait_back: float = 0.3  # m behind the ball the carrier waits at the opponents' restarts
     strike: StrikeParams = field(default_factory=StrikeParams)
 
@@ -262,7 +263,7 @@ def ball_play(ball, ball_vel, own, opp, pitch: Pitch, *, mode: str = "play_on", 
     final = np.zeros(n)
     roles = [""] * n
     keeper = -1
-    if s.keeper:
+    if s.keeper and seen.sum() > 1:  # a lone robot plays the ball
         to_goal = np.where(seen, np.hypot(own[:, 0] + L, own[:, 1]), np.inf)
         keeper = _sticky(state.keeper, to_goal, s.keeper_margin)
         targets[keeper] = keeper_target(b, v, pitch, s)
@@ -325,9 +326,21 @@ def _clears(b, v, pitch: Pitch, s: BallPlaySettings) -> bool:
 
 
 def _strike(pose, b, v, aim, pitch: Pitch, s: BallPlaySettings) -> tuple[tuple[float, float, float], float]:
+    """The strike's next target (:func:`~matchlab.robots.motion.strike_one`) and final speed. A
+    robot already at a round-the-ball point the wall cut short (the ball by a wall) would wait
+    there for ever; it pushes the ball from where it stands instead when that sends the ball
+    at least sideways towards the aim."""
     x, y = float(pose[0]), float(pose[1])
-    tx, ty, th, pushing = strike_one(x, y, float(b[0]), float(b[1]), float(v[0]), float(v[1]), float(aim[0]),
-                                     float(aim[1]), s.strike, (pitch.half_length, pitch.half_width))
+    bx, by = float(b[0]), float(b[1])
+    tx, ty, th, pushing = strike_one(x, y, bx, by, float(v[0]), float(v[1]), float(aim[0]), float(aim[1]), s.strike,
+                                     (pitch.half_length, pitch.half_width))
+    if not pushing and math.hypot(tx - x, ty - y) < s.stall_radius:
+        rx, ry = bx - x, by - y
+        dist = math.hypot(rx, ry) or 1e-9
+        ax, ay = float(aim[0]) - bx, float(aim[1]) - by
+        if rx * ax + ry * ay > 0 and dist < 0.15:
+            ux, uy = rx / dist, ry / dist
+            return (bx + ux * s.strike.through, by + uy * s.strike.through, math.atan2(uy, ux)), s.push_speed
     return (tx, ty, th), (s.push_speed if pushing else s.run_up_speed)
 
 

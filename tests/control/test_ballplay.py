@@ -1,0 +1,145 @@
+"""Ball play (control/ballplay.py): the goalkeeper, the ball carrier and their hysteresis, on the
+simulator's world without a referee (behaviour, counted in frames; no wall-clock time)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from matchlab.control import ControllerSettings, builtin, decide
+from matchlab.control.ballplay import BallPlaySettings, BallPlayState, ball_play, crossing, team_targets
+from matchlab.model.pitch import MIROSOT_PITCH
+from matchlab.robots.league import league
+from matchlab.robots.state import snapshot_for
+from matchlab.sim.world import World
+from matchlab.teams import StationaryTeam, TargetTeam, TeamSetup
+
+from control_frames import random_frames
+
+P = MIROSOT_PITCH
+L, G = P.half_length, P.goal_width / 2
+
+
+def ball_play_team(settings: BallPlaySettings = BallPlaySettings()) -> TargetTeam:
+    """A team driven by ball play alone (no representative): unpinned robots hold."""
+    memo = {"state": BallPlayState()}
+
+    def targets(snap):
+        bp, memo["state"] = ball_play(snap.ball, snap.ball_vel, snap.own, snap.opp, snap.pitch, mode="play_on",
+                                      settings=settings, state=memo["state"])
+        return team_targets(bp, np.full((snap.n, 3), np.nan))
+
+    return TargetTeam(targets, name="ball-play")
+
+
+def play_out(world: World, ours, theirs, frames: int, frame_steps: int = 2):
+    """Step the world ``frames`` camera frames (no referee); (frame, side) of the first goal:
+    side 0 = the ball wholly over our (left) goal line inside the mouth, 1 = theirs; None."""
+    lg = world.league
+    frame_s = world.step_s * frame_steps
+    for side, team in ((0, ours), (1, theirs)):
+        team.reset(TeamSetup(n=lg.robots_per_team, pitch=lg.pitch, robot=lg.robot, frame_s=frame_s, seed=side))
+    r = lg.ball.radius
+    for i in range(frames):
+        st = world.state()
+        bx, by = st.ball
+        if abs(by) < G and abs(bx) > L + r:
+            return i, 0 if bx < 0 else 1
+        for side, team in ((0, ours), (1, theirs)):
+            snap = snapshot_for(side, st, frame=i, mode="play_on", taker=-1, score=(0, 0), pitch=lg.pitch)
+            world.command(side, team(snap))
+        world.step(frame_steps)
+    return None
+
+
+def shot_world(keeper_y: float | None) -> World:
+    """A 2 v 2 world, everyone far off but our keeper (at our goal, or parked away when None), and
+    the ball struck from (0.3, 0.25) at our goal's centre at 2 m/s."""
+    w = World(league("mirosot", robots=2))
+    w.place_team(1, [(0.8, 0.7, 0.0), (0.8, -0.7, 0.0)])
+    w.place_team(0, [(-L + 0.06, keeper_y, math.pi / 2) if keeper_y is not None else (-0.2, -0.8, 0.0),
+                     (0.6, -0.8, 0.0)])
+    d = np.array([-L - 0.3, -0.25])
+    w.place_ball(0.3, 0.25, *(2.0 * d / np.hypot(*d)))
+    return w
+
+
+def test_the_shot_scores_on_an_empty_pitch_without_a_keeper():
+    goal = play_out(shot_world(None), StationaryTeam(), StationaryTeam(), 200)
+    assert goal is not None and goal[1] == 0
+
+
+def test_the_goalkeeper_stops_a_shot_on_an_empty_pitch():
+    # our far robot is the carrier and stays where it is for the first frames; the keeper, off
+    # centre on the far post's side, must move to where the predicted path crosses its line
+    ours = ball_play_team(BallPlaySettings(defender=False))
+    w = shot_world(-0.15)
+    goal = play_out(w, ours, StationaryTeam(), 200)
+    assert goal is None or goal[1] == 1  # not in our net (the carrier may score at the other end)
+    assert w.state().ball[0] > -L
+
+
+def test_the_predicted_path_crosses_the_keepers_line_where_the_ball_goes():
+    # 2 m/s at the goal centre from (0.3, 0.25): the speed-proportional loss leaves it reaching the line
+    d = np.array([-L - 0.3, -0.25])
+    v = 2.0 * d / np.hypot(*d)
+    y, t = crossing((0.3, 0.25), v, -L, P, 0.45, 3.0)
+    assert y == pytest.approx(0.0, abs=1e-9) and 0.7 < t < 1.2
+    assert crossing((0.3, 0.25), -v, -L, P, 0.45, 3.0) is None  # rolling away
+
+
+def test_a_lone_controlled_robot_scores_against_a_stationary_team_within_40_seconds():
+    w = World(league("mirosot", robots=1))
+    w.place_team(1, [(L - 0.06, 0.0, math.pi / 2)])  # their robot stands in its goal mouth
+    w.place_team(0, [(-0.6, 0.4, 0.0)])
+    w.place_ball(0.0, 0.0)
+    goal = play_out(w, ball_play_team(), StationaryTeam(), 1250)  # 40 s of 32 ms frames
+    assert goal is not None and goal[1] == 1
+
+
+def test_two_robots_at_equal_distance_do_not_swap_the_ball():
+    # robots 1 and 2 mirror each other about the ball's line; vision noise of a millimetre
+    # alternates which one is nearer every frame
+    state, carriers = BallPlayState(), []
+    opp = np.array([[0.9, 0.6, 0.0]] * 5)
+    for k in range(60):
+        e = 0.001 * (-1) ** k
+        own = np.array([[-L + 0.05, 0.0, 0.0], [-0.3, 0.3 + e, 0.0], [-0.3, -0.3 - e, 0.0],
+                        [-0.9, 0.7, 0.0], [-0.9, -0.7, 0.0]])
+        bp, state = ball_play((0.0, 0.0), (0.0, 0.0), own, opp, P, state=state)
+        carriers.append(bp.carrier)
+    assert set(carriers) == {carriers[0]} and carriers[0] in (1, 2)
+    assert bp.keeper == 0 and bp.roles[0] == "goalkeeper" and bp.roles[carriers[0]] == "ball"
+
+
+def test_the_ball_goes_to_another_robot_once_it_is_clearly_sooner_there():
+    state = BallPlayState(keeper=0, carrier=1)
+    own = np.array([[-L + 0.05, 0.0, 0.0], [-0.6, 0.6, 0.0], [0.05, 0.0, 0.0], [-0.9, 0.7, 0.0], [-0.9, -0.7, 0.0]])
+    bp, state = ball_play((0.2, 0.0), (0.0, 0.0), own, np.full((5, 3), np.nan), P, state=state)
+    assert bp.carrier == 2 and state.carrier == 2
+
+
+@pytest.mark.parametrize("settings", [ControllerSettings(), ControllerSettings.thesis()], ids=["ours", "thesis"])
+def test_decide_with_none_pinned_is_decide_without_the_stage(settings):
+    fs = random_frames(40, seed=11)
+    st = builtin(3)
+    a = b = None
+    for ball, home, away in zip(fs.ball, fs.home, fs.away):
+        da, a = decide(st, P, ball, home, away, settings=settings, state=a)
+        db, b = decide(st, P, ball, home, away, settings=settings, state=b, pinned=np.zeros(5, dtype=bool))
+        assert np.array_equal(da.targets, db.targets, equal_nan=True)
+        assert np.array_equal(da.counts, db.counts) and np.array_equal(da.met, db.met)
+        assert np.array_equal(a.targets, b.targets, equal_nan=True) and a.plan == b.plan and db.pinned is None
+
+
+def test_pinned_robots_hold_and_count_where_they_stand():
+    fs = random_frames(30, seed=12)
+    st, state = builtin(1), None
+    pins = np.array([True, True, False, False, False])
+    for ball, home, away in zip(fs.ball, fs.home, fs.away):
+        d, state = decide(st, P, ball, home, away, state=state, pinned=pins)
+        assert np.array_equal(d.targets[pins], home[pins]) and not d.placed[pins].any() and d.placed[~pins].all()
+        sig = d.model.evaluate(d.targets)[0]  # every robot where the decision leaves it
+        assert np.array_equal(d.counts, sig.sum(axis=0))
