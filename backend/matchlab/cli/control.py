@@ -152,6 +152,8 @@ def match(
     aim: Aim = None,
     place: Place = None,
     switch_zone: SwitchZone = None,
+    ball_play: Annotated[Optional[bool], typer.Option("--ball-play/--no-ball-play", help="goalkeeper, ball carrier "
+                         "and defender before the rebuild (default: on with ours, off with the thesis's methods)")] = None,
     store: Annotated[bool, typer.Option("--store", help="store the match and the controller's track")] = False,
     out: Annotated[Optional[Path], typer.Option(help="write the tracking log (F.jsonl)")] = None,
     live: Annotated[Optional[str], typer.Option(help="publish to this live channel of the running service")] = None,
@@ -175,7 +177,8 @@ def match(
     try:
         with progress_bar("simulating", enabled=not as_json) as update:
             cm = control.play(st, settings, cfg, progress=update,
-                              live=pub.send if pub is not None and pub.connected else None)
+                              live=pub.send if pub is not None and pub.connected else None,
+                              ball=control.ball_play_for(method, ball_play))
     finally:
         if pub is not None:
             pub.close()

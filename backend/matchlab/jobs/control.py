@@ -15,6 +15,8 @@ class ControlMatchParams(BaseModel):
     targets: str | None = Field(None, description="delaunay or segments (overrides the method's)")
     hysteresis: bool | None = None
     predict: float | None = Field(None, ge=0, le=1, description="s of ball prediction")
+    ball_play: bool | None = Field(None, description="goalkeeper, ball carrier and defender before the rebuild "
+                                                     "(default: on with ours, off with the thesis's methods)")
     opponent: str = Field("role", description="role, random or stationary")
     seed: int = 0
     minutes: float = Field(10.0, gt=0, le=60, description="whole match, two halves")
@@ -82,7 +84,8 @@ def _run(ctx, p: ControlMatchParams) -> JobOutput:
         ctx.progress(0.0, pub.error)
     try:
         cm = control.play(strategy, settings, cfg, progress=lambda f: ctx.progress(0.95 * f, "simulating"),
-                          live=pub.send if pub is not None and pub.connected else None)
+                          live=pub.send if pub is not None and pub.connected else None,
+                          ball=control.ball_play_for(p.method, p.ball_play))
     finally:
         if pub is not None:
             pub.close()
