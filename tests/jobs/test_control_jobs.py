@@ -21,3 +21,21 @@ def test_control_match_parameters_are_checked(client):
                          ({"minutes": 0}, "greater than 0")):
         r = client.post("/api/jobs", json={"kind": "control-match", "params": params})
         assert r.status_code == 422 and text in str(r.json()["detail"]), (params, r.text)
+
+
+def test_control_tournament_job_plays_every_pairing_and_keeps_its_table(client, worker):
+    done = run_job(client, "control-tournament", timeout=300, teams=["2"], versus=["stationary"], seeds=2,
+                   minutes=0.2)
+    rows = done["result"]["pairings"]
+    assert [(r["home"], r["away"], r["played"]) for r in rows] == [("2", "stationary", 2)]
+    r = rows[0]
+    assert r["won"] + r["drawn"] + r["lost"] == 2 and r["seeds"] == [0, 1]
+    assert r["goal_difference_95"][0] <= r["goal_difference_mean"] <= r["goal_difference_95"][1]
+    assert {x["play"] for x in r["home_table_5_6"]} <= {"IN HOME", "IN AWAY"}
+
+
+def test_control_tournament_parameters_are_checked(client):
+    for params, text in (({"teams": ["9x"]}, "unknown team"), ({"teams": ["2"]}, "at least two teams"),
+                         ({"seeds": 0}, "greater than or equal to 1"), ({"method": "best"}, "unknown method")):
+        r = client.post("/api/jobs", json={"kind": "control-tournament", "params": params})
+        assert r.status_code == 422 and text in str(r.json()["detail"]), (params, r.text)

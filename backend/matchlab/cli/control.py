@@ -5,6 +5,7 @@
     matchlab control match --strategy 3 --seed 0 --minutes 10 [--method thesis] [--store]
     matchlab control evaluate --frames 1000 [--simulate --minutes 10]     Table 5.6
     matchlab control strategy --analysis 4 --hub 17 [--analysis 5 --hub 3]   a strategy from hubs
+    matchlab control tournament --teams 1,2,3,4,5,role,random,stationary --seeds K --minutes M [--versus role]
 
 ``--method ours`` (exact selection on segment targets with hysteresis) or ``thesis`` (Listing
 5.4's greedy on Listing 5.2's Delaunay targets); ``--selection``, ``--targets``,
@@ -281,6 +282,55 @@ def strategy(
             typer.echo(f"    note: {note}")
 
 
+def tournament(
+    teams: Annotated[str, typer.Option(help="comma-separated: 1-5, stored:ID, role, random, stationary")] =
+    "1,2,3,4,5,role,random,stationary",
+    versus: Annotated[Optional[str], typer.Option(help="only each of TEAMS (home) against each of these")] = None,
+    seeds: Annotated[int, typer.Option(min=1, max=100, help="matches per ordered pairing, seeds 0..K-1")] = 3,
+    minutes: Annotated[float, typer.Option(help="length of each match")] = 10.0,
+    method: Method = "ours",
+    workers: Annotated[int, typer.Option(min=1, help="processes to play matches in")] = 1,
+    as_json: Json = False,
+):
+    """Every ordered pairing of brains plays K seeds: W/D/L, goals, the mean goal difference
+    with its 95 % interval, and Table 5.6 for the controlled teams (thesis further work 3)."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    from matchlab.cli.output import progress
+    from matchlab.services import brains
+    from matchlab.services.control import METHODS
+
+    if method not in METHODS:
+        raise AnalysisError(f"unknown method {method!r} ({', '.join(METHODS)})")
+    names = brains.check_teams([t for t in teams.split(",") if t.strip()])
+    against = brains.check_teams([t for t in versus.split(",") if t.strip()]) if versus else None
+    if any(t.startswith("stored:") for t in names + (against or [])):
+        with _session() as s:
+            strategies = brains.resolve(names + (against or []), s)
+    else:
+        strategies = brains.resolve(names + (against or []))
+    total = brains.tournament_size(names, seeds, against)
+    bar = (lambda it: progress(it, "matches", total=total)) if not as_json else None
+    kw = dict(seeds=seeds, minutes=minutes, strategies=strategies, versus=against, method=method, progress=bar)
+    if workers > 1:
+        with ProcessPoolExecutor(workers) as ex:
+            result = brains.tournament(names, map=ex.map, **kw)
+    else:
+        result = brains.tournament(names, **kw)
+    if as_json:
+        echo_json(result)
+        return
+    typer.echo(f"{'home':<12}{'away':<12}{'P':>4}{'W':>4}{'D':>4}{'L':>4}{'GF':>5}{'GA':>5}{'GD mean [95 %]':>24}"
+               "   Table 5.6 (home: % frames / % variables)")
+    for r in result["pairings"]:
+        lo, hi = r["goal_difference_95"]
+        t56 = "  ".join(f"{x['play']} {x['frames_reproduced']:.1f}/{x['variables_met']:.1f}"
+                        for x in r.get("home_table_5_6", []))
+        typer.echo(f"{r['home']:<12}{r['away']:<12}{r['played']:>4}{r['won']:>4}{r['drawn']:>4}{r['lost']:>4}"
+                   f"{r['goals_for']:>5}{r['goals_against']:>5}{r['goal_difference_mean']:>+9.2f} [{lo:+.2f}, {hi:+.2f}]"
+                   f"   {t56}")
+
+
 def register(app: typer.Typer) -> None:
     control_app = typer.Typer(help="The representative controller (thesis ch. 5).", no_args_is_help=True)
     app.add_typer(control_app, name="control")
@@ -289,3 +339,4 @@ def register(app: typer.Typer) -> None:
     command(control_app, match, "match")
     command(control_app, evaluate, "evaluate")
     command(control_app, strategy, "strategy")
+    command(control_app, tournament, "tournament")

@@ -104,3 +104,68 @@ register(JobKind(name="control-match", params=ControlMatchParams, run=_run, time
                  time_limit=lambda p: 120 + 90 * p.minutes,
                  description="the representative controller (thesis ch. 5) drives one simulated Mirosot team "
                              "against another; stored with its track and scored as Table 5.6"))
+
+
+class ControlTournamentParams(BaseModel):
+    teams: list[str] = Field(default_factory=lambda: ["1", "2", "3", "4", "5", "role", "random", "stationary"],
+                             min_length=1, max_length=12, description="1-5, stored:ID, role, random, stationary")
+    versus: list[str] | None = Field(None, max_length=8, description="only each of teams (home) against each of these")
+    seeds: int = Field(3, ge=1, le=100, description="matches per ordered pairing, seeds 0..K-1")
+    minutes: float = Field(10.0, gt=0, le=60)
+    method: str = Field("ours", description="ours (with ball play) or thesis")
+
+    @field_validator("teams", "versus")
+    @classmethod
+    def _teams(cls, v):
+        from matchlab.errors import MatchlabError
+        from matchlab.services.brains import check_teams
+
+        if v is None:
+            return v
+        try:
+            return check_teams(v)
+        except MatchlabError as exc:
+            raise ValueError(str(exc)) from None
+
+    @field_validator("method")
+    @classmethod
+    def _method(cls, v: str) -> str:
+        return ControlMatchParams._method(v)
+
+    @model_validator(mode="after")
+    def _pairs(self):
+        from matchlab.services.brains import pairings
+
+        if not pairings(self.teams, self.versus):
+            raise ValueError("teams: a tournament needs at least two teams (or a versus list)")
+        return self
+
+
+def _pairs(p: ControlTournamentParams) -> int:
+    from matchlab.services.brains import pairings
+
+    return len(pairings(p.teams, p.versus))
+
+
+def _run_tournament(ctx, p: ControlTournamentParams) -> JobOutput:
+    from matchlab.services import brains
+
+    names = p.teams + (p.versus or [])
+    if any(t.startswith("stored:") for t in names):
+        with ctx.session() as s:
+            strategies = brains.resolve(names, s)
+    else:
+        strategies = brains.resolve(names)
+    result = brains.tournament(p.teams, seeds=p.seeds, minutes=p.minutes, strategies=strategies, versus=p.versus,
+                               method=p.method,
+                               map=lambda fn, items: ctx.map(fn, list(items), label="matches", stop=0.98))
+    return JobOutput(summary={"pairings": result["pairings"]},
+                     write=lambda session: brains.store_tournament(session, p.model_dump(mode="json"), result))
+
+
+register(JobKind(name="control-tournament", params=ControlTournamentParams, run=_run_tournament,
+                 time_limit_s=12 * 3600,
+                 time_limit=lambda p: 120 + 90 * p.minutes * p.seeds * max(1, _pairs(p)),
+                 description="tournament between brains: controlled strategies (with ball play), the role-based "
+                             "team and others; per pairing W/D/L, goals, mean goal difference with 95 % interval "
+                             "and Table 5.6 for the controlled teams"))
