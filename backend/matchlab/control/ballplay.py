@@ -63,6 +63,7 @@ class BallPlaySettings:
     passes: bool = False  # pass into a free team-mate's cell when every shot is blocked
     pass_lead: float = 0.12  # m ahead of the receiver the pass is aimed
     ball_damping: float = 0.45  # 1/s, the ball's speed-proportional rolling loss (BallSpec.damping)
+    keep_out: float = 0.05  # m round our goal area no robot but the keeper enters (0 or less: no rule)
     stall_radius: float = 0.05  # m: a carrier this near a target that is no push has stalled
     wait_back: float = 0.3  # m behind the ball the carrier waits at the opponents' restarts
     strike: StrikeParams = field(default_factory=StrikeParams)
@@ -312,6 +313,23 @@ def cover_point(b, pitch: Pitch, s: BallPlaySettings) -> tuple[float, float]:
     return gx + dx / dist * r, dy / dist * r
 
 
+def keep_out(xy: np.ndarray, pitch: Pitch, margin: float) -> np.ndarray:
+    """(n, 2) points, those inside our goal area grown by ``margin`` moved to its nearest edge:
+    robots crowding the goal mouth push the ball in as often as out (only the keeper goes in)."""
+    out = np.array(xy, dtype=float, copy=True).reshape(-1, 2)
+    if margin <= 0 or pitch.goal_area_length <= 0:
+        return out
+    x_edge = -pitch.half_length + pitch.goal_area_length + margin
+    y_edge = pitch.goal_area_width / 2 + margin
+    with np.errstate(invalid="ignore"):
+        inside = (out[:, 0] < x_edge) & (np.abs(out[:, 1]) < y_edge)
+        to_front = (x_edge - out[:, 0]) <= (y_edge - np.abs(out[:, 1]))
+    out[inside & to_front, 0] = x_edge
+    side = inside & ~to_front
+    out[side, 1] = np.where(out[side, 1] >= 0, y_edge, -y_edge)
+    return out
+
+
 def _poses(own) -> np.ndarray:
     """(n, 3) poses from (n, 3) or (n, 2) positions (heading NaN: unknown)."""
     a = np.asarray(own, float)
@@ -344,9 +362,11 @@ def _strike(pose, b, v, aim, pitch: Pitch, s: BallPlaySettings) -> tuple[tuple[f
     return (tx, ty, th), (s.push_speed if pushing else s.run_up_speed)
 
 
-def team_targets(play: BallPlay, placed: np.ndarray) -> np.ndarray:
+def team_targets(play: BallPlay, placed: np.ndarray, pitch: Pitch | None = None, margin: float = 0.0) -> np.ndarray:
     """(n, 4) x, y, heading, final speed for the whole team: ball play's rows where it pins a
-    robot, the representative's ``placed`` (n, 2) or (n, 3) targets for the others (speed 0)."""
+    robot, the representative's ``placed`` (n, 2) or (n, 3) targets for the others (speed 0).
+    With ``pitch`` and ``margin`` > 0 every target but the keeper's is kept out of our goal
+    area (:func:`keep_out`)."""
     placed = np.asarray(placed, float)
     n = len(play.pinned)
     out = np.full((n, 4), np.nan)
@@ -354,4 +374,12 @@ def team_targets(play: BallPlay, placed: np.ndarray) -> np.ndarray:
     out[:, : placed.shape[1]] = placed[:n]
     out[play.pinned, :3] = play.targets[play.pinned]
     out[play.pinned, 3] = play.final_speed[play.pinned]
+    if pitch is not None and margin > 0:
+        field = np.ones(n, dtype=bool)
+        if play.keeper >= 0:
+            field[play.keeper] = False
+        moved = keep_out(out[field, :2], pitch, margin)
+        changed = ~np.isclose(moved, out[field, :2]).all(axis=1) & np.isfinite(moved).all(axis=1)
+        rows = np.flatnonzero(field)[changed]
+        out[rows, :2], out[rows, 3] = moved[changed], 0.0
     return out
