@@ -6,8 +6,9 @@ target per robot out. The thesis's budget is one 33 ms camera frame; our goal is
 
 5 v 5: the frames of simulated Mirosot matches of two role-based teams, in their order (so the
 controller's memory works as in a match), the strategy of each frame cycling through Table 5.1's
-five; each method is timed on the same frames. 11 v 11: frames of a real RoboCup log (105 x 68
-m, 11 a side) with Table 5.1's strategies rewritten for 11 robots (control.hubs.rescaled).
+five; each method is timed on the same frames, and so is the controlled team's whole decision
+(ball play, then ours rebuilding the representative with the robots ball play leaves). 11 v 11:
+frames of a real RoboCup log (105 x 68 m, 11 a side) with Table 5.1's strategies rewritten for 11 robots (control.hubs.rescaled).
 
 The anchor, measured in the same run, is the time of one small numpy call (an add of two
 8-element arrays): the controller is a few hundred of them per frame, so ``p99_in_numpy_calls``
@@ -63,7 +64,7 @@ def timed(strategies, frames, pitch, settings, repeat: int = 1) -> tuple[np.ndar
     states = [ControlState() for _ in strategies]
     block = max(1, len(frames) // len(strategies))  # each strategy on a run of consecutive frames
     wall, cpu, first, ok = np.full(len(frames), np.inf), np.full(len(frames), np.inf), np.zeros(len(frames)), 0
-    for i, (ball, home, away) in enumerate(frames):
+    for i, (ball, home, away, *_) in enumerate(frames):
         j = min(i // block, len(strategies) - 1)
         for k in range(repeat):
             c0 = time.thread_time()
@@ -74,6 +75,35 @@ def timed(strategies, frames, pitch, settings, repeat: int = 1) -> tuple[np.ndar
             if k == 0:
                 first[i] = w
         states[j] = state
+        ok += d.reproduced
+    return wall, cpu, first, ok / len(frames)
+
+
+def timed_ball_play(strategies, frames, pitch, settings, repeat: int = 1):
+    """:func:`timed` for the controlled team's whole decision: ball play (goalkeeper, ball
+    carrier, defender; ``control/ballplay.py``) and then the rebuild by the robots it leaves."""
+    from matchlab.control import ControlState, decide
+    from matchlab.control.ballplay import BallPlaySettings, BallPlayState, ball_play, team_targets
+
+    bs = BallPlaySettings()
+    states = [(ControlState(), BallPlayState()) for _ in strategies]
+    block = max(1, len(frames) // len(strategies))
+    wall, cpu, first, ok = np.full(len(frames), np.inf), np.full(len(frames), np.inf), np.zeros(len(frames)), 0
+    for i, (ball, home, away, ball_vel) in enumerate(frames):
+        j = min(i // block, len(strategies) - 1)
+        cs, ps = states[j]
+        own = np.column_stack([home, np.zeros(len(home))])
+        for k in range(repeat):
+            c0 = time.thread_time()
+            t0 = time.perf_counter()
+            bp, ps2 = ball_play(ball, ball_vel, own, away, pitch, settings=bs, state=ps)
+            d, cs2 = decide(strategies[j], pitch, ball, home, away, settings=settings, state=cs, pinned=bp.pinned)
+            team_targets(bp, d.targets, pitch, bs.keep_out)
+            w = time.perf_counter() - t0
+            wall[i], cpu[i] = min(wall[i], w), min(cpu[i], time.thread_time() - c0)
+            if k == 0:
+                first[i] = w
+        states[j] = (cs2, ps2)
         ok += d.reproduced
     return wall, cpu, first, ok / len(frames)
 
@@ -95,7 +125,7 @@ def mirosot_frames(n: int, seed: int):
     while len(out) < n:
         m = run_match(MatchConfig(home="role", away="role", minutes=max(1.0, n * 0.032 / 60 * 1.3), seed=seed + k))
         for i in np.flatnonzero(play_on(m)):
-            out.append((m.ball[i], m.players[i, 0], m.players[i, 1]))
+            out.append((m.ball[i], m.players[i, 0], m.players[i, 1], m.ball_vel[i]))
         k += 1
     return out[:n], m.pitch
 
@@ -134,6 +164,8 @@ def main(argv: list[str]) -> int:
           f"({len(frames) // 5} frames each in turn)")
     for label, kw in METHODS.items():
         report(label, *timed(strategies, frames, pitch, ControllerSettings(**kw), a.repeat), anchor)
+    report("ours + ball play (the controlled team)", *timed_ball_play(strategies, frames, pitch, ControllerSettings(),
+                                                                       a.repeat), anchor)
     if not a.no_11:
         frames, pitch, source = robocup_frames(max(50, a.frames // 5))
         if frames is None:
