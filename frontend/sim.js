@@ -44,15 +44,22 @@ function resultCell(j) {
     return `${r.score[0]} – ${r.score[1]}; passes ${e.map(t => t.passes).join(" / ")}`;
   }
   if (j.kind === "sim-tournament" && r.table) return "winner " + r.table[0].team;
+  if (j.kind === "control-tournament" && r.pairings) {
+    const p = r.pairings;
+    return `${p.length} pairings; ${p.reduce((a, x) => a + x.goals_for, 0)} – ${p.reduce((a, x) => a + x.goals_against, 0)} (home – away)`;
+  }
   return "";
 }
 async function load() {
   try {
-    const jobs = [...await api("/api/jobs?kind=sim-match&limit=50"), ...await api("/api/jobs?kind=sim-tournament&limit=50")]
+    const jobs = [...await api("/api/jobs?kind=sim-match&limit=50"), ...await api("/api/jobs?kind=sim-tournament&limit=50"),
+                  ...await api("/api/jobs?kind=control-tournament&limit=50")]
       .sort((a, b) => b.id - a.id);
     fill($("#jobs tbody"), jobs.map(j => {
       const p = j.params, r = j.result || {};
-      const teams = j.kind === "sim-match" ? `${p.home} v ${p.away} (seed ${p.seed}, ${p.minutes} min)` : (p.teams || []).join(", ");
+      const teams = j.kind === "sim-match" ? `${p.home} v ${p.away} (seed ${p.seed}, ${p.minutes} min)`
+        : j.kind === "control-tournament" ? `${(p.teams || []).join(", ")}${p.versus ? " v " + p.versus.join(", ") : ""} (${p.seeds} seeds, ${p.minutes} min)`
+        : (p.teams || []).join(", ");
       const link = r.match_id ? h("a", { class: "open-match", href: `/match.html?id=${encodeURIComponent(r.match_id)}` }, "open the match")
         : r.game_run_id ? h("a", { href: "#", dataset: { run: r.game_run_id } }, "table") : null;
       return h("tr", {}, h("td", {}, j.id), h("td", {}, j.kind), h("td", {}, teams), h("td", {}, j.status),
@@ -68,6 +75,17 @@ $("#jobs").addEventListener("click", async ev => {
   const r = await api(`/api/games/${encodeURIComponent(id)}`);
   $("#detail").hidden = false;
   $("#detail-title").textContent = `Tournament #${r.id}`;
+  if (r.results.pairings) {  // control-tournament: one row per ordered pairing (home = left)
+    const t56 = rows => (rows || []).map(x => `${x.play} ${x.frames_reproduced} / ${x.variables_met}`).join("; ");
+    fill($("#detail-table"), table(["home", "away", "P", "W", "D", "L", "GF", "GA", "GD mean", "95 %",
+                                    "Table 5.6 home (% frames / % variables)"],
+      r.results.pairings.map(x => [x.home, x.away, x.played, x.won, x.drawn, x.lost, x.goals_for, x.goals_against,
+                                   x.goal_difference_mean.toFixed(2),
+                                   `${x.goal_difference_95[0].toFixed(2)} – ${x.goal_difference_95[1].toFixed(2)}`,
+                                   t56(x.home_table_5_6)]),
+      i => i > 1 && i < 10));
+    return;
+  }
   fill($("#detail-table"), table(["team", "P", "W", "D", "L", "GF", "GA", "Pts", "passes"],
     r.results.table.map(t => [t.team, t.played, t.won, t.drawn, t.lost, t.goals_for, t.goals_against, t.points, t.passes]),
     i => i > 0));
