@@ -14,7 +14,8 @@ from matchlab.model.pitch import MIROSOT_PITCH
 from matchlab.robots.league import league
 from matchlab.robots.state import snapshot_for
 from matchlab.sim.world import World
-from matchlab.teams import StationaryTeam, TargetTeam, TeamSetup
+from matchlab.robots.decision import decision
+from matchlab.teams import BrainTeam, TeamSetup, make_team
 
 from control_frames import random_frames
 
@@ -22,16 +23,30 @@ P = MIROSOT_PITCH
 L, G = P.half_length, P.goal_width / 2
 
 
-def ball_play_team(settings: BallPlaySettings = BallPlaySettings()) -> TargetTeam:
-    """A team driven by ball play alone (no representative): unpinned robots hold."""
-    memo = {"state": BallPlayState()}
+class BallPlayBrain:
+    """Ball play alone (no representative): robots it does not pin stop."""
 
-    def targets(snap):
-        bp, memo["state"] = ball_play(snap.ball, snap.ball_vel, snap.own, snap.opp, snap.pitch, mode="play_on",
-                                      settings=settings, state=memo["state"])
-        return team_targets(bp, np.full((snap.n, 3), np.nan))
+    name = "ball-play"
 
-    return TargetTeam(targets, name="ball-play")
+    def __init__(self, settings: BallPlaySettings = BallPlaySettings()):
+        self.settings = settings
+
+    def reset(self, setup: TeamSetup) -> None:
+        self.state = BallPlayState()
+
+    def decide(self, snap):
+        bp, self.state = ball_play(snap.ball, snap.ball_vel, snap.own, snap.opp, snap.pitch, mode="play_on",
+                                   settings=self.settings, state=self.state)
+        out = team_targets(bp, np.full((snap.n, 3), np.nan))
+        return decision(out[:, :3], final_speed=out[:, 3], roles=bp.roles)
+
+
+def ball_play_team(settings: BallPlaySettings = BallPlaySettings()) -> BrainTeam:
+    return BrainTeam(BallPlayBrain(settings))
+
+
+def StationaryTeam():
+    return make_team("stationary")
 
 
 def play_out(world: World, ours, theirs, frames: int, frame_steps: int = 2):

@@ -18,6 +18,7 @@ stops the robots (the watchdog's "controller error").
 from __future__ import annotations
 
 from matchlab.control import ControllerSettings, Strategy, builtin
+from matchlab.control.ballplay import BallPlaySettings
 from matchlab.lab import LabError
 from matchlab.robots.team import Brain
 from matchlab.teams import make_brain as builtin_brain
@@ -51,4 +52,4 @@ def make_brain(spec, *, strategy: Strategy | None = None) -> Brain:
         if parsed.kind == "stored":
             raise LabError(f"strategy {parsed}: a stored strategy is loaded from the database first")
         strategy = builtin(parsed.number)
-    return ControllerBrain(strategy, ControllerSettings())
+    return ControllerBrain(strategy, ControllerSettings(), ball=BallPlaySettings())  # ball play as in control match

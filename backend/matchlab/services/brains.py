@@ -92,8 +92,7 @@ def _side(spec: str, task: BrainTask):
     from matchlab.services.control import METHODS, ball_play_for, controlled_team
 
     strategy = Strategy.from_dict(dict(task.strategies)[spec])
-    team, _ = controlled_team(strategy, METHODS[task.method], task.config, ball_play_for(task.method))
-    return team, strategy
+    return controlled_team(strategy, METHODS[task.method], task.config, ball_play_for(task.method)), strategy
 
 
 def play_brain_task(task: BrainTask) -> BrainOutcome:

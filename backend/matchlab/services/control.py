@@ -14,12 +14,13 @@ from __future__ import annotations
 
 import io
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
 from matchlab.concepts.mining.hubs import thin_evidence
 from matchlab.control import ControllerSettings, Strategy
+from matchlab.control.ballplay import BallPlaySettings
 from matchlab.control.evaluate import Reproduction, reproduction
 from matchlab.errors import NotFoundError
 from matchlab.model.frame import Frame
@@ -34,6 +35,16 @@ TRACK_KIND = "control-track"
 # "thesis-full": counted as overvalued at its maximum, the reading the thesis's own Table 5.6 implies
 METHODS = {"ours": ControllerSettings(), "thesis": ControllerSettings.thesis(),
            "thesis-full": ControllerSettings.thesis(greedy_full=True)}
+# ball play (goalkeeper, ball carrier, defender) with our method; the thesis's methods place every
+# robot by the representative, as the thesis's controller does (the reference Table 5.6 compares with)
+BALL_PLAY = {"ours": BallPlaySettings(), "thesis": None, "thesis-full": None}
+
+
+def ball_play_for(method: str, on: bool | None = None) -> BallPlaySettings | None:
+    """Ball play's settings for a match of ``method``: its default (``on`` None), or on/off."""
+    if on is None:
+        return BALL_PLAY.get(method)
+    return BallPlaySettings() if on else None
 
 
 @dataclass(frozen=True, eq=False)
@@ -77,6 +88,7 @@ class ControlledMatch:
     track: ControlTrack
     reproduction: tuple[Reproduction, ...]
     errors: int = 0
+    ball: BallPlaySettings | None = None
 
     @property
     def match(self) -> Match:
@@ -87,6 +99,7 @@ class ControlledMatch:
         live = play_on(self.match)
         s.update({
             "strategy": self.strategy.name, "method": self.settings.method, "settings": self.settings.to_dict(),
+            "ball_play": None if self.ball is None else asdict(self.ball),
             "frames_evaluated": int(live.sum()), "reproduction": [r.to_dict() for r in self.reproduction],
             "targets_met_pct": round(100.0 * float(self.track.decided[live].mean()), 2) if live.any() else None,
             "latency": latency_stats(self.track.latency_s), "controller_errors": self.errors,
@@ -117,14 +130,25 @@ def live_meta(strategy: Strategy, cfg: MatchConfig):
     return replace(meta, team_names=(team_name(strategy), cfg.away))
 
 
+def controlled_team(strategy: Strategy, settings: ControllerSettings, cfg: MatchConfig,
+                    ball: BallPlaySettings | None = None) -> BrainTeam:
+    """A team of :class:`~matchlab.teams.controller.ControllerBrain` for a match of ``cfg`` (either
+    end: the brain sees its own frame), with ball play when ``ball`` is given."""
+    settings = replace(settings, team=0, frame_period=cfg.frame_s)  # the snapshot is in our own frame
+    return BrainTeam(ControllerBrain(strategy, settings, ball=ball), name=team_name(strategy))
+
+
 def play(strategy: Strategy, settings: ControllerSettings, cfg: MatchConfig, *,
-         progress: Callable[[float], None] | None = None, live: Callable[[Frame], None] | None = None) -> ControlledMatch:
+         progress: Callable[[float], None] | None = None, live: Callable[[Frame], None] | None = None,
+         ball: BallPlaySettings | None = None) -> ControlledMatch:
     """Our team (left, defending x < 0) played by :class:`~matchlab.teams.controller.ControllerBrain`
-    with ``strategy`` against ``cfg.away``; every frame's decision kept in the track."""
+    with ``strategy`` against ``cfg.away``; every frame's decision kept in the track. With
+    ``ball`` settings, ball play (:mod:`matchlab.control.ballplay`) pins a goalkeeper, a ball
+    carrier and a defender each frame and the representative is rebuilt by the others."""
     cfg = cfg.checked()
     lg = cfg.make_league()
     settings = replace(settings, team=0, frame_period=cfg.frame_s)  # the snapshot is in our own frame
-    team = BrainTeam(ControllerBrain(strategy, settings), name=team_name(strategy))
+    team = controlled_team(strategy, settings, cfg, ball)
     frames = int(round(cfg.minutes * 60.0 / cfg.frame_s)) + 1
     n = lg.robots_per_team
     targets = np.full((frames, n, 2), np.nan)
@@ -151,11 +175,14 @@ def play(strategy: Strategy, settings: ControllerSettings, cfg: MatchConfig, *,
             live(frame)
 
     name = f"control-{cfg.league}-{team.name}-{settings.method}-v-{cfg.away}-seed{cfg.seed}-{cfg.minutes:g}min.jsonl"
+    extra = {"strategy": strategy.to_dict(), "settings": settings.to_dict()}
+    if ball is not None:  # a thesis-method match stays byte for byte what it was
+        extra["ball_play"] = asdict(ball)
     sim = simulation.simulate(cfg, progress=progress, on_frame=on_frame, home=team, name=name,
-                              extra_meta={"control": {"strategy": strategy.to_dict(), "settings": settings.to_dict()}})
+                              extra_meta={"control": extra})
     T = sim.match.n_frames
     track = ControlTrack(targets[:T], plays[:T], decided[:T], latency[:T])
-    return ControlledMatch(sim, strategy, settings, track, evaluate(strategy, sim.match), errors)
+    return ControlledMatch(sim, strategy, settings, track, evaluate(strategy, sim.match), errors, ball)
 
 
 def stored_forms(cm: ControlledMatch) -> tuple[bytes, bytes]:
@@ -386,7 +413,8 @@ def table_5_6(numbers, methods: dict[str, ControllerSettings], *, frames: int = 
             done += 1
             say(0.2 + 0.8 * done / steps, f"strategy {number}, {name}: controller alone")
             if simulate:
-                cm = play(strategy, settings, MatchConfig(away="role", minutes=minutes, seed=seed))
+                cm = play(strategy, settings, MatchConfig(away="role", minutes=minutes, seed=seed),
+                          ball=BALL_PLAY.get(name))
                 sim[name] = {r.play: r for r in cm.reproduction}
                 done += 1
                 say(0.2 + 0.8 * done / steps, f"strategy {number}, {name}: simulated match")
