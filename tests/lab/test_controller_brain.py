@@ -24,7 +24,11 @@ def test_strategy_3_decides_targets_and_sends_its_overlay(receiver):
         d = rig.loop.view.decision
         assert d.overlay["strategy"] and d.overlay["play"] in ("IN HOME", "IN AWAY")
         assert np.isfinite(d.targets[:, :2]).all() and d.targets.shape == (5, 3)
-        assert d.detail.play == d.overlay["play"] and d.roles == ("shape",) * 5
+        assert d.detail.play == d.overlay["play"]
+        # ball play first (the same brain as control match): a keeper and a carrier, the rest rebuild
+        assert d.roles.count("goalkeeper") == 1 and d.roles.count("ball") == 1
+        assert set(d.roles) <= {"goalkeeper", "ball", "defender", "shape", "hold"}
+        assert d.overlay["ball_play"]["carrier"] == d.roles.index("ball")
         f = frames[-1]
         assert f.control is not None and f.control["play"] == d.overlay["play"]
         # we defend the right goal: the field-frame targets are the controller's turned half a turn
