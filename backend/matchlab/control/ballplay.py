@@ -1,5 +1,5 @@
-"""Ball play: the robots a situation pins to the ball -- a goalkeeper and a ball carrier -- with
-their targets, before the representative is rebuilt by the others.
+"""Ball play: the robots a situation pins to the ball -- a goalkeeper, a ball carrier and a
+defender -- with their targets, before the representative is rebuilt by the others.
 
 The thesis's controller places every robot by the representative (§5.3) and says it "has not
 produced a fully functional football strategy" (§5.4); its further work 10 asks for short-term
@@ -17,9 +17,13 @@ we defend x = -L) and the state the previous frame left in, a :class:`BallPlay` 
   until another is ``switch_margin`` s sooner, so two robots at equal distance never swap):
   intercepts where the ball will be, gets behind it on the line to the aim and drives through it
   (:func:`matchlab.robots.motion.strike_one`; robots cannot kick, §2.3.1). The aim is the point
-  of the opponents' goal mouth furthest from every opponent's path (:func:`shot_aim`); when
-  every shot is blocked and a team-mate stands free further up, the aim is a pass into its
-  Voronoi cell (:func:`pass_aim`, :mod:`matchlab.spatial`'s team space).
+  of the opponents' goal mouth furthest from every opponent's path (:func:`shot_aim`); with
+  ``passes`` on, when every shot is blocked and a team-mate stands free further up, the aim is
+  a pass into its Voronoi cell (:func:`pass_aim`, thesis §3.4.1's team space).
+- **Defender** (ball in our half; the robot nearest the spot, kept by a margin): on the line
+  from our goal centre to the ball (:func:`cover_point`).
+- **Only the keeper enters our goal area** (:func:`keep_out`, applied by :func:`team_targets`
+  to every other target, the representative's too): crowding robots push the ball in.
 
 Restarts: at the opponents' kick-off or free kick the carrier waits outside the centre circle.
 """
