@@ -9,7 +9,9 @@ import numpy as np
 import pytest
 
 from matchlab.control import ControllerSettings, builtin, decide
-from matchlab.control.ballplay import BallPlaySettings, BallPlayState, ball_play, crossing, team_targets
+from matchlab.control.ballplay import (BallPlaySettings, BallPlayState, ball_play, crossing, keep_out,
+                                        team_targets)
+from matchlab.control.controller import remainder
 from matchlab.model.pitch import MIROSOT_PITCH
 from matchlab.robots.league import league
 from matchlab.robots.state import snapshot_for
@@ -158,3 +160,19 @@ def test_pinned_robots_hold_and_count_where_they_stand():
         assert np.array_equal(d.targets[pins], home[pins]) and not d.placed[pins].any() and d.placed[~pins].all()
         sig = d.model.evaluate(d.targets)[0]  # every robot where the decision leaves it
         assert np.array_equal(d.counts, sig.sum(axis=0))
+
+
+def test_only_the_keeper_enters_our_goal_area():
+    # the Mirosot goal area: 0.15 m deep, 0.5 m wide; grown by 5 cm its edges are x = -0.90, |y| = 0.30
+    pts = np.array([[-1.05, 0.05], [-1.0, 0.28], [-0.5, 0.0], [np.nan, np.nan]])
+    out = keep_out(pts, P, 0.05)
+    assert out[0].tolist() == [-0.9, 0.05] and out[1].tolist() == [-1.0, 0.3]
+    assert out[2].tolist() == [-0.5, 0.0] and np.isnan(out[3]).all()
+
+
+def test_the_remainder_asks_the_free_robots_for_what_the_pinned_ones_do_not_give():
+    rep = builtin(1).play("IN HOME")
+    fixed = np.ones(len(rep.requirements), dtype=np.int64)
+    rest = remainder(rep, fixed, 3)
+    for r, q in zip(rep.requirements, rest.requirements):
+        assert q.relation == r.relation and q.robots == min(max(r.robots - 1, 0), 3)
