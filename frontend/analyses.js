@@ -1,5 +1,5 @@
 // The analyses page: abstraction runs, their variables, hubs (filtered, sorted, paged), chance, representatives.
-import { $, api, fill, h, header, showMessage, table } from "/static/app.js";
+import { $, api, fill, h, header, plotLayout, showMessage, table } from "/static/app.js";
 
 header("/analyses.html");
 const THESIS = { single: 0.80, pair: 0.907, triple: 0.939 };  // §4.3.4, Table 4.13
@@ -70,7 +70,8 @@ async function openRun(id) {
   if (sizes.length) Plotly.newPlot("chance", [
       { name: "measured frequency of the most frequent hub", x: sizes, y: sizes.map(k => rep.chance[k].frequency), mode: "markers", type: "scatter" },
       { name: "chance probability", x: sizes, y: sizes.map(k => rep.chance[k].chance_probability), mode: "lines", type: "scatter" }],
-    { paper_bgcolor: "#182029", plot_bgcolor: "#182029", font: { color: "#e6e9ed" }, yaxis: { type: "log", title: "probability" }, xaxis: { title: "hub size" }, margin: { t: 20 } },
+    plotLayout("Most frequent hub against chance, by hub size", "hub size", "probability (log)",
+      { paper_bgcolor: "#182029", plot_bgcolor: "#182029", font: { color: "#e6e9ed" }, yaxis: { type: "log" } }),
     { displaylogo: false, responsive: true });
   else fill($("#chance"), h("div", { class: "empty" }, "Needs the maximal hubs (small corpora)."));
   const reps = await api(`/api/analyses/${id}/representatives`);

@@ -150,3 +150,16 @@ export function plotTheme(extra = {}) {
   for (const a of ["xaxis", "yaxis", "yaxis2"]) if (extra[a]) out[a] = { ...axis, ...extra[a] };
   return out;
 }
+
+// Every plot's layout: a title and both axes named. plotly.js 3+ (the one the plotly pip package
+// ships, served at /vendor/plotly.min.js) ignores plain-string titles, so they are always objects.
+export function plotLayout(title, xTitle, yTitle, extra = {}) {
+  const out = plotTheme(extra);
+  const margin = Object.assign({ l: 60, r: 15, b: 45 }, extra.margin || {});
+  margin.t = Math.max(margin.t ?? 0, 40);
+  out.margin = margin;
+  out.title = { text: plotText(title), x: 0.01, xanchor: "left", font: { size: 14 } };
+  out.xaxis = Object.assign({}, out.xaxis, { title: { text: plotText(xTitle) } });
+  out.yaxis = Object.assign({}, out.yaxis, { title: { text: plotText(yTitle) } });
+  return out;
+}

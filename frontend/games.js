@@ -1,9 +1,10 @@
 // The games page: launch STPG and Voronoi games as jobs, list results, tables and heat maps (thesis chapter 3).
-import { $, api, fill, followJob, h, header, plotText, showMessage, table } from "/static/app.js";
+import { $, api, fill, followJob, h, header, plotLayout, plotText, showMessage, table } from "/static/app.js";
 
 header("/games.html");
 let cat = null;
 const DARK = { paper_bgcolor: "#182029", plot_bgcolor: "#182029", font: { color: "#e6e9ed" }, margin: { t: 40, l: 110, r: 20, b: 80 } };
+const layout = (title, x, y, extra = {}) => plotLayout(title, x, y, Object.assign({}, DARK, extra));
 const CFG = { displaylogo: false, responsive: true };
 
 async function launch(kind, params) {
@@ -50,7 +51,7 @@ function heat(div, title, names, z, fmt) {
   const text = z.map(r => r.map(v => v === null || Number.isNaN(v) ? "" : fmt(v)));
   const labels = names.map(plotText);
   Plotly.newPlot(div, [{ type: "heatmap", x: labels, y: labels, z, text, texttemplate: "%{text}", colorscale: "Viridis", hoverongaps: false }],
-    Object.assign({ title, xaxis: { title: "away strategy" }, yaxis: { title: "home strategy", autorange: "reversed" } }, DARK), CFG);
+    layout(title, "away strategy", "home strategy", { yaxis: { autorange: "reversed" } }), CFG);
 }
 
 async function show(id) {
@@ -74,23 +75,23 @@ async function show(id) {
     Plotly.newPlot("plot-a", [
       { type: "bar", name: "matchlab", x: names, y: rows.map(s => s.mean_pct) },
       { type: "bar", name: "thesis (Table 3.5)", x: names, y: rows.map(s => s.thesis ? s.thesis.mean_pct : null) },
-    ], Object.assign({ title: "Mean area of the home team, %", barmode: "group", yaxis: { range: [0, 100] } }, DARK), CFG);
+    ], layout("Mean area of the home team, %", "strategy", "mean home area %", { barmode: "group", yaxis: { range: [0, 100] } }), CFG);
     Plotly.newPlot("plot-b", rows.map((s, i) => ({ type: "scatter", mode: "lines", line: { shape: "hvh" }, name: names[i],
       x: s.histogram.edges_pct.slice(0, -1).map((e, k) => (e + s.histogram.edges_pct[k + 1]) / 2), y: s.histogram.counts })),
-      Object.assign({ title: "Games ending with the given area (Fig. 3.16)", xaxis: { title: "home area %" }, yaxis: { title: "games" } }, DARK), CFG);
+      layout("Games ending with the given area (Fig. 3.16)", "home area %", "games"), CFG);
   } else if (r.game === "voronoi-rounds") {
     const avg = a => a.slice(1).reduce((x, y) => x + y, 0) / Math.max(a.length - 1, 1);
     fill(out, table(["rank", "strategy", "mean area % over rounds 1..R"],
       res.ranking.map((n, i) => [i + 1, n, avg(res.mean_pct_by_round[res.strategies.indexOf(n)]).toFixed(1)])));
     Plotly.newPlot("plot-a", res.strategies.map((s, i) => ({ type: "scatter", mode: "lines", name: plotText(s), y: res.mean_pct_by_round[i] })),
-      Object.assign({ title: "Home area per round, averaged over opponents and games", xaxis: { title: "round" }, yaxis: { title: "area %" } }, DARK), CFG);
+      layout("Home area per round, averaged over opponents and games", "round", "area %"), CFG);
   } else if (r.game === "stpg") {
     const verdict = res.winner === 0 ? `${res.home} wins` : res.winner === 1 ? `${res.away} wins` : "draw";
     fill(out, h("p", {}, `${res.home} v ${res.away} (seed ${res.seed}): ${verdict} after ${res.end_tick} ticks; final areas ${res.final_area_pct[0]} % / ${res.final_area_pct[1]} %. `,
       r.match_id ? h("a", { class: "button", href: `/match.html?id=${encodeURIComponent(r.match_id)}` }, "replay it") : null));
     const ticks = res.area_pct_by_tick.map((_, i) => i);
     Plotly.newPlot("plot-a", [0, 1].map(t => ({ type: "scatter", mode: "lines", name: plotText(t ? res.away : res.home), x: ticks, y: res.area_pct_by_tick.map(a => a[t]) })),
-      Object.assign({ title: "Area held per tick, %", xaxis: { title: "tick" } }, DARK), CFG);
+      layout("Area held per tick, %", "tick", "area held %"), CFG);
   }
 }
 

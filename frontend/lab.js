@@ -1,7 +1,7 @@
 // The Lab page: connect a vision source and an output, start/stop the strategy, e-stop, drive one
 // robot by hand, and watch the pitch (the live channel "lab", with the controller's overlay), the
 // robots, the loop's timing and its events. Everything from the server is inserted as text.
-import { $, api, fill, h, header, showMessage, token, viewerLink, plotTheme } from "/static/app.js";
+import { $, api, fill, h, header, plotLayout, showMessage, token, viewerLink } from "/static/app.js";
 
 header("/lab.html");
 const msg = $("#msg");
@@ -96,8 +96,8 @@ function pushTiming(age, ctrl, p50, p99) {
   const line = (y, name) => ({ x, y, name, mode: "lines", type: "scatter" });
   Plotly.react($("#timing"), [line(timing.age, "vision age"), line(timing.ctrl, "controller p50"),
     line(timing.p50, "end to end p50"), line(timing.p99, "end to end p99")],
-    plotTheme({ margin: { l: 45, r: 10, t: 10, b: 35 }, xaxis: { title: { text: "s" } },
-      yaxis: { title: { text: "ms" }, rangemode: "tozero" }, legend: { orientation: "h" } }), { displayModeBar: false });
+    plotLayout("Vision age and controller time", "time (s)", "ms", { margin: { l: 45, r: 10, b: 35 },
+      yaxis: { rangemode: "tozero" }, legend: { orientation: "h" } }), { displayModeBar: false });
 }
 
 // -- the pitch, from the live channel ------------------------------------------------------------

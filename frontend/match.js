@@ -1,5 +1,5 @@
 // The match page: facts, viewer links, events timeline and the spatial report (thesis Figs. 3.17-3.18).
-import { $, api, facts, fill, h, header, showMessage, plotText, plotTheme, token, viewerLink } from "/static/app.js";
+import { $, api, facts, fill, h, header, showMessage, plotLayout, plotText, token, viewerLink } from "/static/app.js";
 
 header("/");
 const id = new URLSearchParams(location.search).get("id");
@@ -166,7 +166,8 @@ async function loadEvents() {
       });
     }
   }
-  const layout = plotTheme({ height: 230, margin: { l: 70, r: 10, t: 10, b: 40 }, xaxis: { title: { text: "minutes" } },
+  const layout = plotLayout("Events over the match (click one to open the viewer there)", "minutes", "event", {
+    height: 250, margin: { l: 70, r: 10, b: 40 },
     yaxis: { categoryorder: "array", categoryarray: lanes.map(k => k.replace("_", "-")) }, showlegend: false });
   await Plotly.newPlot("events-plot", traces, layout, { displaylogo: false, responsive: true });
   $("#events-plot").on("plotly_click", ev => {
@@ -202,9 +203,9 @@ async function loadSpace() {
     { type: "scatter", mode: "lines", name: `${plotText(match.teams[0])} area (%)`, x: r.series_frame, y: r.series_left_area_pct, yaxis: "y2", line: { color: COLORS.left, width: 1.5 }, connectgaps: false },
     { type: "scatter", mode: "lines", name: `area shifted back ${lag} frames (best lag, r = ${corr(r.ball_area_corr)})`, x: r.series_frame.map(f => f - lag), y: r.series_left_area_pct, yaxis: "y2", line: { color: COLORS.left, width: 1, dash: "dot" }, visible: "legendonly" },
   ];
-  const seriesLayout = plotTheme({
-    height: 340, margin: { l: 55, r: 55, t: 30, b: 45 }, legend: { orientation: "h", y: 1.12 },
-    xaxis: { title: { text: "cycle" } }, yaxis: { title: { text: "ball x (m)" }, zeroline: true },
+  const seriesLayout = plotLayout("Ball position and team area over time (Fig. 3.18)", "cycle", "ball x (m)", {
+    height: 340, margin: { l: 55, r: 55, t: 60, b: 45 }, legend: { orientation: "h", y: 1.14 },
+    yaxis: { zeroline: true },
     yaxis2: { title: { text: "area (% of pitch)" }, overlaying: "y", side: "right", range: [0, 100], showgrid: false,
               tickmode: "linear", tick0: 0, dtick: 20 },
   });
@@ -212,9 +213,9 @@ async function loadSpace() {
   const centres = edges.slice(0, -1).map((e, i) => (e + edges[i + 1]) / 2);
   const hist = [0, 1].map(s => ({ type: "bar", name: plotText(match.teams[s]), x: centres, y: s ? r.histogram_right : r.histogram_left,
     marker: { color: s ? COLORS.right : COLORS.left } }));
-  const histLayout = plotTheme({ height: 340, barmode: "group", bargap: 0.1, margin: { l: 55, r: 15, t: 30, b: 45 },
-    legend: { orientation: "h", y: 1.12 }, xaxis: { title: { text: "team area (% of pitch)" }, range: [0, 100] },
-    yaxis: { title: { text: "frames" } } });
+  const histLayout = plotLayout("How often each team held how much of the pitch (Fig. 3.17)", "team area (% of pitch)", "frames",
+    { height: 340, barmode: "group", bargap: 0.1, margin: { l: 55, r: 15, t: 60, b: 45 },
+      legend: { orientation: "h", y: 1.14 }, xaxis: { range: [0, 100] } });
   const cfg = { displaylogo: false, responsive: true };
   await Plotly.newPlot("series-plot", series, seriesLayout, cfg);
   await Plotly.newPlot("hist-plot", hist, histLayout, cfg);
