@@ -68,18 +68,32 @@ class SimTournamentParams(SimRules):
         return [_team(t) for t in v]
 
 
+# A watched match waits this long for its first viewer before the kick-off (the simulator page
+# opens the viewer as it launches the job; a viewer opened later joins the match where it is).
+WAIT_FOR_VIEWER_S = 30.0
+
+
 def _run_match(ctx, p: SimMatchParams) -> JobOutput:
     from matchlab.live.publisher import service_publisher
+    from matchlab.robots.clock import RealClock
     from matchlab.services import simulation
 
     cfg = p.config(home=p.home, away=p.away, seed=p.seed)
-    pub = service_publisher(p.live, simulation.channel_meta(cfg)) if p.live else None
+    # Watched, the match is played at real time (one frame every frame_s of the wall clock) and
+    # every frame is published: the viewer sees the match as it is played, not a 10x blur of
+    # one frame in sixteen. Unwatched it runs flat out.
+    pub = service_publisher(p.live, simulation.channel_meta(cfg), max_rate_hz=0.0) if p.live else None
+    watched = pub is not None and pub.connected
     if pub is not None and pub.error:
         ctx.progress(0.0, pub.error)
+    if watched:
+        ctx.progress(0.0, f"waiting up to {WAIT_FOR_VIEWER_S:.0f} s for a viewer of live channel {p.live}")
+        seen = pub.wait_for_viewer(WAIT_FOR_VIEWER_S)
+        ctx.progress(0.0, "a viewer is watching: kick-off" if seen else "no viewer came: playing anyway")
     try:
         sim = simulation.simulate(cfg,
-                                  progress=lambda f: ctx.progress(0.95 * f, "simulating"),
-                                  live=pub.send if pub is not None and pub.connected else None)
+                                  progress=lambda f: ctx.progress(0.95 * f, "playing live" if watched else "simulating"),
+                                  live=pub.send if watched else None, clock=RealClock() if watched else None)
     finally:
         if pub is not None:
             pub.close()
@@ -102,8 +116,8 @@ def _run_tournament(ctx, p: SimTournamentParams) -> JobOutput:
                      write=lambda session: simulation.store_tournament(session, p.model_dump(mode="json"), result))
 
 
-# Sized to the work: a match watched live runs in real time, so a minute of match may take a
-# minute and a half here (the ceilings stay 1 h and 6 h).
+# Sized to the work: a match watched live runs in real time after waiting for its viewer, so a
+# minute of match may take a minute and a half here (the ceilings stay 1 h and 6 h).
 register(JobKind(name="sim-match", params=SimMatchParams, run=_run_match, time_limit_s=3600,
                  time_limit=lambda p: 120 + 90 * p.minutes,
                  description="one simulated Mirosot/VSS match (role-based team of Listing 2.1 and others), "

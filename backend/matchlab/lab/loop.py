@@ -364,7 +364,8 @@ class LabLoop:
         running = self.state == RUNNING and view.decision is not None
         return Frame(t=w.t, ball=w.ball, players=w.robots[..., :2], cycle=self.frames, playmode=self.state,
                      targets=self.field_targets(view.decision) if running else None,
-                     control=field_overlay(view.decision.overlay, self.side) if running else None)
+                     control=field_overlay(view.decision.overlay, self.side) if running else None,
+                     body=w.robots[..., 2])
 
     def _publish(self, now: float) -> None:
         if self.on_frame is None or now - self._published < 1.0 / self.settings.publish_hz:

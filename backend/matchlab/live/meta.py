@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from matchlab.model.colours import RGB, team_colours
 from matchlab.model.frame import FrameFormatError
 from matchlab.model.match import Match
 from matchlab.model.pitch import Pitch, pitch_for
@@ -22,6 +23,7 @@ class ChannelMeta:
     frame_rate_hz: float = 0.0  # nominal rate of the source, 0 when unknown
     source: str = "publish"  # "replay:<match id>" or "publish"
     kickable_distance: float = 0.0  # m, centre to centre; 0 = derive from the pitch size
+    colours: tuple[str, str] | None = None  # (left, right) team colours; None = the league's (model.colours)
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -32,6 +34,7 @@ class ChannelMeta:
             "frame_rate_hz": self.frame_rate_hz,
             "source": self.source,
             "kickable_distance": self.kickable_distance,
+            "colours": list(self.colours or team_colours(self.league, None, self.team_names)),
         }
 
     @classmethod
@@ -47,7 +50,8 @@ class ChannelMeta:
             meta = cls(pitch=pitch, team_names=(str(teams[0]), str(teams[1])),
                        player_ids=(tuple(int(i) for i in ids[0]), tuple(int(i) for i in ids[1])),
                        league=league, frame_rate_hz=float(d.get("frame_rate_hz", 0.0) or 0.0),
-                       source=source, kickable_distance=float(d.get("kickable_distance", 0.0) or 0.0))
+                       source=source, kickable_distance=float(d.get("kickable_distance", 0.0) or 0.0),
+                       colours=_colours(d.get("colours"), league, teams))
         except (TypeError, ValueError, IndexError, KeyError) as exc:
             raise FrameFormatError(f"meta malformed: {exc}") from None
         if not (pitch.length > 0 and pitch.width > 0):
@@ -60,4 +64,17 @@ class ChannelMeta:
         return cls(pitch=m.pitch, team_names=m.team_names,
                    player_ids=(tuple(m.teams[0].player_ids), tuple(m.teams[1].player_ids)),
                    league=m.league, frame_rate_hz=m.frame_rate_hz, source=source,
-                   kickable_distance=m.constants.kickable_distance)
+                   kickable_distance=m.constants.kickable_distance,
+                   colours=team_colours(m.league, m.params, m.team_names))
+
+
+def _colours(given, league: str, teams) -> tuple[str, str] | None:
+    """A publisher's ``colours`` when it names two known, different ones (else the league's)."""
+    if given is None:
+        return None
+    if not isinstance(given, (list, tuple)) or len(given) != 2:
+        raise FrameFormatError("meta: colours must be two colour names [left, right]")
+    named = team_colours(league, {"colours": list(given)})
+    if [str(c).lower() for c in given] != list(named):
+        raise FrameFormatError(f"meta: colours must be two different names of {sorted(RGB)}")
+    return named

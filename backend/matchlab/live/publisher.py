@@ -2,9 +2,12 @@
 
 Used by simulated matches running in a job worker or the CLI, so the viewer shows them while
 they run. Frames are decimated to at most ``max_rate_hz`` per wall-clock second (a simulation
-runs many times faster than real time; subscribers would only drop the surplus). A publisher
-that cannot connect, or loses its connection, says so once in ``error`` and stops sending:
-watching is optional, the match goes on.
+run flat out is many times faster than real time; subscribers would only drop the surplus; a
+watched simulation is paced at real time, and its publisher keeps every frame). A source can
+wait for its first viewer (:meth:`Publisher.wait_for_viewer`: the server says ``watched`` once
+the channel has a subscriber), so what is watched starts at the kick-off. A publisher that
+cannot connect, or loses its connection, says so once in ``error`` and stops sending: watching
+is optional, the match goes on.
 """
 
 from __future__ import annotations
@@ -38,6 +41,24 @@ class Publisher:
     @property
     def connected(self) -> bool:
         return self._ws is not None
+
+    def wait_for_viewer(self, timeout_s: float) -> bool:
+        """Block until the channel has a subscriber (True) or ``timeout_s`` passed (False)."""
+        if self._ws is None:
+            return False
+        deadline = time.monotonic() + timeout_s
+        while (left := deadline - time.monotonic()) > 0:
+            try:
+                msg = json.loads(self._ws.recv(timeout=left))
+            except TimeoutError:
+                return False
+            except Exception as exc:  # the server went away: no viewer will come
+                self.error = f"live channel {self.url}: {type(exc).__name__}: {exc}"
+                self.close()
+                return False
+            if isinstance(msg, dict) and msg.get("type") == "watched":
+                return True
+        return False
 
     def send(self, frame: Frame, *, force: bool = False) -> bool:
         """Publish ``frame`` unless the last one went out less than 1/max_rate_hz ago; True if sent."""

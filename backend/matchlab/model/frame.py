@@ -38,7 +38,9 @@ class Frame:
     ``targets`` (2, N, 2) m or None (where a controller wants each player, thesis §5.3);
     ``control`` None or the controller's overlay of this frame, a JSON-safe dict (active
     representative, regions, candidate targets: :mod:`matchlab.control.overlay`);
-    ``cycle`` the source's frame number; ``seq`` is assigned by the channel on publishing.
+    ``cycle`` the source's frame number; ``seq`` is assigned by the channel on publishing;
+    ``body`` (2, N) rad or None: each player's heading, counter-clockwise from +x (a robot's
+    orientation, a RoboCup player's body direction), NaN where unknown.
     """
 
     t: float
@@ -50,6 +52,7 @@ class Frame:
     targets: np.ndarray | None = None
     seq: int = 0
     control: dict | None = None
+    body: np.ndarray | None = None
 
     @property
     def n_slots(self) -> int:
@@ -73,6 +76,8 @@ class Frame:
             out["targets"] = _slots_to_json(self.targets)
         if self.control is not None:
             out["control"] = self.control
+        if self.body is not None:
+            out["body"] = [[None if not math.isfinite(a) else round(float(a), 4) for a in team] for team in self.body]
         return out
 
     @classmethod
@@ -101,8 +106,11 @@ class Frame:
         control = d.get("control")
         if control is not None and (not isinstance(control, dict) or len(json.dumps(control)) > MAX_CONTROL_BYTES):
             raise FrameFormatError(f"control: expected a JSON object of at most {MAX_CONTROL_BYTES} bytes")
+        body = d.get("body")
+        if body is not None:
+            body = _headings_from_json(body, players.shape[1])
         return cls(t=t, ball=_point(d.get("ball"), "ball"), players=players, cycle=cycle,
-                   playmode=playmode[:64], score=score, targets=targets, control=control)
+                   playmode=playmode[:64], score=score, targets=targets, control=control, body=body)
 
 
 # -- frames of a stored match ---------------------------------------------------------------
@@ -118,20 +126,49 @@ def frame_at(match: Match, position: float) -> Frame:
     position = min(max(float(position), 0.0), T - 1.0)
     i = int(math.floor(position))
     w = position - i
+    body = None
     if w <= 1e-9 or i + 1 >= T:
         ball, players = match.ball[i], match.players[i]
+        if match.body is not None:
+            body = match.body[i]
     else:
         ball = _lerp(match.ball[i], match.ball[i + 1], w)
         players = _lerp(match.players[i], match.players[i + 1], w)
+        if match.body is not None:
+            body = _lerp_angle(match.body[i], match.body[i + 1], w)
     return Frame(t=float(match.t[i] + w * (match.t[min(i + 1, T - 1)] - match.t[i])), ball=ball,
                  players=players, cycle=int(match.frame[i]), playmode=match.playmode_at(i),
-                 score=(int(match.score[i, 0]), int(match.score[i, 1])))
+                 score=(int(match.score[i, 0]), int(match.score[i, 1])), body=body)
 
 
 def _lerp(a: np.ndarray, b: np.ndarray, w: float) -> np.ndarray:
     mixed = a + (b - a) * w
     nearer = b if w >= 0.5 else a
     return np.where(np.isnan(mixed), nearer, mixed)
+
+
+def _lerp_angle(a: np.ndarray, b: np.ndarray, w: float) -> np.ndarray:
+    """Headings turned the short way round from ``a`` to ``b`` (a turn through ±pi is a turn)."""
+    d = np.mod(b - a + np.pi, 2 * np.pi) - np.pi
+    return _lerp(a, a + d, w)
+
+
+def _headings_from_json(v: Any, n: int) -> np.ndarray:
+    if not isinstance(v, (list, tuple)) or len(v) != 2 or not all(isinstance(t, (list, tuple)) for t in v) \
+            or any(len(t) > n for t in v):
+        raise FrameFormatError(f"body: expected two lists of at most {n} headings (rad) or null, as players")
+    out = np.full((2, n), np.nan)
+    for side, team in enumerate(v):
+        for k, a in enumerate(team):
+            if a is None:
+                continue
+            try:
+                out[side, k] = float(a)
+            except (TypeError, ValueError):
+                raise FrameFormatError(f"body[{side}][{k}]: expected a heading in radians or null") from None
+            if not math.isfinite(out[side, k]):
+                raise FrameFormatError(f"body[{side}][{k}]: a heading must be finite")
+    return out
 
 
 # -- JSON helpers -----------------------------------------------------------------------------

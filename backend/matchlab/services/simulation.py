@@ -39,7 +39,8 @@ def log_name(cfg: MatchConfig) -> str:
 
 def live_frame(i: int, st, mode: str, score: tuple[int, int]) -> Frame:
     """The live channel's frame of a simulated state."""
-    return Frame(t=st.t, ball=st.ball, players=st.robots[..., :2], cycle=i, playmode=mode, score=score)
+    return Frame(t=st.t, ball=st.ball, players=st.robots[..., :2], cycle=i, playmode=mode, score=score,
+                 body=st.robots[..., 2])
 
 
 def simulate(cfg: MatchConfig, *, progress: Callable[[float], None] | None = None,

@@ -71,10 +71,13 @@ class ReplayFeed:
 
 class LiveFeed:
     HISTORY = 600  # frames kept for trails
+    # Frames queued for drawing: every frame is drawn while the tab keeps up; a tab that falls
+    # this far behind (a third of a second at 30 Hz) skips its oldest, so it never lags further.
+    QUEUE = 10
 
     def __init__(self, channel: Channel):
         self.channel = channel
-        self.sub: Subscription = channel.subscribe(maxlen=1)  # only the newest frame matters
+        self.sub: Subscription = channel.subscribe(maxlen=self.QUEUE)
         self.last: Frame | None = channel.latest
         self._hist: deque[Frame] = deque(maxlen=self.HISTORY)
 

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 import threading
-import time
 
 from matchlab.errors import MatchlabError
 from matchlab.model.pitch import Pitch
@@ -55,7 +54,6 @@ class ViewerGui:
             self.gui_export_gif = g.add_button("Export GIF")
         self._fit_hooked = False
         self._fit_aspect: float | None = None
-        self._fit_until = 0.0
         self._fit_pitch: Pitch | None = None
         self._connect()
         self._hotkeys()
@@ -159,19 +157,19 @@ class ViewerGui:
     def fit_camera(self, pitch: Pitch) -> None:
         """Look straight down on the whole pitch (screen up = +y, so the left team is on the left).
 
-        The canvas only takes its final size once the docked panel is laid out, so the fit is
-        redone when the client reports a new aspect ratio in its first seconds.
+        The canvas takes its final size only once the docked panel is laid out (seconds after
+        the page opens on software WebGL), and again whenever the window is resized: the fit is
+        redone whenever the client reports a new aspect ratio, so both goals stay in view.
         """
         self._fit_pitch = pitch
-        self._fit_until = time.monotonic() + 5.0
         self._fit(pitch)
         if not self._fit_hooked:
             self._fit_hooked = True
             self.client.camera.on_update(self._refit)
 
     def _refit(self, cam) -> None:
-        if time.monotonic() < self._fit_until and self._fit_aspect is not None \
-                and abs(cam.aspect - self._fit_aspect) > 0.02:
+        if self._fit_pitch is not None and self._fit_aspect is not None and cam.aspect \
+                and abs(cam.aspect - self._fit_aspect) > 0.01:
             self._fit(self._fit_pitch)
 
     def _fit(self, pitch: Pitch) -> None:

@@ -110,30 +110,48 @@ def disc_mesh(segments: int = 24) -> tuple[np.ndarray, np.ndarray]:
 
 
 class TeamLayer(Layer):
-    """One team: its players as discs (one batched node) in the team colour, with their numbers."""
+    """One team: each player a node of its own (disc, rim and heading line as children) moved by
+    its pose, with its number beside it.
 
-    def __init__(self, scene, root: str, side: int, player_ids: tuple[int, ...], n_slots: int, radius: float):
+    Poses, unlike batched-mesh props (applied by the client after the frame is painted), are
+    applied in the client's render loop, where labels read theirs too: numbers, headings and
+    discs move in the same painted frame, and edges (line props, applied before it) with them.
+    The heading line points along the robot's orientation or the RoboCup body direction.
+    """
+
+    def __init__(self, scene, root: str, side: int, player_ids: tuple[int, ...], n_slots: int, radius: float,
+                 rgb=None):
         super().__init__(scene, root)
         self.side, self.n = side, n_slots
         self.radius = radius
         ids = tuple(player_ids) + (0,) * (n_slots - len(player_ids))
         v, f = disc_mesh()
-        rgb = sc.TEAM_RGB[side]
-        self._rim = scene.add_batched_meshes_simple(
-            f"{root}/rims", v, f, np.tile([1.0, 0, 0, 0], (n_slots, 1)), np.zeros((n_slots, 3)),
-            batched_scales=np.zeros(n_slots), batched_colors=darken(rgb, 0.55), material="toon3", lod="off",
-            **_FLAT)
-        self._discs = scene.add_batched_meshes_simple(
-            f"{root}/discs", v, f, np.tile([1.0, 0, 0, 0], (n_slots, 1)), np.zeros((n_slots, 3)),
-            batched_scales=np.zeros(n_slots), batched_colors=rgb, material="toon3", lod="off", **_FLAT)
+        rgb = tuple(rgb or sc.TEAM_RGB[side])
+        disc = (v * radius).astype(np.float32)
+        rim = (v * radius * 1.18).astype(np.float32)
+        rim[:, 2] = -0.005
+        head = np.array([[[0.45 * radius, 0.0, 0.01], [1.1 * radius, 0.0, 0.01]]], dtype=np.float32)
+        self._nodes, self._heads = [], []
+        for k in range(n_slots):
+            name = f"{root}/p{k}"
+            self._nodes.append(scene.add_frame(name, show_axes=False, position=(0.0, 0.0, Z["players"]),
+                                               visible=False))
+            scene.add_mesh_simple(f"{name}/rim", rim, f, color=darken(rgb, 0.55), material="toon3", **_FLAT)
+            scene.add_mesh_simple(f"{name}/disc", disc, f, color=rgb, material="toon3", **_FLAT)
+            self._heads.append(scene.add_line_segments(f"{name}/heading", head, darken(rgb, 0.7),
+                                                       thickness=0.28 * radius, visible=False))
         self._numbers = Layer(scene, f"{root}/numbers")
-        # scene-sized, so a number stays inside its disc at any zoom (labels carry a white box)
+        # scene-sized, so a number stays inside its disc at any zoom (labels carry a white box);
+        # beside the heading line's start, not on it
         self._labels = [scene.add_label(f"{root}/numbers/{ids[k] or k + 1}", str(ids[k] or k + 1),
                                         position=(0.0, 0.0, Z["numbers"]), anchor="center-center",
                                         font_size_mode="scene", font_scene_height=0.75 * radius, visible=False)
                         for k in range(n_slots)]
         self._shown = np.zeros(n_slots, dtype=bool)
+        self._label_shown = np.zeros(n_slots, dtype=bool)
+        self._head_shown = np.zeros(n_slots, dtype=bool)
         self._last = np.full((n_slots, 2), np.nan)
+        self._last_heading = np.full(n_slots, np.nan)
 
     @property
     def numbers_visible(self) -> bool:
@@ -146,23 +164,33 @@ class TeamLayer(Layer):
     def update(self, frame: Frame) -> None:
         pos = frame.players[self.side, : self.n]
         present = ~np.isnan(pos).any(axis=1)
-        xyz = _xyz(np.where(present[:, None], pos, 0.0), Z["players"])
-        scales = np.where(present, self.radius, 0.0).astype(np.float32)
-        self._discs.batched_positions = xyz
-        self._discs.batched_scales = scales
-        rim = xyz.copy()
-        rim[:, 2] -= 0.005
-        self._rim.batched_positions = rim
-        self._rim.batched_scales = scales * 1.18
-        if not self._numbers.visible:
-            return
+        body = None if frame.body is None else frame.body[self.side, : self.n]
+        numbers = self._numbers.visible
         for k in range(self.n):
             if present[k] != self._shown[k]:
-                self._labels[k].visible = bool(present[k])
+                self._nodes[k].visible = bool(present[k])
                 self._shown[k] = present[k]
-            if present[k] and not np.array_equal(self._last[k], pos[k]):
-                self._labels[k].position = (float(pos[k, 0]), float(pos[k, 1]), Z["numbers"])
+            if not present[k]:
+                continue
+            moved = not np.array_equal(self._last[k], pos[k])
+            if moved:
+                self._nodes[k].position = (float(pos[k, 0]), float(pos[k, 1]), Z["players"])
                 self._last[k] = pos[k]
+            h = np.nan if body is None or k >= len(body) else float(body[k])
+            known = bool(np.isfinite(h))
+            if known != self._head_shown[k]:
+                self._heads[k].visible = known
+                self._head_shown[k] = known
+            if known and h != self._last_heading[k]:
+                self._nodes[k].wxyz = (float(np.cos(h / 2)), 0.0, 0.0, float(np.sin(h / 2)))
+                self._last_heading[k] = h
+            if numbers and (moved or not self._label_shown[k]):
+                self._labels[k].position = (float(pos[k, 0]), float(pos[k, 1]), Z["numbers"])
+        if numbers:
+            for k in range(self.n):
+                if present[k] != self._label_shown[k]:
+                    self._labels[k].visible = bool(present[k])
+                    self._label_shown[k] = present[k]
 
 
 class BallLayer(Layer):
@@ -189,9 +217,10 @@ class VoronoiLayer(Layer):
     shade of it for each player), with the cell borders as one line node."""
 
     def __init__(self, scene, root: str, n_slots: int, *, thickness: float, per_player: bool = False,
-                 opacity: float = 0.72):
+                 opacity: float = 0.72, team_rgb=sc.TEAM_RGB):
         super().__init__(scene, root)
         self.n = n_slots
+        self.team_rgb = team_rgb
         self.per_player = per_player
         self.opacity = opacity
         self._meshes: dict[str, object] = {}
@@ -200,7 +229,7 @@ class VoronoiLayer(Layer):
         self._borders = SegmentsNode(scene, f"{root}/borders", Z["borders"], (20, 30, 20), thickness)
 
     def _colour(self, side: int, slot: int | None) -> tuple[int, int, int]:
-        base = lighten(sc.TEAM_RGB[side], 0.15)
+        base = lighten(self.team_rgb[side], 0.15)
         if slot is None:
             return base
         # alternate lighter and darker shades so neighbouring team-mates stay apart
@@ -267,9 +296,9 @@ class DelaunayLayer(Layer):
 class TeamTreeLayer(Layer):
     """Each team's tree: the Delaunay edges joining team-mates, in the team's colour."""
 
-    def __init__(self, scene, root: str, thickness: float):
+    def __init__(self, scene, root: str, thickness: float, team_rgb=sc.TEAM_RGB):
         super().__init__(scene, root)
-        self._teams = [SegmentsNode(scene, f"{root}/{sc_side(s)}", Z["trees"], darken(sc.TEAM_RGB[s], 0.25),
+        self._teams = [SegmentsNode(scene, f"{root}/{sc_side(s)}", Z["trees"], darken(team_rgb[s], 0.25),
                                     thickness) for s in (0, 1)]
 
     def update(self, fs: sc.FrameScene) -> None:
@@ -281,9 +310,10 @@ class TeamTreeLayer(Layer):
 class TrailLayer(Layer):
     """Where each player (and the ball) went in the last seconds, fading with age."""
 
-    def __init__(self, scene, root: str, thickness: float, max_step: float):
+    def __init__(self, scene, root: str, thickness: float, max_step: float, team_rgb=sc.TEAM_RGB):
         super().__init__(scene, root)
         self.max_step = max_step
+        self.team_rgb = team_rgb
         self._players = SegmentsNode(scene, f"{root}/players", Z["trails"], (255, 255, 255), thickness)
         self._ball = SegmentsNode(scene, f"{root}/ball", Z["trails"], (255, 255, 255), thickness * 0.8)
 
@@ -292,7 +322,7 @@ class TrailLayer(Layer):
         if not self.visible:
             return
         segs, side, age = sc.trail_segments(players, self.max_step)
-        team = np.asarray(sc.TEAM_RGB, dtype=np.float64)[side]
+        team = np.asarray(self.team_rgb, dtype=np.float64)[side]
         grass = np.asarray(sc.GRASS_RGB, dtype=np.float64)
         cols = team + (grass - team) * (0.8 * age)[:, None]
         self._players.set(segs, np.repeat(cols[:, None, :], 2, axis=1).astype(np.uint8))
@@ -305,8 +335,9 @@ class TrailLayer(Layer):
 class OwnerLayer(Layer):
     """A ring around the player who has the ball."""
 
-    def __init__(self, scene, root: str, radius: float, thickness: float):
+    def __init__(self, scene, root: str, radius: float, thickness: float, team_rgb=sc.TEAM_RGB):
         super().__init__(scene, root)
+        self.team_rgb = team_rgb
         a = np.linspace(0, 2 * np.pi, 33)
         ring = np.stack([np.cos(a), np.sin(a)], axis=1) * radius
         self._segs = np.stack([ring[:-1], ring[1:]], axis=1)
@@ -323,7 +354,7 @@ class OwnerLayer(Layer):
         x, y = fs.frame.players[side, slot]
         self._ring.position = (float(x), float(y), 0.0)
         if side != self._side:
-            self._ring.colors = np.asarray(lighten(sc.TEAM_RGB[side], 0.6), dtype=np.uint8)
+            self._ring.colors = np.asarray(lighten(self.team_rgb[side], 0.6), dtype=np.uint8)
             self._side = side
         if not self._ring.visible:
             self._ring.visible = True
@@ -332,8 +363,9 @@ class OwnerLayer(Layer):
 class TargetLayer(Layer):
     """Where a controller sends each player (live frames with targets, thesis §5.3)."""
 
-    def __init__(self, scene, root: str, thickness: float):
+    def __init__(self, scene, root: str, thickness: float, team_rgb=sc.TEAM_RGB):
         super().__init__(scene, root)
+        self.team_rgb = team_rgb
         self._lines = SegmentsNode(scene, f"{root}/lines", Z["targets"], (255, 255, 255), thickness)
 
     def update(self, frame: Frame) -> None:
@@ -346,7 +378,7 @@ class TargetLayer(Layer):
         b = frame.targets.reshape(-1, 2)
         ok = ~(np.isnan(a).any(axis=1) | np.isnan(b).any(axis=1))
         side = np.repeat([0, 1], frame.n_slots)[ok]
-        cols = np.asarray([lighten(c, 0.5) for c in sc.TEAM_RGB], dtype=np.uint8)[side]
+        cols = np.asarray([lighten(c, 0.5) for c in self.team_rgb], dtype=np.uint8)[side]
         self._lines.set(np.stack([a[ok], b[ok]], axis=1), np.repeat(cols[:, None, :], 2, axis=1))
 
 

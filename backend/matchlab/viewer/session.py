@@ -16,6 +16,7 @@ from dataclasses import replace
 
 from matchlab.errors import MatchlabError
 from matchlab.live.hub import ChannelClosed, Hub
+from matchlab.model.colours import team_colours, team_rgb
 from matchlab.model.frame import Frame
 from matchlab.model.pitch import Pitch
 from matchlab.viewer import gui, render
@@ -47,6 +48,10 @@ class ViewerSession:
         self._layout: tuple | None = None
         self._choices: dict[str, Selection] = {}
         self.frames_drawn = 0
+        self.live_frames = 0  # frames of live channels drawn (each a new frame of its channel)
+        self.live_last_seq = 0  # the newest of them: its channel's count of frames published then
+        self._pending: Selection | None = None  # a live channel asked for before its source started
+        self._ended = False  # the live channel shown has ended: keep its last frame on screen
         self._drawn_at: deque[float] = deque(maxlen=240)
         self._last_hud = ""
         self.gui = gui.build(self)
@@ -69,12 +74,20 @@ class ViewerSession:
         current = select or self.selection
         labels = list(choices) or ["(no matches stored yet)"]
         self.gui.set_sources(labels, self.label_of(current))
-        if not choices:
+        if select is None and self._pending is not None and self._pending in choices.values():
+            select, self._pending = self._pending, None  # the channel this tab waited for has started
+        if not choices and not (select is not None and select.kind == "live"):
             self.gui.set_hud("**No matches stored yet.** Upload a log on the dashboard (or run "
                              "`matchlab import FILES`), then press *Refresh list*.")
-        if select is not None and select not in choices.values():
+        if select is not None and select.kind == "live" and select not in choices.values():
+            # a simulation launched with "watch it live" opens its viewer before its job starts:
+            # wait for the channel instead of showing some other match
+            self._pending = select
+            self.gui.set_hud(f"**Waiting for live channel `{select.key}`** to start (a queued simulation "
+                             "starts when a worker is free; the match kicks off once this tab watches).")
+        elif select is not None and select not in choices.values():
             self.gui.notify("Not found", f"There is no {select.kind} {select.key!r}; pick one from the list.")
-        elif current is None and choices:
+        elif current is None and choices and self._pending is None and not self._ended:
             self.select(next(iter(choices.values())))
         elif select is not None:
             self.select(select)
@@ -113,6 +126,8 @@ class ViewerSession:
         with self._lock:
             old, self.feed = self.feed, feed
             self._dirty = True
+            self._pending = None
+            self._ended = False
         if isinstance(old, LiveFeed):
             old.close()
         self.gui.on_feed(feed, self.label_of(self.selection))
@@ -162,10 +177,14 @@ class ViewerSession:
                 if draw:
                     self._draw_replay(feed)
             except ChannelClosed:
-                self.gui.notify("Live channel ended", f"{feed.channel.name!r} closed.")  # type: ignore[union-attr]
+                name = feed.channel.name  # type: ignore[union-attr]
                 with self._lock:
                     if self.feed is feed:
                         self.feed = None
+                        self._ended = True
+                # the last frame stays drawn (a finished simulation's final positions and score)
+                self._last_hud = f"{self._last_hud}  \n**ended** (channel `{name}` closed)"
+                self.gui.set_hud(self._last_hud)
                 self.refresh_sources()
             except Exception:  # never let one bad frame kill the tab's viewer
                 if self._closed:
@@ -180,11 +199,15 @@ class ViewerSession:
         if frame is None and not (dirty and feed.last is not None):
             return
         self._draw_live(feed, frame or feed.last)  # type: ignore[arg-type]
+        if frame is not None:
+            self.live_frames += 1
+            self.live_last_seq = frame.seq
         time.sleep(max(0.0, 1.0 / MAX_LIVE_DRAW_HZ - 0.001))
 
     # -- drawing ------------------------------------------------------------------------------------
-    def _ensure_layers(self, pitch: Pitch, ids, n_slots: int, player_radius: float, key) -> None:
-        layout = (key, n_slots)
+    def _ensure_layers(self, pitch: Pitch, ids, n_slots: int, player_radius: float, key,
+                       colours: tuple[str, str] = ("yellow", "red")) -> None:
+        layout = (key, n_slots, colours)
         if layout == self._layout:
             return
         for layer in self._layers.values():
@@ -192,18 +215,19 @@ class ViewerSession:
         s = self.client.scene
         lw = pitch.length / 700
         radius = max(player_radius, pitch.length / 80)
+        rgb = team_rgb(colours)
         self._layers = {
             "pitch": ly.PitchLayer(s, "/pitch", pitch),
             "cells": ly.VoronoiLayer(s, "/overlays/voronoi", n_slots, thickness=0.55 * lw,
-                                     per_player=self.overlays.per_player),
+                                     per_player=self.overlays.per_player, team_rgb=rgb),
             "delaunay": ly.DelaunayLayer(s, "/overlays/delaunay", lw),
-            "trees": ly.TeamTreeLayer(s, "/overlays/trees", 2.2 * lw),
-            "trails": ly.TrailLayer(s, "/overlays/trails", 1.2 * lw, pitch.length / 10),
-            "targets": ly.TargetLayer(s, "/overlays/targets", lw),
+            "trees": ly.TeamTreeLayer(s, "/overlays/trees", 2.2 * lw, team_rgb=rgb),
+            "trails": ly.TrailLayer(s, "/overlays/trails", 1.2 * lw, pitch.length / 10, team_rgb=rgb),
+            "targets": ly.TargetLayer(s, "/overlays/targets", lw, team_rgb=rgb),
             "control": ly.ControlLayer(s, "/overlays/control", pitch, 1.2 * lw),
-            "owner": ly.OwnerLayer(s, "/overlays/owner", radius * 1.6, 1.8 * lw),
-            "left": ly.TeamLayer(s, "/players/left", 0, ids[0], n_slots, radius),
-            "right": ly.TeamLayer(s, "/players/right", 1, ids[1], n_slots, radius),
+            "owner": ly.OwnerLayer(s, "/overlays/owner", radius * 1.6, 1.8 * lw, team_rgb=rgb),
+            "left": ly.TeamLayer(s, "/players/left", 0, ids[0], n_slots, radius, rgb[0]),
+            "right": ly.TeamLayer(s, "/players/right", 1, ids[1], n_slots, radius, rgb[1]),
             "ball": ly.BallLayer(s, "/ball", max(pitch.length / 220, 0.02)),
         }
         self._layout = layout
@@ -248,7 +272,8 @@ class ViewerSession:
         m = feed.data.match
         meta = m.meta
         self._ensure_layers(meta.pitch, (meta.teams[0].player_ids, meta.teams[1].player_ids), m.n_slots,
-                            meta.constants.player_radius, ("match", feed.data.match_id))
+                            meta.constants.player_radius, ("match", feed.data.match_id),
+                            team_colours(meta.league, meta.params, meta.team_names))
         frame = feed.frame()
         i = feed.playback.frame
         self.gui.show_position(feed.playback)
@@ -259,7 +284,8 @@ class ViewerSession:
     def _draw_live(self, feed: LiveFeed, frame: Frame) -> None:
         meta = feed.channel.meta
         n = frame.n_slots
-        self._ensure_layers(meta.pitch, meta.player_ids, n, 0.0, ("live", feed.channel.name, id(feed)))
+        self._ensure_layers(meta.pitch, meta.player_ids, n, 0.0, ("live", feed.channel.name, id(feed)),
+                            meta.colours or team_colours(meta.league, None, meta.team_names))
         rate = feed.channel.stats().rate_hz
         self._draw(frame, meta.pitch, "nearest", feed.history(self.overlays.trail_seconds),
                    hud_markdown(meta.team_names, frame, f"live **{feed.channel.name}** · {rate:.0f} Hz"),

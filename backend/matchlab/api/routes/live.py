@@ -115,6 +115,9 @@ class ViewerClientOut(BaseModel):
     source: str | None = Field(description='"match:<id>" or "live:<channel>"')
     frame: int | None = Field(description="playback position of a replay")
     draw_rate_hz: float = Field(description="scene updates sent per second, last two seconds")
+    live_frames: int = Field(0, description="frames of live channels this tab drew (each a new frame)")
+    live_last_seq: int = Field(0, description="sequence number of the newest live frame drawn: the frames "
+                                              "its channel had published by then")
 
 
 class ViewerOut(BaseModel):
@@ -142,7 +145,8 @@ def get_viewer(request: Request):
         replay = sess.replay()
         clients.append(ViewerClientOut(client_id=cid, source=None if sel is None else f"{sel.kind}:{sel.key}",
                                        frame=None if replay is None else replay.playback.frame,
-                                       draw_rate_hz=round(sess.draw_rate_hz(), 1)))
+                                       draw_rate_hz=round(sess.draw_rate_hz(), 1), live_frames=sess.live_frames,
+                                       live_last_seq=sess.live_last_seq))
     return ViewerOut(running=True, host=viewer.host, port=viewer.port, url=viewer.url,
                      match_url_template=viewer_url(viewer.host, viewer.port, Selection("match", "{id}")),
                      clients=clients)
@@ -243,7 +247,19 @@ async def publish(ws: WebSocket, name: str):
             await ws.close(code=4409, reason=str(exc)[:120])
             return None
         await ws.send_json({"type": "ready", "channel": name})
+        watchers.append(asyncio.create_task(tell_when_watched(opened)))
         return opened
+
+    async def tell_when_watched(ch: Channel) -> None:
+        # a source waiting for its first viewer (Publisher.wait_for_viewer) starts on this
+        while not ch.closed:
+            n = ch.stats().subscribers
+            if n:
+                await ws.send_json({"type": "watched", "subscribers": n})
+                return
+            await asyncio.sleep(0.1)
+
+    watchers: list[asyncio.Task] = []
 
     try:
         while True:
@@ -276,6 +292,8 @@ async def publish(ws: WebSocket, name: str):
     except WebSocketDisconnect:
         pass
     finally:
+        for task in watchers:
+            task.cancel()
         if channel is not None:
             channel.close()
 
