@@ -6,7 +6,6 @@ in the viewer."""
 from __future__ import annotations
 
 import json
-import time
 import urllib.request
 
 import pytest
@@ -21,10 +20,11 @@ def served(tmp_path_factory):
 
 
 def _team_fractions(img) -> tuple[float, float]:
-    """Share of the canvas in each team's cell colour (BGR): yellow-green left, salmon right."""
+    """Share of the canvas in each team's cell colour (BGR): yellow-green left, blue right (a robot
+    league's colours)."""
     b, g, r = img[..., 0], img[..., 1], img[..., 2]
     left = (g > b + 40) & (r > b + 40) & (abs(r - g) < 60)
-    right = (r > g + 30) & (r > b + 30)
+    right = (b > r + 40) & (b > g + 15)
     return float(left.mean()), float(right.mean())
 
 
@@ -34,34 +34,37 @@ def _json(url: str):
 
 
 def test_play_a_match_watch_it_live_and_open_it(served, browser):
+    """A watched one-minute match: the viewer opens with the launch, the match kicks off once it
+    watches and is played at real time, and the viewer draws at least 90 % of its frames."""
     page = browser.new_page()
     try:
         page.goto(served + "/sim.html")
         page.wait_for_selector("#leagues option", state="attached")
-        page.fill("#match input[name=minutes]", "1.5")
+        page.fill("#match input[name=minutes]", "1")
         page.fill("#match input[name=seed]", "1")
-        page.click("#match button[type=submit]")
+        with page.expect_popup() as popup:
+            page.click("#match button[type=submit]")
+        live_tab = popup.value
+        assert "live=sim-role-role-1-" in live_tab.url
         page.wait_for_selector("#launch-msg .msg.ok")
         page.wait_for_selector("#watch")
-        channel = page.get_attribute("#watch", "href")
-        assert "live=sim-role-role-1-" in channel
-        # the running match is a live channel with frames arriving
-        seen_live = False
-        deadline = time.monotonic() + 180
-        while time.monotonic() < deadline:
-            chans = [c for c in _json(served + "/api/live") if c["name"].startswith("sim-role-role-1-")]
-            if chans and chans[0]["frames"] > 0:
-                seen_live = True
-                assert chans[0]["league"] == "mirosot" and chans[0]["teams"] == ["role", "role"]
-            if page.locator("#jobs a.open-match").count():
-                break
-            time.sleep(0.3)
-        assert seen_live, "no live frames seen while the match ran"
+        assert page.get_attribute("#watch", "href") == live_tab.url
+        # the tab waits for the channel, then draws it: the HUD names the channel
+        live_tab.wait_for_selector("text=/live sim-role-role-1-/", timeout=240_000)
+        page.wait_for_selector("#jobs a.open-match", timeout=240_000)
+        clients = [c for c in _json(served + "/api/viewer")["clients"] if c["live_frames"]]
+        assert len(clients) == 1
+        drawn, published = clients[0]["live_frames"], clients[0]["live_last_seq"]
+        frames = round(60 / 0.032) + 1
+        assert published == frames  # every frame of the match went out, from the first
+        print(f"the viewer drew {drawn} of {frames} frames ({100 * drawn / frames:.1f} %)")
+        assert drawn >= 0.9 * frames, f"the viewer drew {drawn} of {frames} frames"
+        live_tab.close()
         page.click("#jobs a.open-match")
         page.wait_for_url("**/match.html?id=*")
         match_id = int(page.url.split("id=")[1])
         m = _json(f"{served}/api/matches/{match_id}")
-        assert m["league"] == "mirosot" and m["frames"] == round(1.5 * 60 / 0.032) + 1
+        assert m["league"] == "mirosot" and m["frames"] == frames
         ev = _json(f"{served}/api/matches/{match_id}/events")
         goals = [t["goals"] for t in ev["teams"]]
         assert goals == [m["score"][0], m["score"][1]] and sum(t["passes"] for t in ev["teams"]) > 0
