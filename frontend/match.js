@@ -22,6 +22,13 @@ async function loadMatch() {
     return false;
   }
   document.title = `matchlab — ${match.teams[0]} ${match.score[0]}–${match.score[1]} ${match.teams[1]}`;
+  // the teams' own colours (the log's, or the league's: blue and yellow robots) on the whole page
+  if (match.colours_rgb) {
+    [COLORS.left, COLORS.right] = match.colours_rgb;
+    document.documentElement.style.setProperty("--left", COLORS.left);
+    document.documentElement.style.setProperty("--right", COLORS.right);
+  }
+  $("#watch-live").textContent = `Watch as live (${liveRate()} Hz, the log's rate)`;
   fill($("#title"), h("span", { class: "team-left" }, match.teams[0]), ` ${match.score[0]} – ${match.score[1]} `,
        h("span", { class: "team-right" }, match.teams[1]));
   const duration = match.frames / match.frame_rate_hz;
@@ -118,13 +125,17 @@ async function downloadClip(ev) {
   } catch (e) { showMessage($("#clip-msg"), e.message); }
 }
 
+// "Watch as live" plays the log at its own frame rate, as its source produced it (a 10 Hz
+// RoboCup log at 10 Hz, a 31.25 Hz Mirosot log at 31.25 Hz), at 1x.
+function liveRate() { return Math.min(240, Math.round(match.frame_rate_hz * 100) / 100); }
+
 async function watchLive() {
   const name = `replay-${id}`;
   showMessage($("#live-msg"), "");
   let channel;
   try {
     channel = await api("/api/live/replay", { method: "POST", headers: { "Content-Type": "application/json" },
-      body: JSON.stringify({ match_id: Number(id), channel: name }) });
+      body: JSON.stringify({ match_id: Number(id), channel: name, rate_hz: liveRate() }) });
   } catch (e) {
     if (e.status !== 409) { showMessage($("#live-msg"), `Could not start the live replay: ${e.message}`); return; }
     channel = await api(`/api/live/${name}`);
@@ -148,6 +159,7 @@ async function loadEvents() {
   const c = tl.counts;
   $("#event-counts").textContent = `${c.goal} goals · ${c.shot} shots · ${c.pass} passes · ${c.kick_off} kick-offs`;
   if (!tl.moments.length) { showMessage($("#events-msg"), "No events found in this match.", "ok"); return; }
+  showMessage($("#events-msg"), "");
   const lanes = ["pass", "shot", "goal", "kick_off"];
   const traces = [];
   for (const kind of lanes) {
@@ -204,7 +216,7 @@ async function loadSpace() {
     { type: "scatter", mode: "lines", name: `area shifted back ${lag} frames (best lag, r = ${corr(r.ball_area_corr)})`, x: r.series_frame.map(f => f - lag), y: r.series_left_area_pct, yaxis: "y2", line: { color: COLORS.left, width: 1, dash: "dot" }, visible: "legendonly" },
   ];
   const seriesLayout = plotLayout("Ball position and team area over time (Fig. 3.18)", "cycle", "ball x (m)", {
-    height: 340, margin: { l: 55, r: 55, t: 60, b: 45 }, legend: { orientation: "h", y: 1.14 },
+    height: 360, margin: { l: 55, r: 55, t: 40, b: 90 }, legend: { orientation: "h", y: -0.3 },
     yaxis: { zeroline: true },
     yaxis2: { title: { text: "area (% of pitch)" }, overlaying: "y", side: "right", range: [0, 100], showgrid: false,
               tickmode: "linear", tick0: 0, dtick: 20 },
@@ -214,17 +226,112 @@ async function loadSpace() {
   const hist = [0, 1].map(s => ({ type: "bar", name: plotText(match.teams[s]), x: centres, y: s ? r.histogram_right : r.histogram_left,
     marker: { color: s ? COLORS.right : COLORS.left } }));
   const histLayout = plotLayout("How often each team held how much of the pitch (Fig. 3.17)", "team area (% of pitch)", "frames",
-    { height: 340, barmode: "group", bargap: 0.1, margin: { l: 55, r: 15, t: 60, b: 45 },
-      legend: { orientation: "h", y: 1.14 }, xaxis: { range: [0, 100] } });
+    { height: 360, barmode: "group", bargap: 0.1, margin: { l: 55, r: 15, t: 40, b: 90 },
+      legend: { orientation: "h", y: -0.3 }, xaxis: { range: [0, 100] } });
   const cfg = { displaylogo: false, responsive: true };
   await Plotly.newPlot("series-plot", series, seriesLayout, cfg);
   await Plotly.newPlot("hist-plot", hist, histLayout, cfg);
 }
 
+// -- team statistics and pitch maps ---------------------------------------------------------
+
+async function loadStats() {
+  let ev;
+  try { ev = await api(`/api/matches/${id}/events`); }
+  catch (e) { showMessage($("#stats-msg"), `Team statistics could not be computed: ${e.message}`); return; }
+  showMessage($("#stats-msg"), "");
+  const [a, b] = ev.teams;
+  const pct = (x, n) => n ? `${(100 * x / n).toFixed(0)} %` : "–";
+  const rows = [
+    ["Goals", a.goals, b.goals],
+    ["Shots", a.shots, b.shots],
+    ["Passes", a.passes, b.passes],
+    ["Completed passes", `${a.successful_passes} (${pct(a.successful_passes, a.passes)})`,
+                         `${b.successful_passes} (${pct(b.successful_passes, b.passes)})`],
+    ["Possession", `${a.possession_pct.toFixed(1)} %`, `${b.possession_pct.toFixed(1)} %`],
+  ];
+  fill($("#team-stats"), h("table", { id: "team-stats-table" },
+    h("thead", {}, h("tr", {}, h("th", {}, ""), h("th", { class: "num team-left" }, match.teams[0]),
+                                h("th", { class: "num team-right" }, match.teams[1]))),
+    h("tbody", {}, rows.map(([k, x, y]) => h("tr", {}, h("th", {}, k), h("td", { class: "num" }, x),
+                                                 h("td", { class: "num" }, y))))));
+}
+
+// The pitch's markings as plotly shapes (x along the length, the left team defends x < 0).
+function pitchShapes(p) {
+  const L = p.length / 2, W = p.width / 2, g = p.goal_width / 2, d = p.length / 45, line = { color: "#c9d2dc", width: 1 };
+  const r = Math.min(p.width, p.length) * 0.135;  // the centre circle: 9.15 m of 68 m
+  return [
+    { type: "rect", x0: -L, y0: -W, x1: L, y1: W, line, layer: "below" },
+    { type: "line", x0: 0, y0: -W, x1: 0, y1: W, line, layer: "below" },
+    { type: "circle", x0: -r, y0: -r, x1: r, y1: r, line, layer: "below" },
+    { type: "rect", x0: -L - d, y0: -g, x1: -L, y1: g, line: { color: "#ffffff", width: 2 }, layer: "below" },
+    { type: "rect", x0: L, y0: -g, x1: L + d, y1: g, line: { color: "#ffffff", width: 2 }, layer: "below" },
+  ];
+}
+
+function pitchLayout(title, extra = {}) {
+  const p = match.pitch, m = p.length / 20;
+  return plotLayout(title, `x (m): ${match.teams[0]} defends the left goal`, "y (m)", Object.assign({
+    height: 380, margin: { l: 50, r: 15, t: 40, b: 95 }, shapes: pitchShapes(p), legend: { orientation: "h", y: -0.3 },
+    xaxis: { range: [-p.length / 2 - m, p.length / 2 + m], zeroline: false, showgrid: false, constrain: "domain" },
+    yaxis: { range: [-p.width / 2 - m, p.width / 2 + m], zeroline: false, showgrid: false, scaleanchor: "x" },
+  }, extra));
+}
+
+// Segments [x0, y0, x1, y1] as one line trace (null between segments).
+function segmentsTrace(segs, name, color, dash) {
+  const x = [], y = [];
+  for (const [x0, y0, x1, y1] of segs) { x.push(x0, x1, null); y.push(y0, y1, null); }
+  return { type: "scatter", mode: "lines", name, x, y, line: { color, width: 1.2, dash }, hoverinfo: "skip", opacity: 0.85 };
+}
+
+async function loadPitchMaps() {
+  let pm;
+  try { pm = await api(`/api/matches/${id}/pitch-maps`); }
+  catch (e) { showMessage($("#pitch-msg"), `The pitch maps could not be computed: ${e.message}`); return; }
+  showMessage($("#pitch-msg"), "");
+  const name = s => plotText(match.teams[s]);
+  const colour = s => (s ? COLORS.right : COLORS.left);
+  const cfg = { displaylogo: false, responsive: true };
+  const passes = [];
+  for (const s of [0, 1]) {
+    const t = pm.teams[s], done = t.passes.filter((_, i) => t.pass_success[i]), lost = t.passes.filter((_, i) => !t.pass_success[i]);
+    passes.push(segmentsTrace(done, `${name(s)} completed (${done.length})`, colour(s), "solid"));
+    passes.push(segmentsTrace(lost, `${name(s)} failed (${lost.length})`, colour(s), "dot"));
+    passes.push({ type: "scatter", mode: "markers", showlegend: false, hoverinfo: "skip", x: t.passes.map(q => q[0]),
+                  y: t.passes.map(q => q[1]), marker: { color: colour(s), size: 4 } });
+  }
+  const shots = [0, 1].map(s => {
+    const t = pm.teams[s];
+    return { type: "scatter", mode: "markers", name: `${name(s)} shots (${t.shots.length}, ${t.shot_scored.filter(Boolean).length} scored)`,
+             x: t.shots.map(q => q[0]), y: t.shots.map(q => q[1]), text: t.shot_scored.map(g => (g ? "goal" : "no goal")),
+             hovertemplate: "%{text}<extra></extra>",
+             marker: { color: colour(s), size: t.shot_scored.map(g => (g ? 16 : 10)), symbol: t.shot_scored.map(g => (g ? "star" : "circle-open")),
+                       line: { width: 2, color: colour(s) } } };
+  });
+  const cx = pm.edges_x.slice(0, -1).map((e, i) => (e + pm.edges_x[i + 1]) / 2);
+  const cy = pm.edges_y.slice(0, -1).map((e, i) => (e + pm.edges_y[i + 1]) / 2);
+  // the colour scale stops at the 95th percentile of the occupied zones: a goalkeeper's one zone
+  // would otherwise leave the rest of the team's pitch dark
+  const top = z => { const v = z.flat().filter(x => x > 0).sort((a, b) => a - b); return v.length ? v[Math.floor(0.95 * (v.length - 1))] : 1; };
+  const heat = s => [{ type: "heatmap", x: cx, y: cy, z: cy.map((_, j) => pm.teams[s].heat_pct.map(row => row[j])),
+    zmin: 0, zmax: top(pm.teams[s].heat_pct),
+    colorscale: [[0, "rgba(15,20,25,0)"], [1, colour(s)]], colorbar: { title: { text: "% of time" }, thickness: 12 },
+    hovertemplate: "%{z:.1f} % of the time<extra></extra>" }];
+  await Promise.all([
+    Plotly.newPlot("pass-map", passes, pitchLayout("Pass map: kick to arrival, completed (solid) and failed (dotted)"), cfg),
+    Plotly.newPlot("shot-map", shots, pitchLayout("Shot map: where the ball was at each shot (stars scored)"), cfg),
+    Plotly.newPlot("heat-left", heat(0), pitchLayout(`Heat map: where ${name(0)}'s players stood (open play)`), cfg),
+    Plotly.newPlot("heat-right", heat(1), pitchLayout(`Heat map: where ${name(1)}'s players stood (open play)`), cfg),
+  ]);
+}
+
 // Controlled matches (a control-match job or `matchlab control match --store`): Table 5.6's figures.
 async function loadControl() {
+  if (!match.controlled) return;
   let c;
-  try { c = await api(`/api/control/matches/${id}`); } catch { return; }  // 404: no controller played it
+  try { c = await api(`/api/control/matches/${id}`); } catch { return; }
   const s = c.summary, lat = s.latency || {};
   $("#control").hidden = false;
   facts($("#control-facts"), [["Strategy", s.strategy], ["Method", h("code", {}, s.method)],
@@ -249,8 +356,8 @@ async function main() {
   $("#clip-start").addEventListener("input", clipLinks);
   $("#clip-stop").addEventListener("input", clipLinks);
   $("#watch-live").addEventListener("click", watchLive);
-  if (typeof Plotly === "undefined") return;
-  await Promise.all([loadEvents(), loadSpace(), loadControl()]);
+  if (typeof Plotly === "undefined") { loadStats(); return; }
+  await Promise.all([loadStats(), loadPitchMaps(), loadEvents(), loadSpace(), loadControl()]);
 }
 
 main();

@@ -12,7 +12,7 @@ async function launch(kind, params) {
       $("#live").hidden = false;
       fill($("#live-text"), "Channel ", h("code", {}, params.live), ": ",
            h("a", { id: "watch", target: "_blank", href: viewerLink(viewer, "live", params.live) }, "watch in the viewer"),
-           " while it plays.");
+           " while it plays (opened in a new tab; the match is played at real time and starts when the viewer watches).");
     }
     watch(j.id);
   } catch (e) { showMessage($("#launch-msg"), `Could not launch ${kind}: ${e.message}`); }
@@ -27,7 +27,12 @@ $("#match").addEventListener("submit", ev => {
   ev.preventDefault();
   const f = ev.target, d = Object.fromEntries(new FormData(f).entries());
   const p = { home: d.home, away: d.away, league: d.league, minutes: +d.minutes, seed: +d.seed, noise: f.noise.checked };
-  if (f.watch.checked) p.live = `sim-${d.home}-${d.away}-${d.seed}-${Date.now() % 100000}`;
+  if (f.watch.checked) {
+    p.live = `sim-${d.home}-${d.away}-${d.seed}-${Date.now() % 100000}`;
+    // Opened now, in the click (a popup opened after the request returns would be blocked): the
+    // viewer waits for the channel, and the match kicks off once it watches (from the first frame).
+    if (viewer && viewer.running) window.open(viewerLink(viewer, "live", p.live), "_blank");
+  }
   launch("sim-match", p);
 });
 $("#tournament").addEventListener("submit", ev => {

@@ -159,6 +159,10 @@ def _mount_frontend(app: FastAPI) -> None:
     def index():
         return FileResponse(FRONTEND_DIR / "index.html")
 
+    @app.get("/favicon.ico", include_in_schema=False)
+    def favicon():
+        return FileResponse(FRONTEND_DIR / "favicon.svg", media_type="image/svg+xml")
+
     @app.get("/vendor/plotly.min.js", include_in_schema=False)
     def plotly_js():
         path = _plotly_bundle()

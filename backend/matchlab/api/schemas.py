@@ -46,17 +46,26 @@ class MatchDetail(MatchSummary):
     players: list[list[int]] = Field(description="uniform numbers of each team's slots")
     constants: dict
     size_bytes: int
+    colours: list[str] = Field(description="[left, right] team colours, from the log or the league")
+    colours_rgb: list[str] = Field(description="the same as CSS hex colours")
+    controlled: bool = Field(False, description="a controller played it (GET /api/control/matches/{id} says how)")
 
     @classmethod
     def from_row(cls, row: MatchRow) -> "MatchDetail":
+        from matchlab.model.colours import RGB, team_colours
+
         meta = json.loads(row.meta_json)
         base = MatchSummary.from_row(row).model_dump()
+        colours = team_colours(meta.get("league", ""), meta.get("params"), [t["name"] for t in meta["teams"]])
         return cls(
             **base,
             pitch=PitchOut(**{k: meta["pitch"][k] for k in ("length", "width", "goal_width")}),
             players=[list(t["player_ids"]) for t in meta["teams"]],
             constants=meta["constants"],
             size_bytes=row.size_bytes,
+            colours=list(colours),
+            colours_rgb=["#%02x%02x%02x" % RGB[c] for c in colours],
+            controlled="control" in (meta.get("params") or {}),
         )
 
 

@@ -26,11 +26,13 @@ from matchlab.store.db import end_read, url_of, write_scope
 SPATIAL_REPORT = "spatial-report"
 EVENTS = "events"
 TIMELINE = "timeline"
+PITCH_MAPS = "pitch-maps"
 # Bump a version when its computation changes: old artifacts are then ignored.
 CODE_VERSIONS = {
     SPATIAL_REPORT: f"{__version__}+space-1",
     EVENTS: f"{__version__}+events-1",
     TIMELINE: f"{__version__}+timeline-1",
+    PITCH_MAPS: f"{__version__}+pitch-maps-1",
 }
 
 # Striped locks: a fixed number, so the table never grows with the matches served; two keys
@@ -72,10 +74,18 @@ def compute_timeline(match: Match) -> dict:
     return {"moments": [m.to_dict() for m in moments(match)]}
 
 
+def compute_pitch_maps(match: Match) -> dict:
+    from matchlab.events import detect_events
+    from matchlab.events.pitch_maps import pitch_maps
+
+    return pitch_maps(match, detect_events(match)).to_dict()
+
+
 COMPUTE: dict[str, Callable[[Match], dict]] = {
     SPATIAL_REPORT: compute_spatial_report,
     EVENTS: compute_events,
     TIMELINE: compute_timeline,
+    PITCH_MAPS: compute_pitch_maps,
 }
 
 

@@ -3,7 +3,8 @@
 - ``GET /api/matches/{id}/space``: the spatial report (thesis §3.4, Table 3.6, Figs. 3.17-3.18);
 - ``GET /api/matches/{id}/timeline``: kick-offs, goals, shots and passes in frame order (the
   match page's events timeline);
-- ``GET /api/matches/{id}/events``: passes, shots, goals and possession of each team.
+- ``GET /api/matches/{id}/events``: passes, shots, goals and possession of each team;
+- ``GET /api/matches/{id}/pitch-maps``: where each team passed from and to, shot from, and stood.
 
 The results are computed and stored by :mod:`matchlab.services.match_analysis`.
 """
@@ -20,7 +21,7 @@ from pydantic import BaseModel, Field
 
 from matchlab.api.deps import SessionDep
 from matchlab.api.routes.matches import cached_match, cached_positions
-from matchlab.services.match_analysis import EVENTS, SPATIAL_REPORT, TIMELINE, computed_once
+from matchlab.services.match_analysis import EVENTS, PITCH_MAPS, SPATIAL_REPORT, TIMELINE, computed_once
 from matchlab.spatial.snapshot import frame_space
 from matchlab.store import matches as match_store
 
@@ -135,6 +136,33 @@ def _events(match_id: int, request: Request, session) -> EventsOut:
     payload, cached = computed_once(session, EVENTS, match_id, lambda: cached_match(request, session, match_id))
     return EventsOut(match_id=match_id, cached=cached, teams=[TeamEventsOut(**t) for t in payload["teams"]],
                      events=payload)
+
+
+class TeamMapsOut(BaseModel):
+    passes: list[list[float]] = Field(description="[x0, y0, x1, y1] m: the ball at the kick and at the arrival")
+    pass_success: list[bool]
+    shots: list[list[float]] = Field(description="[x, y] m: the ball at the shot")
+    shot_scored: list[bool]
+    heat_pct: list[list[float]] = Field(description="share of the team's player-frames in open play per zone, "
+                                                    "% (rows along the length)")
+
+
+class PitchMapsOut(BaseModel):
+    match_id: int
+    cached: bool
+    edges_x: list[float] = Field(description="zone edges along the length, m")
+    edges_y: list[float] = Field(description="zone edges across the width, m")
+    teams: list[TeamMapsOut] = Field(description="left team first")
+
+
+@router.get("/{match_id}/pitch-maps", response_model=PitchMapsOut, responses={404: {"description": "no such match"}})
+def get_pitch_maps(match_id: int, request: Request, session: SessionDep):
+    return _answered_once(request, session, PITCH_MAPS, match_id, lambda: _pitch_maps(match_id, request, session))
+
+
+def _pitch_maps(match_id: int, request: Request, session) -> PitchMapsOut:
+    payload, cached = computed_once(session, PITCH_MAPS, match_id, lambda: cached_match(request, session, match_id))
+    return PitchMapsOut(match_id=match_id, cached=cached, **payload)
 
 
 class CellsOut(BaseModel):
