@@ -132,6 +132,28 @@ $("#hubs").addEventListener("click", ev => {
   $("#strategy-panel").scrollIntoView({ behavior: "smooth", block: "nearest" });
 });
 
+// A requirement as a sentence: "x28 Home players closer to the ball than the closest opponent:
+// at most 1 of 5 robots" (Table 5.3's relation and robots), not "x28<1".
+const RELATION_TEXT = { ">": "at least", "<": "at most", "=": "exactly" };
+function requirementText(q, n) {
+  const what = (q.description || q.name).replace(/ \(mean over frames\)$/, "");
+  return [h("code", {}, q.label), " ", what, ": ", h("strong", {}, `${RELATION_TEXT[q.relation] || q.relation} ${q.robots} of ${n} robots`)];
+}
+
+// What building the strategy left out, grouped: one line per reason, the variables listed once.
+function notesBlock(notes) {
+  if (!notes.length) return null;
+  const unbuildable = [], other = [];
+  for (const n of notes) {
+    const m = n.match(/^(.*) left out: a controller cannot rebuild it$/);
+    if (m) unbuildable.push(m[1]); else other.push(n);
+  }
+  return h("details", { class: "muted" },
+    h("summary", {}, `${notes.length} of the hub's variables could not be used as they are`),
+    unbuildable.length ? h("p", {}, `Left out, a controller cannot rebuild them (${unbuildable.length}): `, unbuildable.join(", "), ".") : null,
+    other.map(n => h("p", {}, n)));
+}
+
 $("#strategy-form").addEventListener("submit", async ev => {
   ev.preventDefault();
   const f = new FormData(ev.target);
@@ -141,9 +163,9 @@ $("#strategy-form").addEventListener("submit", async ev => {
     const play = h("button", { id: "strategy-play-match" }, "Play a controlled match");
     fill($("#strategy-out"), ...(s.warnings || []).map(w => h("div", { class: "msg" }, "warning: " + w)),
       h("div", { class: "msg ok" }, "Stored as ", h("code", { id: "strategy-spec" }, s.spec), "."),
-      s.plays.map(p => h("div", {}, h("strong", {}, p.play), " ",
-        h("code", {}, p.requirements.map(q => q.label + q.relation + q.robots).join(" ")), " ",
-        h("span", { class: "muted" }, p.source), (p.notes || []).map(n => h("div", { class: "muted" }, `note: ${n}`)))),
+      s.plays.map(p => h("div", { class: "strategy-play" }, h("strong", {}, p.play), " ", h("span", { class: "muted" }, p.source),
+        h("ul", {}, p.requirements.map(q => h("li", {}, requirementText(q, s.team_size || 5)))),
+        notesBlock(p.notes || []))),
       h("p", {}, play, " ", h("span", { class: "muted" }, "(a ", h("code", {}, "control-match"),
         " job against the role-based team; or ", h("code", {}, `matchlab control match --strategy ${s.spec}`), ")")));
     play.addEventListener("click", async () => {

@@ -58,7 +58,7 @@ class Requirement:
 
     def to_dict(self) -> dict:
         return {"label": self.label, "name": self.name, "relation": self.relation, "value": self.value,
-                "robots": self.robots, "kind": self.variable.kind}
+                "robots": self.robots, "kind": self.variable.kind, "description": self.variable.description}
 
     @classmethod
     def from_dict(cls, d: dict) -> "Requirement":

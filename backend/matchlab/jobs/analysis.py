@@ -31,7 +31,14 @@ MAX_CORPUS = 1000  # matches in one job's corpus
 
 # A job's corpus: stored match ids, each once; a concept named as the registry spells it.
 Corpus = Annotated[list[int], Field(min_length=1, max_length=MAX_CORPUS), AfterValidator(unique_ids)]
-ConceptName = Annotated[str, AfterValidator(_concept_name)]
+def _concept_choices(schema: dict) -> None:
+    # the launch form on the Jobs page offers the registry's concepts as a list
+    from matchlab.concepts.measure.primitives import concepts
+
+    schema["enum"] = [c.name for c in concepts()]
+
+
+ConceptName = Annotated[str, AfterValidator(_concept_name), Field(json_schema_extra=_concept_choices)]
 
 
 class AbstractParams(BaseModel):

@@ -9,7 +9,8 @@ from matchlab.jobs.kinds import JobKind, JobOutput, register
 
 
 class ControlMatchParams(BaseModel):
-    strategy: str = Field("1", description="1-5 (thesis Table 5.1) or stored:ID (made from stored hubs)")
+    strategy: str = Field("1", description="1-5 (thesis Table 5.1) or stored:ID (made from stored hubs)",
+                          json_schema_extra={"x-picker": "strategy"})  # the Jobs page lists GET /api/control/strategies
     method: str = Field("ours", description="ours (exact + segments + hysteresis) or thesis (greedy + Delaunay)")
     selection: str | None = Field(None, description="greedy or exact (overrides the method's)")
     targets: str | None = Field(None, description="delaunay or segments (overrides the method's)")
