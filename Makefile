@@ -6,7 +6,7 @@ SHARED ?= ../shared
 SUDO   := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 APT_PACKAGES = chromium postgresql fonts-dejavu-core
 
-.PHONY: run test setup system-deps bench proto clean
+.PHONY: run test setup system-deps bench proto clean tour
 
 $(BIN)/.installed: pyproject.toml setup.py
 	$(PYTHON) -m venv $(VENV)
@@ -33,6 +33,11 @@ test: setup system-deps
 
 bench: setup
 	@for b in benchmarks/*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done
+
+# Every page of a freshly served instance in headless Chromium: screenshots to docs/img, and a
+# failure on any console error (benchmarks/tour.py; TOUR_ARGS="--url http://HOST:PORT" for a running one).
+tour: setup
+	$(BIN)/python benchmarks/tour.py $(TOUR_ARGS)
 
 # Regenerate the committed protobuf code (backend/matchlab/wire/proto/*/*_pb2.py) from the .proto files.
 proto: setup

@@ -146,7 +146,9 @@ function draw() {
     g.fillStyle = "rgba(0,255,255,0.35)";
     for (const [x, y] of c.candidates || []) g.fillRect(X(x) - 1.5, Y(y) - 1.5, 3, 3);
   }
-  const colours = meta.teams.map(t => (String(t).startsWith("yellow") ? "#f2c230" : "#3fa7ff"));
+  const HEX = { yellow: "#f2c230", blue: "#3fa7ff", red: "#e0474c", orange: "#f58c28", green: "#3cbe6e", white: "#ebebeb", black: "#282828", pink: "#f078be", purple: "#9664dc", cyan: "#3cc8dc" };
+  const colours = meta.colours && meta.colours.every(c => HEX[c]) ? meta.colours.map(c => HEX[c])
+    : meta.teams.map(t => (String(t).startsWith("yellow") ? "#f2c230" : "#3fa7ff"));
   frame.players.forEach((team, k) => team.forEach((pt, i) => {
     const tg = frame.targets && frame.targets[k] && frame.targets[k][i];
     if (pt && tg) {
@@ -158,6 +160,13 @@ function draw() {
     }
     if (!pt) return;
     g.fillStyle = colours[k]; g.fillRect(X(pt[0]) - 0.0375 * s, Y(pt[1]) - 0.0375 * s, 0.075 * s, 0.075 * s);
+    const heading = frame.body && frame.body[k] ? frame.body[k][i] : null;  // the robot's orientation, rad
+    if (heading != null) {  // from the centre out past the front edge, as grSim and soccerwindow2 draw it
+      g.strokeStyle = "#101418"; g.lineWidth = Math.max(2, 0.012 * s);
+      g.beginPath(); g.moveTo(X(pt[0]), Y(pt[1]));
+      g.lineTo(X(pt[0] + 0.055 * Math.cos(heading)), Y(pt[1] + 0.055 * Math.sin(heading))); g.stroke();
+      g.lineWidth = 2;
+    }
     g.fillStyle = "#000"; g.font = "bold 12px sans-serif"; g.textAlign = "center"; g.textBaseline = "middle";
     g.fillText(String(i), X(pt[0]), Y(pt[1]));
   }));

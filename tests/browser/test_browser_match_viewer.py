@@ -185,9 +185,9 @@ def test_replay_as_live_streams_continuously(server, browser, uploaded):
         }""", name)
         rate = (stats["n"] - 1) / (stats["ms"] / 1000)
         print(f"live frames over the WebSocket: {rate:.1f} Hz ({stats['n']} frames in {stats['ms']:.0f} ms)")
-        # A stream, not a trickle: the floor is far below the source's 60 Hz so that a loaded machine
-        # does not fail it; the camera-rate figure itself is measured by benchmarks/live.py.
-        assert rate >= 10.0
+        # "Watch as live" plays the log at its own rate (10 Hz for RoboCup 2D): a stream at that
+        # rate, with a floor a loaded machine keeps; camera rates are benchmarks/live.py's.
+        assert 8.0 <= rate <= 11.0
         assert stats["teams"] == ["HELIOS_base", "HELIOS_B"] and stats["cells"] >= 10
         # the viewer opened on the channel shows it with the same overlays
         live.wait_for_selector(SCENE, timeout=30_000)
@@ -198,9 +198,9 @@ def test_replay_as_live_streams_continuously(server, browser, uploaded):
         assert changed_fraction(one, canvas_image(live)) > 0.005  # it moves on by itself
         tabs = [c for c in server.get_json("/api/viewer")["clients"] if c["source"] == f"live:{name}"]
         print(f"viewer scene updates for the live channel: {tabs[0]['draw_rate_hz']} Hz")
-        assert tabs and tabs[0]["draw_rate_hz"] >= 10.0  # the viewer follows the source by itself
+        assert tabs and tabs[0]["draw_rate_hz"] >= 8.0  # the viewer follows the source by itself
         live.close()
         server_side = server.get_json(f"/api/live/{name}")
-        assert server_side["rate_hz"] >= 10.0
+        assert 8.0 <= server_side["rate_hz"] <= 11.0
     finally:
         page.close()
