@@ -144,6 +144,8 @@ def test_publishing_needs_the_token_and_reaches_subscribers(client):
             f = sub.receive_json()  # the latest frame, on subscribing
             assert f["players"][1][1] is None and f["targets"][0][0] == [-0.4, 0.0]
             assert f["cells"][1][1] is None and len(f["cells"][0][0]) >= 3
+            # a source waiting for its first viewer hears of it (Publisher.wait_for_viewer)
+            assert pub.receive_json() == {"type": "watched", "subscribers": 1}
             pub.send_text(json.dumps({"t": 0.1, "players": [[[9, 9]]]}))
             assert pub.receive_json()["type"] == "error"
             pub.send_text("not json")
