@@ -160,6 +160,12 @@ def tour(url: str, out: Path, skip: set[str], viewer_url: str | None) -> int:
                 page.wait_for_selector(VIEWER_READY, timeout=180_000)
                 shown = time.perf_counter()
                 page.wait_for_timeout(4000)
+                try:  # software WebGL's notice covers the pitch's corner: close it for the picture
+                    page.get_by_text("Software WebGL rendering detected").locator(
+                        "xpath=ancestor::div[.//button][1]").locator("button").first.click(timeout=3000)
+                    page.wait_for_timeout(800)
+                except Exception:  # noqa: BLE001 - no notice (hardware WebGL) or another layout
+                    pass
                 page.screenshot(path=str(out / "tour-viewer.png"))
                 page.close()
                 since_ws = shown - opened[0] if opened else float("nan")

@@ -171,7 +171,7 @@ def test_analyse_match_job_stores_what_the_match_page_reads(client, worker, shar
     assert done["status"] == "succeeded", done.get("traceback")
     goals = [t["goals"] for t in done["result"]["teams"]]
     assert tuple(goals) == rcg_facts[path.name]["score"]
-    assert set(done["result"]["artifacts"]) == {"spatial-report", "events", "timeline"}
+    assert set(done["result"]["artifacts"]) == {"spatial-report", "events", "timeline", "pitch-maps"}
     space = client.get(f"/api/matches/{mid}/space").json()
     assert space["cached"] is True
     assert space["report"]["team_area_mean_pct"] == done["result"]["spatial_report"]["team_area_mean_pct"]
