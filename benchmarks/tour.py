@@ -143,8 +143,8 @@ def tour(url: str, out: Path, skip: set[str], viewer_url: str | None) -> int:
                     errors.append(f"not ready: {type(exc).__name__}: {str(exc).splitlines()[0]}")
                 finally:
                     page.close()
-                say = "ok" if not errors else "FAILED"
-                print(f"{say:6} {path:<26} ready in {times.get(path, float('nan')):5.1f} s  -> docs/img/{name}.png")
+                say, shot = ("ok", f"  -> {out.name}/{name}.png") if not errors else ("FAILED", "")
+                print(f"{say:6} {path:<26} ready in {times.get(path, float('nan')):5.1f} s{shot}")
                 for e in errors:
                     print(f"         console: {e[:300]}")
                 if errors:
