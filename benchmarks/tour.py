@@ -159,10 +159,9 @@ def tour(url: str, out: Path, skip: set[str], viewer_url: str | None) -> int:
                 page.goto(f"{base}/?match={match}&websocket=ws://{host}/match/{match}")
                 page.wait_for_selector(VIEWER_READY, timeout=180_000)
                 shown = time.perf_counter()
-                page.wait_for_timeout(4000)
+                page.wait_for_timeout(12_000)  # software WebGL: labels and lighting settle seconds later
                 try:  # software WebGL's notice covers the pitch's corner: close it for the picture
-                    page.get_by_text("Software WebGL rendering detected").locator(
-                        "xpath=ancestor::div[.//button][1]").locator("button").first.click(timeout=3000)
+                    page.locator("button:near(:text('Software WebGL rendering detected'), 60)").first.click(timeout=3000)
                     page.wait_for_timeout(800)
                 except Exception:  # noqa: BLE001 - no notice (hardware WebGL) or another layout
                     pass
