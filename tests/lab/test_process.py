@@ -39,7 +39,9 @@ def test_an_unconfirmed_estop_kills_the_loop_and_stops_from_the_service(tmp_path
         os.kill(lab.proc.pid, signal.SIGSTOP)  # a loop that hangs
         assert lab.estop() is False
         assert not lab.proc.is_alive()
-        assert len(_zero_packets(receiver)) == 5  # sent by this process, not the dead loop
+        time.sleep(0.1)
+        assert len(_zero_packets(receiver)) >= 5  # sent by this process (and repeated), not the dead loop
+        assert lab.status["state"] == "faulted"
     finally:
         lab.kill()
 

@@ -38,6 +38,7 @@ def run(
 ):
     """Run the lab's loop here until Ctrl-C (or --seconds): vision in, strategy, radio out; store the session."""
     from matchlab.lab.config import LabConfig, open_loop
+    from matchlab.lab.failsafe import Guardian
     from matchlab.lab.loop import ESTOPPED, STOPPED
     from matchlab.lab.process import run_loop
     from matchlab.lab.record import store_session
@@ -73,6 +74,7 @@ def run(
         flag["stop"] = True
 
     old = signal.signal(signal.SIGTERM, interrupted), signal.signal(signal.SIGINT, interrupted)
+    guard = Guardian(cfg)  # a kill -9 of this process leaves no loop to stop the robots: it does
     if realtime:
         from matchlab.lab.process import raise_priority
 
@@ -89,6 +91,7 @@ def run(
             why = loop.reason
     finally:
         loop.close(why)  # zeros at once, repeated
+        guard.done()
         signal.signal(signal.SIGTERM, old[0])
         signal.signal(signal.SIGINT, old[1])
         release(settings.data_dir)

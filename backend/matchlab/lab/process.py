@@ -9,8 +9,10 @@ arrives. The child sends its status (10 Hz), live frames (30 Hz) and events back
 the parent publishes them (the live channel, the page).
 
 If the pipe closes (the service died or was killed) the child stops the robots and exits. If the
-child does not confirm an e-stop in :data:`ESTOP_ACK_S`, the parent kills it and sends the stop
-itself from a radio of its own.
+child dies (end of file on the pipe without its "closed"), falls silent for :data:`SILENT_S` or
+does not confirm an e-stop in :data:`ESTOP_ACK_S`, the parent sends the stop itself
+(:class:`~matchlab.lab.failsafe.StopSender`, a radio of its own) and keeps sending it; the lab
+then reads "faulted" until it is closed or opened again.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ from pathlib import Path
 from matchlab.errors import MatchlabError
 from matchlab.lab import LabError
 from matchlab.lab.config import LabConfig, open_loop
+from matchlab.lab.failsafe import StopSender
 from matchlab.lab.loop import ESTOPPED, LabLoop
 from matchlab.lab.status import claim, release, write_status
 
@@ -37,6 +40,10 @@ TICK_S = 0.005  # the watchdog looks at least this often when no datagram wakes 
 STATUS_S = 0.1
 STATUS_FILE_S = 0.5
 ESTOP_ACK_S = 0.25
+# The child sends its status every STATUS_S: this long without any message is a loop that hangs
+# (a busy two-core machine delays it by tens of ms, never by half a second)
+SILENT_S = 0.5
+FAULTED = "faulted"
 COMMANDS = ("start", "stop", "estop", "reset", "drive", "release", "close")
 
 
@@ -183,11 +190,14 @@ class LabProcess:
     def __init__(self, config: LabConfig, *, data_dir: Path, database_url: str,
                  on_message: Callable[[str, object], None], open_timeout: float = 15.0, strategy=None):
         self.config = config.checked()
+        self.failsafe = StopSender(self.config)  # before the child: the stop must not wait for a socket
         ctx = mp.get_context("spawn")  # a clean interpreter: no threads or sockets of the service
         self.conn, child_conn = ctx.Pipe()
         self.on_message = on_message
         self.status: dict | None = None
         self.closed_reason: str | None = None
+        self.fault: str | None = None  # why the parent had to stop the robots itself
+        self._closing = False
         self._lock = threading.Lock()
         self._opened = threading.Event()
         self._error: str | None = None
@@ -201,22 +211,33 @@ class LabProcess:
         self._reader.start()
         if not self._opened.wait(open_timeout):
             self.kill()
+            self.failsafe.close()
             raise LabError(f"the lab process did not open within {open_timeout:g} s")
         if self._error is not None:
             self.proc.join(timeout=5)
+            self.failsafe.close()
             raise LabError(self._error)
 
     @property
     def alive(self) -> bool:
-        return self.proc.is_alive() and self.closed_reason is None
+        return self.proc.is_alive() and self.closed_reason is None and self.fault is None
 
     def _read(self) -> None:
         while True:
             try:
+                if self._opened.is_set() and not self.conn.poll(SILENT_S):
+                    if self._closing:
+                        continue
+                    self.kill()  # before the stop: a loop that wakes again must not drive after it
+                    self._faulted(f"the lab process sent nothing for {SILENT_S * 1e3:.0f} ms: killed")
+                    self.on_message("closed", self.fault)
+                    return
                 kind, payload = self.conn.recv()
             except (EOFError, OSError, TypeError, ValueError):  # the child ended, or our end was closed
+                if self.closed_reason is None and not self._closing and self._opened.is_set():
+                    self._faulted("the lab process ended without stopping the robots")
                 if self.closed_reason is None:
-                    self.closed_reason = "the lab process ended"
+                    self.closed_reason = self.fault or "the lab process ended"
                 self._opened.set()
                 self.on_message("closed", self.closed_reason)
                 return
@@ -232,6 +253,20 @@ class LabProcess:
                 self.closed_reason = str(payload)
             self.on_message(kind, payload)
 
+    def _faulted(self, reason: str) -> None:
+        """The loop cannot stop the robots any more: this process does, at once and repeatedly."""
+        self.failsafe.hold()  # first: everything below can wait, the robots cannot
+        code = self.proc.exitcode
+        if code is None:
+            self.proc.join(timeout=0.2)
+            code = self.proc.exitcode
+        self.fault = reason + ("" if code is None else f" (exit code {code})")
+        log.error("lab fault: %s; the stop is sent from the service", self.fault)
+        self.status = {**(self.status or {}), "state": FAULTED, "reason": self.fault}
+        self.on_message("event", {"t": time.time(), "kind": "fault", "state": FAULTED,
+                                  "message": f"{self.fault}: zeros sent from the service "
+                                             f"({'sent' if self.failsafe.sent else 'NOT sent: ' + self.failsafe.last_error})"})
+
     def send(self, cmd: str, **args) -> None:
         if cmd not in COMMANDS:
             raise LabError(f"unknown lab command {cmd!r}")
@@ -242,8 +277,11 @@ class LabProcess:
                 raise LabError(f"the lab process is gone: {exc}") from None
 
     def estop(self, reason: str = "e-stop") -> bool:
-        """E-stop; True when the child confirmed it, False when it had to be killed (and the
-        stop was sent from here)."""
+        """E-stop; True when the child confirmed it, False when the stop was sent from here (the
+        child was dead, or had to be killed)."""
+        if self.fault is not None or not self.proc.is_alive():
+            self.failsafe.hold()
+            return False
         try:
             self.send("estop", reason=reason)
         except LabError:
@@ -252,13 +290,19 @@ class LabProcess:
         while time.monotonic() < deadline:
             if self.status is not None and self.status.get("state") == ESTOPPED:
                 return True
+            if self.fault is not None:
+                return False
             time.sleep(0.005)
         log.error("lab process did not confirm the e-stop in %.0f ms: killing it", ESTOP_ACK_S * 1e3)
+        self._closing = True  # our kill, not a death to report twice
         self.kill()
-        emergency_stop(self.config)
+        self.failsafe.hold()
+        self.fault = self.fault or f"the lab process did not confirm the e-stop in {ESTOP_ACK_S * 1e3:.0f} ms: killed"
+        self.status = {**(self.status or {}), "state": FAULTED, "reason": self.fault}
         return False
 
     def close(self, timeout: float = 10.0) -> None:
+        self._closing = True
         try:
             self.send("close")
         except LabError:
@@ -266,7 +310,8 @@ class LabProcess:
         self.proc.join(timeout)
         if self.proc.is_alive():
             self.kill()
-            emergency_stop(self.config)
+            self.failsafe.stop()
+        self.failsafe.close()
 
     def kill(self) -> None:
         if self.proc.is_alive():
@@ -276,25 +321,12 @@ class LabProcess:
 
 
 def emergency_stop(config: LabConfig, repeats: int = 5) -> None:
-    """Zero wheel commands from this process, for when the loop's process cannot send them."""
-    import numpy as np
-
-    from matchlab.lab.endpoints import radio_endpoint
-    from matchlab.lab.radio import open_radio
-    from matchlab.robots.league import league as league_named
-
-    lg = league_named(config.league, config.robots)
-    try:
-        radio = open_radio(radio_endpoint(config.radio), yellow=config.colour == "yellow", spec=lg.robot)
-    except MatchlabError as exc:
-        log.error("emergency stop impossible: %s", exc)
-        return
+    """Zero wheel commands from this process, ``repeats`` times a frame apart, for when the loop's
+    process cannot send them."""
+    sender = StopSender(config.checked())
     try:
         for _ in range(repeats):
-            try:
-                radio.send(np.zeros((lg.robots_per_team, 2), dtype=np.int64))
-            except MatchlabError as exc:
-                log.error("emergency stop: %s", exc)
+            sender.stop()
             time.sleep(0.01)
     finally:
-        radio.close()
+        sender.close()

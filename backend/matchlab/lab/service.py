@@ -82,6 +82,8 @@ class LabService:
                 raise ConflictError("a lab is already open: close it first")
             cfg = config.checked()
             strategy = self._stored_strategy(cfg)  # before the child starts: a bad one is refused here
+            if self.proc is not None:  # a faulted lab: its stop repeats until now, and its radio is freed
+                self.proc.close()
             self.config = cfg
             self._side = None
             self._close_channel()
@@ -128,12 +130,14 @@ class LabService:
         return self.status()
 
     def estop(self, reason: str = "e-stop from the Lab page") -> dict:
-        """Always answers: with no lab open there is nothing to stop."""
-        if self.open:
-            confirmed = self.proc.estop(reason)
+        """Always answers: with no lab open there is nothing to stop; with a faulted one the zeros
+        go out from here again."""
+        proc = self.proc
+        if proc is not None and (self.open or proc.fault is not None):
+            confirmed = proc.estop(reason)
             if not confirmed:
-                self._add_event({"t": time.time(), "kind": "estop", "state": "estopped",
-                                 "message": "the lab process did not confirm the e-stop: killed, stop sent from the service"})
+                self._add_event({"t": time.time(), "kind": "estop", "state": "faulted",
+                                 "message": f"e-stop: zeros sent from the service ({proc.fault or 'the lab process is gone'})"})
         return self.status()
 
     def close(self) -> dict:
@@ -150,7 +154,9 @@ class LabService:
     # -- what the page reads ------------------------------------------------------------------------
     def status(self, since: int = 0) -> dict:
         st = dict(self.proc.status or {}) if self.proc is not None else {}
-        if not self.open:
+        if self.proc is not None and self.proc.fault is not None:
+            st = {**st, "state": "faulted", "reason": self.proc.fault}
+        elif not self.open:
             st = {**st, "state": "closed", "reason": (self.proc.closed_reason if self.proc else "") or ""}
         with self._events_lock:
             events = [e for e in self.events if e["seq"] > since]

@@ -136,7 +136,7 @@ class LabEventOut(_Open):
 class LabStatusOut(_Open):
     """The lab as the page and ``matchlab lab status --json`` show it."""
 
-    state: str = Field("", description="closed, idle, running, holding, stopped or estopped")
+    state: str = Field("", description="closed, faulted (the loop process died: the service sends the stop), idle, running, holding, stopped or estopped")
     open: bool
     reason: str | None = ""
     strategy: str | None = None
