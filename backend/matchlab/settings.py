@@ -47,6 +47,10 @@ class Settings(BaseSettings):
     position_cache_size: int = 96
     # Requests that name matches: at most this many ids (duplicates count once).
     max_ids_per_request: int = 200
+    # Open event streams (SSE) and WebSockets, per client address and in all: each costs the
+    # event loop a wake-up per frame or per poll; past these a new one is refused (429 / 1013).
+    max_streams_per_client: int = Field(16, ge=1)
+    max_streams: int = Field(64, ge=1)
     # Work done while the request waits, beyond which the answer is a job to follow (202): a
     # measurement over more matches than this not measured before, a clip of more frames than
     # this at 960 px (wider clips count by their pixels).

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import gc
 import logging
+import math
 import multiprocessing as mp
 import select
 import signal
@@ -45,6 +46,7 @@ ESTOP_ACK_S = 0.25
 SILENT_S = 0.5
 FAULTED = "faulted"
 COMMANDS = ("start", "stop", "estop", "reset", "drive", "release", "close")
+URGENT = ("stop", "estop")  # on a pipe of their own (run_loop)
 
 
 def raise_priority(priority: int = 10) -> str:
@@ -76,36 +78,78 @@ def apply_command(loop: LabLoop, cmd: str, args: dict) -> bool:
         elif cmd in ("start", "reset"):
             getattr(loop, cmd)()
     except MatchlabError as exc:
-        loop._event("refused", f"{cmd}: {exc}")
-    except (KeyError, TypeError, ValueError) as exc:  # a malformed command must not end the loop
-        loop._event("refused", f"{cmd}: bad arguments {args!r} ({exc})")
+        _refused(loop, cmd, str(exc))
+    except (KeyError, TypeError, ValueError, OverflowError) as exc:  # a malformed command must not end the loop
+        _refused(loop, cmd, f"bad arguments {args!r} ({exc})")
     return True
 
 
-def run_loop(loop: LabLoop, *, conn=None, should_stop: Callable[[], bool] = lambda: False,
+def _refused(loop: LabLoop, cmd: str, why: str) -> None:
+    """An event per refusal, but at most one a second per command: drive messages keep coming
+    while the e-stop is latched, and a flood of events would be a flood on the pipe."""
+    now = time.monotonic()
+    last = _REFUSED.get(cmd, -math.inf)
+    _REFUSED[cmd] = now if now - last >= 1.0 else last
+    if now - last >= 1.0:
+        loop._event("refused", f"{cmd}: {why}")
+
+
+_REFUSED: dict[str, float] = {}
+MAX_COMMANDS = 64  # commands taken from the pipe per wake-up: a flood cannot hold the cycle back
+
+
+def _take(pipe, loop: LabLoop, limit: int) -> bool | None:
+    """Apply up to ``limit`` waiting commands: False to close, None when the pipe broke."""
+    try:
+        for _ in range(limit):
+            if not pipe.poll():
+                break
+            cmd, args = pipe.recv()
+            if not apply_command(loop, cmd, args):
+                return False
+    except (EOFError, OSError):
+        return None
+    return True
+
+
+def run_loop(loop: LabLoop, *, conn=None, urgent=None, should_stop: Callable[[], bool] = lambda: False,
              on_status: Callable[[dict], None] | None = None, data_dir: Path | None = None, owner: str = "",
              until: float | None = None) -> str:
-    """Wait for vision or a command, cycle, report; until told to close. Returns why it ended."""
+    """Wait for vision or a command, cycle, report; until told to close. Returns why it ended.
+
+    ``urgent`` carries only stops and e-stops (:meth:`LabProcess.estop`): it is read before the
+    command pipe at every wake-up, so no backlog of drive messages can hold an e-stop back, and
+    its status goes back at once (the confirmation the page waits for)."""
     # Everything made while opening (modules, the strategy's tables) leaves the collector's view:
     # a full collection then walks only what the frames themselves allocate, not the whole heap.
     gc.collect()
     gc.freeze()
     last_status = last_file = 0.0
     why = "closed"
-    fds = [loop.vision] + ([conn] if conn is not None else [])
+    pipes = [p for p in (urgent, conn) if p is not None]
+    fds = [loop.vision] + pipes
     while True:
         try:
             ready, _, _ = select.select(fds, [], [], min(TICK_S, loop.watchdog.due(loop.clock.now())))
         except InterruptedError:
             ready = []
-        if conn is not None and conn in ready:
-            try:
-                while conn.poll():
-                    cmd, args = conn.recv()
-                    if not apply_command(loop, cmd, args):
-                        return "closed"
-            except (EOFError, OSError):
+        if urgent is not None and urgent in ready:
+            took = _take(urgent, loop, MAX_COMMANDS)
+            if took is None:
                 return "the service went away"
+            last_status = 0.0  # confirm at once
+        if conn is not None and conn in ready:
+            took = _take(conn, loop, MAX_COMMANDS)
+            if took is None:
+                return "the service went away"
+            if not took:
+                return "closed"
+            if urgent is not None and _take(urgent, loop, MAX_COMMANDS) is None:  # one may have come meanwhile
+                return "the service went away"
+        # Ctrl-C, SIGTERM, a stop the loop made itself: before the cycle, so no moving command
+        # goes out after the request to stop (close() sends the zeros)
+        if should_stop():
+            return why
         loop.cycle()
         if should_stop():
             return why
@@ -120,7 +164,7 @@ def run_loop(loop: LabLoop, *, conn=None, should_stop: Callable[[], bool] = lamb
             write_status(data_dir, loop.status(), owner=owner)
 
 
-def _child(config: dict, conn, data_dir: str, database_url: str, strategy: dict | None = None) -> None:
+def _child(config: dict, conn, urgent, data_dir: str, database_url: str, strategy: dict | None = None) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C goes to the service, which closes us
     stop = threading.Event()
     signal.signal(signal.SIGTERM, lambda *_: stop.set())
@@ -145,7 +189,7 @@ def _child(config: dict, conn, data_dir: str, database_url: str, strategy: dict 
     send("opened", loop.status())
     why = "closed"
     try:
-        why = run_loop(loop, conn=conn, should_stop=stop.is_set, on_status=lambda s: send("status", s),
+        why = run_loop(loop, conn=conn, urgent=urgent, should_stop=stop.is_set, on_status=lambda s: send("status", s),
                        data_dir=Path(data_dir), owner="service")
     except Exception as exc:  # a bug in the loop: the robots stop before anything else
         why = f"loop failed: {type(exc).__name__}: {exc}"
@@ -193,20 +237,23 @@ class LabProcess:
         self.failsafe = StopSender(self.config)  # before the child: the stop must not wait for a socket
         ctx = mp.get_context("spawn")  # a clean interpreter: no threads or sockets of the service
         self.conn, child_conn = ctx.Pipe()
+        child_urgent, self.urgent = ctx.Pipe(duplex=False)  # stops only: nothing queues in front of them
         self.on_message = on_message
         self.status: dict | None = None
         self.closed_reason: str | None = None
         self.fault: str | None = None  # why the parent had to stop the robots itself
         self._closing = False
         self._lock = threading.Lock()
+        self._urgent_lock = threading.Lock()
         self._opened = threading.Event()
         self._error: str | None = None
         # a stored strategy travels loaded (the application layer read it): the child never opens the store
-        self.proc = ctx.Process(target=_child, args=(config.to_dict(), child_conn, str(data_dir), database_url,
-                                                     None if strategy is None else strategy.to_dict()),
+        self.proc = ctx.Process(target=_child, args=(config.to_dict(), child_conn, child_urgent, str(data_dir),
+                                                     database_url, None if strategy is None else strategy.to_dict()),
                                 name="matchlab-lab", daemon=True)
         self.proc.start()
         child_conn.close()
+        child_urgent.close()
         self._reader = threading.Thread(target=self._read, name="lab-pipe", daemon=True)
         self._reader.start()
         if not self._opened.wait(open_timeout):
@@ -270,9 +317,10 @@ class LabProcess:
     def send(self, cmd: str, **args) -> None:
         if cmd not in COMMANDS:
             raise LabError(f"unknown lab command {cmd!r}")
-        with self._lock:
+        pipe, lock = (self.urgent, self._urgent_lock) if cmd in URGENT else (self.conn, self._lock)
+        with lock:
             try:
-                self.conn.send((cmd, args))
+                pipe.send((cmd, args))
             except (OSError, BrokenPipeError) as exc:
                 raise LabError(f"the lab process is gone: {exc}") from None
 

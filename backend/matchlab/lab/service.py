@@ -8,6 +8,7 @@ import logging
 import threading
 import time
 from collections import deque
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from matchlab.errors import ConflictError, MatchlabError
@@ -38,6 +39,9 @@ class LabService:
         self._channel = None
         self._side: str | None = None  # the goal the open lab defends, once it knows
         self._frame_error = ""
+        # Stops and e-stops run here, never in a pool the web layer shares with event streams or
+        # database reads: nothing can queue in front of them (api/routes/lab.py)
+        self.stop_pool = ThreadPoolExecutor(max_workers=2, thread_name_prefix="lab-estop")
 
     # -- messages from the child --------------------------------------------------------------------
     def _on_message(self, kind: str, payload) -> None:
@@ -150,6 +154,7 @@ class LabService:
 
     def shutdown(self) -> None:
         self.close()
+        self.stop_pool.shutdown(wait=False)
 
     # -- what the page reads ------------------------------------------------------------------------
     def status(self, since: int = 0) -> dict:

@@ -6,9 +6,10 @@ import asyncio
 import json
 from typing import Annotated
 
-from fastapi import APIRouter, Query, Request, status
+from fastapi import APIRouter, HTTPException, Query, Request, status
 from fastapi.responses import StreamingResponse
 
+from matchlab.api.connections import StreamSlot
 from matchlab.api.deps import Offset, SessionDep, SettingsDep, WriteSessionDep, WriteTokenDep
 from matchlab.api.jobs import queue_job
 from matchlab.api.schemas import JobIn, JobOut, KindOut
@@ -58,7 +59,8 @@ def cancel_job(job_id: int, session: WriteSessionDep, _: WriteTokenDep):
     return JobOut.from_row(job)
 
 
-@router.get("/{job_id}/events", responses={200: {"content": {"text/event-stream": {}}}})
+@router.get("/{job_id}/events", responses={200: {"content": {"text/event-stream": {}}},
+                                          429: {"description": "too many open streams (per client or in all)"}})
 async def job_events(job_id: int, request: Request, settings: SettingsDep):
     """Server-sent events: one `progress` event whenever status/progress/message change, ending
     with the terminal state."""
@@ -70,18 +72,25 @@ async def job_events(job_id: int, request: Request, settings: SettingsDep):
         with read_scope(url) as s:
             return JobOut.from_row(job_store.get_job(s, job_id)).model_dump(mode="json")
 
+    slot = StreamSlot(request)
+    if slot.refused:
+        raise HTTPException(status.HTTP_429_TOO_MANY_REQUESTS, slot.refused)
+
     async def stream():
         last = None
-        while True:
-            if await request.is_disconnected():
-                return
-            snap = await asyncio.to_thread(snapshot)
-            key = (snap["status"], snap["progress"], snap["message"])
-            if key != last:
-                last = key
-                yield f"event: progress\ndata: {json.dumps(snap)}\n\n"
-            if snap["status"] in TERMINAL:
-                return
-            await asyncio.sleep(0.25)
+        try:
+            while True:
+                if await request.is_disconnected():
+                    return
+                snap = await asyncio.to_thread(snapshot)
+                key = (snap["status"], snap["progress"], snap["message"])
+                if key != last:
+                    last = key
+                    yield f"event: progress\ndata: {json.dumps(snap)}\n\n"
+                if snap["status"] in TERMINAL:
+                    return
+                await asyncio.sleep(0.25)
+        finally:
+            slot.release()
 
     return StreamingResponse(stream(), media_type="text/event-stream", headers={"Cache-Control": "no-cache"})

@@ -12,16 +12,21 @@ from __future__ import annotations
 
 import asyncio
 import json
+import math
 from typing import Annotated, Literal
 
 from fastapi import APIRouter, FastAPI, Query, Request, WebSocket, WebSocketDisconnect, status
 from pydantic import BaseModel, ConfigDict, Field
 
+from matchlab.api.connections import TRY_AGAIN_LATER, StreamSlot, client_of
 from matchlab.api.deps import TokenDep
 from matchlab.api.routes.live import _ws_token_ok
-from matchlab.errors import MatchlabError
+from matchlab.errors import ConflictError, MatchlabError
 from matchlab.lab.config import LabConfig
 from matchlab.lab.service import LabService
+from matchlab.robots.league import league as league_named
+
+MAX_PULSES = 255  # the radio's unit (thesis A.3); the loop clips to the league's robot too
 
 router = APIRouter(tags=["lab"])
 
@@ -197,17 +202,25 @@ def start(request: Request, _: TokenDep):
     return _command(request, "start")
 
 
+async def _urgently(svc: LabService, fn, *args):
+    """Run ``fn`` on the lab's own stop threads: not the event loop's default pool, which event
+    streams and database reads share, nor the pool of the synchronous routes."""
+    return await asyncio.get_running_loop().run_in_executor(svc.stop_pool, fn, *args)
+
+
 @router.post("/api/lab/stop", response_model=LabStatusOut, summary="stop the robots (no token: stopping is always allowed)")
-def stop(request: Request, body: StopIn | None = None):
+async def stop(request: Request, body: StopIn | None = None):
     svc = lab_service(request)
     if not svc.open:
         return svc.status()
-    return _command(request, "stop", reason=(body.reason if body and body.reason else "stopped by the operator"))
+    reason = body.reason if body and body.reason else "stopped by the operator"
+    return await _urgently(svc, lambda: svc.command("stop", reason=reason))
 
 
 @router.post("/api/lab/estop", response_model=LabStatusOut, summary="e-stop: zeros at once, latched until reset (no token)")
 async def estop(request: Request):
-    return await asyncio.to_thread(lab_service(request).estop)
+    svc = lab_service(request)
+    return await _urgently(svc, svc.estop)
 
 
 @router.post("/api/lab/reset", response_model=LabStatusOut, responses={401: {"description": "needs the admin token"}})
@@ -220,40 +233,107 @@ async def close(request: Request, _: TokenDep):
     return await asyncio.to_thread(lab_service(request).close)
 
 
+DRIVE_HZ = 50.0  # drive messages forwarded to the loop per client, at most; the newest wins
+MAX_DRIVE_TEXT = 2000
+
+
+def drive_message(text: str, robots: int) -> tuple[str, dict]:
+    """``{"robot": k, "left": p, "right": p}`` or ``{"type": "release"}`` as a lab command;
+    :class:`ValueError` naming the field when it is not one."""
+    if len(text) > MAX_DRIVE_TEXT:
+        raise ValueError(f"message longer than {MAX_DRIVE_TEXT} characters")
+    try:
+        msg = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"not JSON: {exc}") from None
+    if not isinstance(msg, dict):
+        raise ValueError("expected a JSON object")
+    if msg.get("type") == "release":
+        return "release", {"reason": "released by the operator"}
+    if "robot" not in msg:
+        raise ValueError("field 'robot' is missing")
+    robot = msg["robot"]
+    if isinstance(robot, bool) or not isinstance(robot, int) or not 0 <= robot < robots:
+        raise ValueError(f"field 'robot' must be an integer 0-{robots - 1}, not {robot!r}")
+    wheels = {}
+    for key in ("left", "right"):
+        v = msg.get(key, 0)
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise ValueError(f"field '{key}' must be a finite number of pulses, not {v!r}")
+        wheels[key] = int(max(-MAX_PULSES, min(MAX_PULSES, round(v))))
+    return "drive", {"robot": robot, **wheels}
+
+
+def _robots(svc: LabService) -> int:
+    if svc.config is None or not svc.open:
+        raise ConflictError("no lab is open")
+    return league_named(svc.config.league, svc.config.robots).robots_per_team
+
+
 @router.websocket("/ws/lab/drive")
 async def drive(ws: WebSocket):
     """Manual drive: ``{"robot": k, "left": p, "right": p}`` (pulses) at 10-50 Hz while a key or the
     joystick is held; ``{"type": "release"}`` lets go. Leaving (or going quiet for the operator
-    timeout) ends manual drive and stops that robot."""
+    timeout) ends manual drive and stops that robot. Messages are coalesced: at most
+    :data:`DRIVE_HZ` a second per client reach the loop, the newest of those that came; a bad
+    one is answered ``{"type": "error", "detail": ...}`` naming the field."""
     if not _ws_token_ok(ws):
         await ws.close(code=1008, reason="manual drive needs the admin token (?token=... or Authorization: Bearer)")
         return
     await ws.accept()
+    slot = StreamSlot(ws)
+    if slot.refused:
+        await ws.close(code=TRY_AGAIN_LATER, reason=slot.refused[:120])
+        return
     svc = lab_service(ws)
+    latest: dict = {}
+    wake = asyncio.Event()
+    forwarder = asyncio.create_task(_forward_drive(ws, svc, latest, wake))
     try:
         while True:
-            text = await ws.receive_text()
+            msg = await ws.receive()
+            if msg["type"] == "websocket.disconnect":
+                break
             try:
-                msg = json.loads(text[:2000])
-                if not isinstance(msg, dict):
-                    raise ValueError("expected a JSON object")
-                if msg.get("type") == "release":
-                    svc.command("release", reason="released by the operator")
-                else:
-                    svc.command("drive", robot=int(msg["robot"]), left=int(msg.get("left", 0)),
-                                right=int(msg.get("right", 0)))
-            except (ValueError, KeyError, TypeError) as exc:
-                await ws.send_json({"type": "error", "detail": f"bad message: {exc}"})
-            except MatchlabError as exc:
-                await ws.send_json({"type": "error", "detail": str(exc)})
+                if msg.get("text") is None:
+                    raise ValueError("a binary frame: drive messages are JSON text")
+                latest["command"] = drive_message(msg["text"], _robots(svc))
+                wake.set()
+            except (ValueError, MatchlabError) as exc:
+                await ws.send_json({"type": "error", "detail": f"bad message: {exc}" if isinstance(exc, ValueError)
+                                    else str(exc)})
     except WebSocketDisconnect:
         pass
     finally:
+        slot.release()  # first: a cancelled handler may not get past the next await
+        forwarder.cancel()
         if svc.open:
             try:
                 svc.command("release", reason="the operator's page closed")
             except MatchlabError:
                 pass
+
+
+async def _forward_drive(ws: WebSocket, svc: LabService, latest: dict, wake: asyncio.Event) -> None:
+    """The newest drive command to the loop, at most :data:`DRIVE_HZ` a second per client."""
+    gate = ws.app.state.__dict__.setdefault("lab_drive_gate", {})  # client address -> next allowed time
+    client = client_of(ws)
+    clock = asyncio.get_running_loop().time
+    while True:
+        await wake.wait()
+        wait = gate.get(client, 0.0) - clock()
+        if wait > 0:
+            await asyncio.sleep(wait)
+        wake.clear()
+        gate[client] = clock() + 1.0 / DRIVE_HZ
+        cmd, args = latest.pop("command")
+        try:
+            svc.command(cmd, **args)
+        except MatchlabError as exc:
+            try:
+                await ws.send_json({"type": "error", "detail": str(exc)})
+            except (WebSocketDisconnect, RuntimeError):
+                return
 
 
 __all__ = ["router", "stop_lab"]

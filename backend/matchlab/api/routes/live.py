@@ -23,6 +23,7 @@ from typing import Annotated
 from fastapi import APIRouter, FastAPI, HTTPException, Query, Request, WebSocket, WebSocketDisconnect, status
 from pydantic import BaseModel, Field
 
+from matchlab.api.connections import TRY_AGAIN_LATER, StreamSlot
 from matchlab.api.deps import SessionDep, WriteTokenDep, require_token
 from matchlab.api.routes.matches import cached_match
 from matchlab.api.security import given_token, token_matches
@@ -192,6 +193,17 @@ def _ws_token_ok(ws: WebSocket) -> bool:
 @router.websocket("/ws/live/{name}")
 async def live_stream(ws: WebSocket, name: str, cells: Annotated[bool, Query()] = True):
     await ws.accept()
+    slot = StreamSlot(ws)
+    if slot.refused:
+        await ws.close(code=TRY_AGAIN_LATER, reason=slot.refused[:120])
+        return
+    try:
+        await _stream_to(ws, name, cells)
+    finally:
+        slot.release()
+
+
+async def _stream_to(ws: WebSocket, name: str, cells: bool) -> None:
     try:
         channel = _hub(ws).get(name)
     except (NotFoundError, HTTPException) as exc:
@@ -233,6 +245,17 @@ async def publish(ws: WebSocket, name: str):
         await ws.close(code=1008, reason="publishing needs the admin token (?token=... or Authorization: Bearer)")
         return
     await ws.accept()
+    slot = StreamSlot(ws)
+    if slot.refused:
+        await ws.close(code=TRY_AGAIN_LATER, reason=slot.refused[:120])
+        return
+    try:
+        await _publish_from(ws, name)
+    finally:
+        slot.release()
+
+
+async def _publish_from(ws: WebSocket, name: str) -> None:
     hub = _hub(ws)
     channel: Channel | None = None
 
