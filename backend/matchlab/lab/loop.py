@@ -49,7 +49,7 @@ from matchlab.lab import LabError
 from matchlab.lab.record import SessionRecorder
 from matchlab.lab.timing import Timing
 from matchlab.lab.tracking import Estimate, Tracker, TrackerSettings
-from matchlab.lab.vision import Observation
+from matchlab.lab.vision import Observation, VisionGate
 from matchlab.lab.watchdog import Watchdog, WatchdogSettings
 from matchlab.model.frame import Frame
 from matchlab.robots.decision import Decision, decide
@@ -139,6 +139,8 @@ class LabLoop:
         self._field_checked = False
         self.brain.reset(TeamSetup(n=self.n, pitch=self.league.pitch, robot=self.league.robot,
                                    frame_s=settings.tracker.frame_s))
+        if hasattr(vision, "guard"):  # only a plausible frame feeds the watchdog (vision.VisionGate)
+            vision.guard(VisionGate(self.league.pitch.length, self.league.pitch.width, self.n, self.colour), self._event)
         self._event("open", f"lab open: {settings.colour} robots, side {settings.side}, {self.n} a side, "
                             f"strategy {brain.name}, radio {getattr(radio, 'name', radio)}")
 
@@ -299,6 +301,9 @@ class LabLoop:
             self._go(STOPPED, f"controller error: {decision.error}", now)
             return
         pulses = command.pulses
+        # a robot not seen within the vision timeout (an id vision stopped sending) is never driven blind
+        seen = est.age[self.colour] <= self.settings.watchdog.vision_timeout
+        pulses = np.where(seen[:, None], pulses, 0)
         if self.manual is not None:
             pulses = pulses.copy()
             pulses[self.manual.robot] = (self.manual.left, self.manual.right)

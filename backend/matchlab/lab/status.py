@@ -50,7 +50,7 @@ def loop_status(loop) -> dict:
         "colour": loop.settings.colour, "side": None if loop.side is None else ("left", "right")[loop.side],
         "league": loop.league.name, "robots_per_team": loop.n,
         "vision": {"url": loop.vision.endpoint.url(), "frames": loop.frames, "datagrams": loop.vision.datagrams,
-                   "malformed": loop.vision.malformed, "age_ms": _r(age * 1e3, 1) if math.isfinite(age) else None,
+                   "malformed": loop.vision.malformed, "dropped": dict(getattr(getattr(loop.vision, "drops", None), "counts", {})), "age_ms": _r(age * 1e3, 1) if math.isfinite(age) else None,
                    "last_error": loop.vision.last_error, "ball": None if est is None or not np.isfinite(est.ball).all()
                    else [_r(v) for v in est.ball]},
         "radio": {"name": getattr(loop.radio, "name", ""), "sent": loop.sent, "errors": loop.radio_errors},

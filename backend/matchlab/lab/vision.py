@@ -6,6 +6,13 @@ coordinates while parsing: a unit scale (SSL-Vision sends millimetres), an origi
 optional half turn (a vision PC whose +x points at the other goal). Everything after this module
 trusts the coordinates.
 
+Only a plausible frame reaches the loop (:class:`VisionGate`), because only a frame that reaches
+it feeds the watchdog: a datagram longer than its protocol allows is dropped by its length alone
+(read truncated, never decoded), one that does not decode is counted, and of a decoded frame
+every object off the field or not finite is removed; a frame left with neither one of our
+robots nor the ball is dropped. Each drop is an event (the first of its kind at once, then at
+most one a second with the count).
+
 Arrival times come from the kernel (``SO_TIMESTAMPNS``, CLOCK_REALTIME) when the platform gives
 them, so the loop's latency figures start when the datagram reached the machine, not when the
 loop got round to reading it.
@@ -26,6 +33,11 @@ from matchlab.lab.endpoints import Endpoint
 from matchlab.wire import WireError, fira, ssl
 
 MAX_DATAGRAM = 65535
+# The largest datagram each protocol sends: FIRASim's Environment of 2 x 16 robots, a ball and
+# the field is under 1.2 KB; an SSL_WrapperPacket with geometry (field lines, arcs, 8 camera
+# calibrations) under 6 KB. Twice that is the limit; longer is not vision.
+MAX_VISION_BYTES = {"fira": 2048, "ssl": 12288, "grsim": 12288}
+MAX_DETECTIONS = 32  # robots of one colour in one frame (both protocols: 16 ids, cameras overlap)
 _SO_TIMESTAMPNS = 35 if sys.platform.startswith("linux") else None  # <asm-generic/socket.h>
 _TIMESPEC = struct.Struct("@qq")
 
@@ -43,14 +55,14 @@ def kernel_stamps(sock: socket.socket) -> bool:
     return True
 
 
-def recv_stamped(sock: socket.socket, stamped: bool = True) -> tuple[bytes, int]:
+def recv_stamped(sock: socket.socket, stamped: bool = True, limit: int = MAX_DATAGRAM) -> tuple[bytes | None, int]:
     """One datagram and when it arrived (ns, CLOCK_REALTIME): the kernel's stamp when ``sock``
-    has them (:func:`kernel_stamps`), else the time it was read."""
-    if not stamped:
-        data, _addr = sock.recvfrom(MAX_DATAGRAM)
-        return data, time.time_ns()
-    data, anc, _flags, _addr = sock.recvmsg(MAX_DATAGRAM, socket.CMSG_SPACE(_TIMESPEC.size))
+    has them (:func:`kernel_stamps`), else the time it was read. None for a datagram longer than
+    ``limit`` bytes: the kernel copies ``limit + 1`` of it and says it was cut."""
+    data, anc, flags, _addr = sock.recvmsg(limit + 1, socket.CMSG_SPACE(_TIMESPEC.size) if stamped else 0)
     stamp = time.time_ns()
+    if flags & socket.MSG_TRUNC or len(data) > limit:
+        return None, stamp
     for level, kind, payload in anc:
         if level == socket.SOL_SOCKET and kind == _SO_TIMESTAMPNS and len(payload) >= _TIMESPEC.size:
             sec, nsec = _TIMESPEC.unpack_from(payload)
@@ -113,7 +125,7 @@ class FiraDecoder:
             ball = env.ball
         else:
             robots = [{i: tf.pose(x, y, th) for i, x, y, th in team} for team in (env.blue, env.yellow)]
-            ball = tf.point(*env.ball)
+            ball = None if env.ball is None else tf.point(*env.ball)
         field = None if env.field is None else (env.field[0] * tf.scale, env.field[1] * tf.scale)
         return Observation(t=env.step / 1000.0, ball=ball, blue=robots[0], yellow=robots[1], field=field,
                            goals=(env.goals_blue, env.goals_yellow), received_ns=received_ns,
@@ -174,6 +186,76 @@ def decoder_for(endpoint: Endpoint, transform: FieldTransform | None = None):
     return SslDecoder(transform or FieldTransform(scale=0.001))
 
 
+@dataclass(frozen=True)
+class VisionGate:
+    """What makes a frame plausible for a lab of ``robots`` a side, ours ``colour`` (0 blue, 1
+    yellow), on a pitch of ``length`` x ``width`` m: every coordinate finite, every object within
+    ``margin`` m of the field (SSL's run-off and a robot held up beside the field fit; 1e300 does
+    not), at most :data:`MAX_DETECTIONS` robots a colour, and one of our robots (ids 0..robots-1)
+    or the ball left after the rest is removed."""
+
+    length: float
+    width: float
+    robots: int
+    colour: int = 0
+    margin: float = 0.5
+
+    def check(self, obs: Observation) -> tuple[Observation | None, str]:
+        """The frame with what is implausible removed (and why, or ""), or None and why not."""
+        if not math.isfinite(obs.t):
+            return None, "a frame time that is not finite"
+        if len(obs.blue) > MAX_DETECTIONS or len(obs.yellow) > MAX_DETECTIONS:
+            return None, f"more than {MAX_DETECTIONS} robots of one colour"
+        hx, hy = self.length / 2 + self.margin, self.width / 2 + self.margin
+        why = ""
+        ball = obs.ball
+        if ball is not None and not (abs(ball[0]) <= hx and abs(ball[1]) <= hy):  # NaN fails too
+            ball, why = None, f"the ball at {_shown(ball)} is off the field"
+        teams = []
+        for team in (obs.blue, obs.yellow):
+            kept = {i: p for i, p in team.items() if abs(p[0]) <= hx and abs(p[1]) <= hy and math.isfinite(p[2])}
+            if len(kept) < len(team):
+                off = next(i for i in team if i not in kept)
+                why = why or f"robot {off} at {_shown(team[off])} is off the field"
+            teams.append(kept)
+        ours = teams[self.colour]
+        if ball is None and not any(0 <= i < self.robots for i in ours):
+            return None, why or "neither the ball nor one of our robots in it"
+        if why:
+            obs = Observation(t=obs.t, ball=ball, blue=teams[0], yellow=teams[1], field=obs.field, goals=obs.goals,
+                              received_ns=obs.received_ns, frame=obs.frame)
+        return obs, why
+
+
+def _shown(xs) -> str:
+    return "(" + ", ".join(f"{v:.3g}" for v in xs) + ")"
+
+
+class Drops:
+    """Datagrams, frames and objects not given to the loop, by kind (``oversized``,
+    ``undecodable``, ``implausible frame``, ``implausible object``), each reported as an event: the first of a kind at once, then at most one
+    a second with the count since (a flood is one event a second, not thousands)."""
+
+    def __init__(self, report=None, every_s: float = 1.0):
+        self.report = report  # (kind, message) -> None
+        self.every_s = every_s
+        self.counts: dict[str, int] = {}
+        self._pending: dict[str, int] = {}
+        self._last: dict[str, float] = {}
+
+    def add(self, kind: str, detail: str, now: float) -> None:
+        self.counts[kind] = self.counts.get(kind, 0) + 1
+        self._pending[kind] = self._pending.get(kind, 0) + 1
+        if self.report is not None and now - self._last.get(kind, -math.inf) >= self.every_s:
+            self._last[kind] = now
+            n, self._pending[kind] = self._pending[kind], 0
+            self.report("vision", f"dropped {n} x {kind}: {detail} ({self.counts[kind]} in all)", drop=kind)
+
+    @property
+    def total(self) -> int:
+        return sum(self.counts.values())
+
+
 class VisionSocket:
     """The vision PC's datagrams: joins the multicast group on ``interface`` or binds unicast."""
 
@@ -204,12 +286,13 @@ class VisionSocket:
     def fileno(self) -> int:
         return self.sock.fileno()
 
-    def read_all(self, limit: int = 256) -> list[tuple[bytes, int]]:
-        """Every waiting datagram with its arrival time (ns, CLOCK_REALTIME), oldest first."""
+    def read_all(self, limit: int = 256, size: int = MAX_DATAGRAM) -> list[tuple[bytes | None, int]]:
+        """Every waiting datagram with its arrival time (ns, CLOCK_REALTIME), oldest first; None
+        for one longer than ``size`` bytes."""
         out = []
         for _ in range(limit):
             try:
-                data, stamp = recv_stamped(self.sock, self.kernel_stamps)
+                data, stamp = recv_stamped(self.sock, self.kernel_stamps, size)
             except BlockingIOError:
                 break
             except OSError as exc:
@@ -227,30 +310,53 @@ class VisionInput:
     """A socket and its decoder: :meth:`poll` gives the newest complete observation (or None)
     and counts what did not decode."""
 
-    def __init__(self, endpoint: Endpoint, transform: FieldTransform | None = None):
+    def __init__(self, endpoint: Endpoint, transform: FieldTransform | None = None, gate: VisionGate | None = None):
         self.endpoint = endpoint
         self.socket = VisionSocket(endpoint)
         self.decoder = decoder_for(endpoint, transform)
+        self.max_bytes = MAX_VISION_BYTES[endpoint.scheme]
+        self.gate = gate
+        self.drops = Drops()
         self.datagrams = 0
         self.malformed = 0
         self.last_error = ""
+
+    def guard(self, gate: VisionGate, report=None) -> None:
+        """Only frames ``gate`` finds plausible from now on; each drop reported to ``report``
+        (kind, message, **extra) (the loop's events)."""
+        self.gate = gate
+        self.drops.report = report
 
     def fileno(self) -> int:
         return self.socket.fileno()
 
     def poll(self) -> Observation | None:
+        """The newest plausible complete frame of those waiting, or None."""
         newest = None
-        for data, stamp in self.socket.read_all():
+        for data, stamp in self.socket.read_all(size=self.max_bytes):
             self.datagrams += 1
+            if data is None:
+                self._drop("oversized", f"longer than {self.max_bytes} bytes", stamp)
+                continue
             try:
                 obs = self.decoder.feed(data, stamp)
             except WireError as exc:
-                self.malformed += 1
                 self.last_error = str(exc)
+                self._drop("undecodable", str(exc), stamp)
                 continue
+            if obs is not None and self.gate is not None:
+                obs, why = self.gate.check(obs)
+                if why:
+                    self.last_error = why
+                    self._drop("implausible frame" if obs is None else "implausible object", why, stamp)
             if obs is not None:
                 newest = obs
         return newest
+
+    def _drop(self, kind: str, detail: str, stamp_ns: int) -> None:
+        if not kind.startswith("implausible"):
+            self.malformed += 1
+        self.drops.add(kind, detail, stamp_ns / 1e9)
 
     def close(self) -> None:
         self.socket.close()

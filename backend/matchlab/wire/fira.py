@@ -167,11 +167,13 @@ def decode_environment(data: bytes) -> Environment:
 
 @dataclass(frozen=True)
 class Poses:
-    """What a tracking client reads of an ``Environment``: ``step`` ms, the ball's (x, y), each
-    team's robots as (id, x, y, orientation), the field's (length, width) when sent, the goals."""
+    """What a tracking client reads of an ``Environment``: ``step`` ms, the ball's (x, y) (None
+    when the frame has no ball: an empty datagram is a valid empty ``Environment``, not a ball
+    at the centre spot), each team's robots as (id, x, y, orientation), the field's (length,
+    width) when sent, the goals."""
 
     step: int
-    ball: tuple[float, float]
+    ball: tuple[float, float] | None
     blue: tuple[tuple[int, float, float, float], ...]
     yellow: tuple[tuple[int, float, float, float], ...]
     field: tuple[float, float] | None
@@ -187,7 +189,8 @@ def decode_poses(data: bytes) -> Poses:
     ball = fr.ball
     poses = [tuple((r.robot_id, r.x, r.y, r.orientation) for r in team) for team in (fr.robots_blue, fr.robots_yellow)]
     f = (msg.field.length, msg.field.width) if msg.HasField("field") else None
-    return Poses(msg.step, (ball.x, ball.y), poses[0], poses[1], f, msg.goals_blue, msg.goals_yellow)
+    seen = msg.HasField("frame") and fr.HasField("ball")
+    return Poses(msg.step, (ball.x, ball.y) if seen else None, poses[0], poses[1], f, msg.goals_blue, msg.goals_yellow)
 
 
 # --- commands -----------------------------------------------------------------------------------
