@@ -41,7 +41,7 @@ def run(
     from matchlab.lab.failsafe import Guardian
     from matchlab.lab.loop import ESTOPPED, STOPPED
     from matchlab.lab.process import run_loop
-    from matchlab.lab.record import store_session
+    from matchlab.services import lab_sessions
     from matchlab.lab.status import claim, release
     from matchlab.settings import get_settings
     from matchlab.robots.clock import RealClock
@@ -52,6 +52,7 @@ def run(
                     robots=robots, vision_timeout_ms=vision_timeout_ms, scale=scale, flip=flip, record=record,
                     realtime=realtime).checked()
     claim(settings.data_dir, owner="cli")
+    left_behind = lab_sessions.store_left_behind(settings.data_dir, settings.resolved_database_url)
     sessions = []
     pub = _publisher(live, cfg) if live else None
 
@@ -67,7 +68,8 @@ def run(
         upgrade(settings.resolved_database_url)
         strategy = load_strategy(settings.resolved_database_url, cfg.strategy)
     loop = open_loop(cfg, clock=RealClock(), strategy=strategy, on_event=say, on_session=sessions.append,
-                     on_frame=pub.send if pub is not None and pub.connected else None)
+                     on_frame=pub.send if pub is not None and pub.connected else None,
+                     record_dir=lab_sessions.recordings_dir(settings.data_dir), record_meta={"config": cfg.to_dict()})
     flag = {"stop": False}
 
     def interrupted(*_):
@@ -98,9 +100,14 @@ def run(
         if pub is not None:
             pub.close()
     status = loop.status()
-    result = {"ended": why, "status": status, "match": None}
+    result = {"ended": why, "status": status, "match": None, "matches": [], "left_behind": left_behind,
+              "events": list(loop.events)}
     for rec in sessions:
-        result["match"] = store_session(rec, settings.resolved_database_url, extra={"config": cfg.to_dict()})
+        for path in rec.finish():
+            stored = lab_sessions.store_recording(path, settings.resolved_database_url)
+            if stored is not None:
+                result["matches"].append(stored)
+    result["match"] = result["matches"][0] if result["matches"] else None
     if as_json:
         echo_json(result)
     else:

@@ -12,6 +12,8 @@ One row per object per frame, as CSV or JSON Lines. Columns (CSV header / JSON k
 ``theta``   float     heading in radians, counter-clockwise from +x (empty for the ball)
 ==========  ========  =============================================================
 
+A ball row with empty ``x`` and ``y`` is a frame where the ball was not seen (NaN).
+
 Optional columns: ``vx``, ``vy`` (m/s), ``playmode`` (string), ``score_left``,
 ``score_right``. Metadata comes first: in CSV as ``# key: value`` comment lines, in JSON
 Lines as a first object ``{"matchlab_tracking": 1, "meta": {...}}``. Keys: ``league``
@@ -144,7 +146,8 @@ class _Rows:
         team = BALL if name == "ball" else _TEAMS.get(name, -1)
         if team < 0:
             raise _fail(src, f"field 'team' must be left, right or ball, not {_shown(raw_team)}", line)
-        x, y = self.number(get("x"), "x", line), self.number(get("y"), "y", line)
+        unseen = team == BALL  # a ball row with empty x, y: not seen in that frame (NaN)
+        x, y = self.number(get("x"), "x", line, optional=unseen), self.number(get("y"), "y", line, optional=unseen)
         theta = self.number(get("theta"), "theta", line, optional=True)
         vx, vy = self.number(get("vx"), "vx", line, optional=True), self.number(get("vy"), "vy", line, optional=True)
         rid = 0
@@ -343,7 +346,9 @@ def _add_columns(rows: _Rows, objs: list[dict]) -> bool:
         return False
     starts = np.flatnonzero(new)
     t_start = _numbers([objs[i]["t"] for i in starts.tolist()], optional=False)  # a frame's time is its first row's
-    x, y = _numbers([o["x"] for o in objs], optional=False), _numbers([o["y"] for o in objs], optional=False)
+    x, y = _numbers([o["x"] for o in objs], optional=True), _numbers([o["y"] for o in objs], optional=True)
+    if x is not None and y is not None and ((np.isnan(x) | np.isnan(y)) & (team != BALL)).any():
+        return False  # only the ball may be unseen: the row reader names the field
     theta = _numbers([o["theta"] for o in objs], optional=True)
     vx = _numbers([o.get("vx") for o in objs], optional=True)
     vy = _numbers([o.get("vy") for o in objs], optional=True)

@@ -110,13 +110,15 @@ class LabLoop:
 
     def __init__(self, settings: LoopSettings, vision, radio, brain: Brain, *, clock,
                  on_event: Callable[[dict], None] | None = None, on_frame: Callable[[Frame], None] | None = None,
-                 on_session: Callable[[SessionRecorder], None] | None = None, record: bool = True):
+                 on_session: Callable[[SessionRecorder], None] | None = None, record: bool = True,
+                 record_dir=None, record_meta: dict | None = None):
         self.settings = settings.checked()
         self.league: League = league_named(settings.league, settings.robots)
         self.n = self.league.robots_per_team
         self.vision, self.radio, self.brain, self.clock = vision, radio, brain, clock
         self.on_event, self.on_frame, self.on_session = on_event, on_frame, on_session
         self.record = record
+        self.record_dir, self.record_meta = record_dir, record_meta  # where sessions are written (record.py)
         self.colour = 0 if settings.colour == "blue" else 1
         self.side: int | None = None if settings.side == "auto" else (0 if settings.side == "left" else 1)
         self.tracker = Tracker(self.n, replace(settings.tracker))
@@ -172,7 +174,8 @@ class LabLoop:
         if self.state in (RUNNING, HOLDING):
             return
         if self.record:
-            self.recorder = SessionRecorder(self.league, self._team_names(), started=time.time())
+            self.recorder = SessionRecorder(self.league, self._team_names, started=time.time(),
+                                            directory=self.record_dir, extra=self.record_meta)
         self.tracker.reset()  # no stale velocities from before the run
         self.brain.reset(TeamSetup(n=self.n, pitch=self.league.pitch, robot=self.league.robot,
                                    frame_s=self.settings.tracker.frame_s))

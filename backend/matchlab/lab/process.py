@@ -180,7 +180,7 @@ def _child(config: dict, conn, urgent, data_dir: str, database_url: str, strateg
     cfg = LabConfig.from_dict(config)
     try:
         claim(Path(data_dir), owner="service")
-        loop = _open(cfg, send, database_url, strategy)
+        loop = _open(cfg, send, data_dir, strategy)
     except MatchlabError as exc:
         send("error", str(exc))
         return
@@ -197,35 +197,27 @@ def _child(config: dict, conn, urgent, data_dir: str, database_url: str, strateg
     finally:
         loop.close(why)
         send("status", loop.status())
-        for t in list(threading.enumerate()):
-            if t.name == "lab-store":
-                t.join(timeout=30)
         release(Path(data_dir))
         send("closed", why)
 
 
-def _open(cfg: LabConfig, send, database_url: str, strategy: dict | None) -> LabLoop:
+def _open(cfg: LabConfig, send, data_dir: str, strategy: dict | None) -> LabLoop:
     from matchlab.control import Strategy
     from matchlab.robots.clock import RealClock
 
-    def on_session(rec) -> None:  # store off the loop's thread: the robots are stopped already
-        def store() -> None:
-            from matchlab.lab.record import store_session
-
-            try:
-                out = store_session(rec, database_url, extra={"config": cfg.to_dict()})
-            except Exception as exc:  # the match is lost, the lab goes on; say so
-                send("event", {"t": time.time(), "kind": "recording", "state": "", "message": f"not stored: {exc}"})
-                return
-            msg = (f"session stored as match #{out['match_id']} ({out['frames']} frames)" if out else
-                   "session too short to store")
-            send("event", {"t": time.time(), "kind": "recording", "state": "", "message": msg, "result": out})
-
-        threading.Thread(target=store, name="lab-store").start()
+    def on_session(rec) -> None:  # the service stores the files (the lab never opens the database)
+        try:
+            paths = [str(p) for p in rec.finish()]
+        except OSError as exc:
+            send("event", {"t": time.time(), "kind": "recording", "state": "", "message": f"not written: {exc}"})
+            return
+        send("event", {"t": time.time(), "kind": "recording", "state": "", "paths": paths,
+                       "message": f"session recorded: {len(rec)} frames in {len(paths)} file(s)"})
 
     return open_loop(cfg, clock=RealClock(), strategy=None if strategy is None else Strategy.from_dict(strategy),
                      on_event=lambda e: send("event", e),
-                     on_frame=lambda f: send("frame", f.to_dict()), on_session=on_session)
+                     on_frame=lambda f: send("frame", f.to_dict()), on_session=on_session,
+                     record_dir=Path(data_dir) / "lab" / "sessions", record_meta={"config": cfg.to_dict()})
 
 
 class LabProcess:

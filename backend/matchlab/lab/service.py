@@ -25,8 +25,11 @@ log = logging.getLogger(__name__)
 
 
 class LabService:
-    def __init__(self, *, data_dir: Path, database_url: str, hub: Hub | None = None):
+    def __init__(self, *, data_dir: Path, database_url: str, hub: Hub | None = None, recordings=None):
+        """``recordings``: what stores a session's files as matches (the application layer's
+        :mod:`matchlab.services.lab_sessions`, given by the API); None keeps them on disk."""
         self.data_dir = Path(data_dir)
+        self.recordings = recordings
         self.database_url = database_url
         self.hub = hub
         self.proc: LabProcess | None = None
@@ -49,8 +52,8 @@ class LabService:
             self._add_event(payload)
             if isinstance(payload, dict) and payload.get("side"):
                 self._side = payload["side"]
-            if isinstance(payload, dict) and payload.get("result"):
-                self.sessions.appendleft(payload["result"])
+            if isinstance(payload, dict) and payload.get("paths"):
+                self._store_later([Path(p) for p in payload["paths"]])
         elif kind == "frame":
             if self._channel is None and self.config is not None and self.open:
                 # opened at the first frame: by then the loop knows which goal we defend
@@ -69,6 +72,33 @@ class LabService:
         elif kind == "closed":
             self._add_event({"t": time.time(), "kind": "close", "state": "closed", "message": f"lab closed: {payload}"})
             self._close_channel()
+
+    def _store_later(self, paths: list[Path] | None) -> None:
+        """Store recorded files (None: whatever an earlier session left) off the pipe's thread."""
+        if self.recordings is None:
+            return
+
+        def store() -> None:
+            if paths is None:
+                results = self.recordings.store_left_behind(self.data_dir, self.database_url)
+            else:
+                results = []
+                for p in paths:
+                    try:
+                        results.append(self.recordings.store_recording(p, self.database_url))
+                    except Exception as exc:  # the file stays for the next start; say so
+                        results.append({"name": p.name, "error": str(exc)})
+            for out in results:
+                if out is None:
+                    msg = "session too short to store"
+                elif "error" in out:
+                    msg = f"{out['name']} not stored (kept for the next start): {out['error']}"
+                else:
+                    self.sessions.appendleft(out)
+                    msg = f"session stored as match #{out['match_id']} ({out['frames']} frames)"
+                self._add_event({"t": time.time(), "kind": "recording", "state": "", "message": msg, "result": out})
+
+        threading.Thread(target=store, name="lab-store", daemon=True).start()
 
     def _add_event(self, ev: dict) -> None:
         with self._events_lock:
@@ -91,6 +121,7 @@ class LabService:
             self.config = cfg
             self._side = None
             self._close_channel()
+            self._store_later(None)  # what a crash or a killed service left behind
             self.proc = LabProcess(cfg, data_dir=self.data_dir, database_url=self.database_url,
                                    on_message=self._on_message, strategy=strategy)
             return self.status()

@@ -36,8 +36,10 @@ def lab_service(request_or_ws) -> LabService:
     svc = getattr(app.state, "lab", None)
     if svc is None:
         s = app.state.settings
+        from matchlab.services import lab_sessions
+
         svc = app.state.lab = LabService(data_dir=s.data_dir, database_url=s.resolved_database_url,
-                                         hub=getattr(app.state, "live_hub", None))
+                                         hub=getattr(app.state, "live_hub", None), recordings=lab_sessions)
     return svc
 
 
