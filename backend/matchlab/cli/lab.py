@@ -38,7 +38,7 @@ def run(
 ):
     """Run the lab's loop here until Ctrl-C (or --seconds): vision in, strategy, radio out; store the session."""
     from matchlab.lab.config import LabConfig, open_loop
-    from matchlab.lab.failsafe import Guardian
+    from matchlab.lab.failsafe import Guardian, StopGate
     from matchlab.lab.loop import ESTOPPED, STOPPED
     from matchlab.lab.process import run_loop
     from matchlab.services import lab_sessions
@@ -76,6 +76,7 @@ def run(
         flag["stop"] = True
 
     old = signal.signal(signal.SIGTERM, interrupted), signal.signal(signal.SIGINT, interrupted)
+    loop.radio = StopGate(loop.radio, lambda: flag["stop"])  # after Ctrl-C only zeros leave
     guard = Guardian(cfg)  # a kill -9 of this process leaves no loop to stop the robots: it does
     if realtime:
         from matchlab.lab.process import raise_priority

@@ -3,10 +3,12 @@
 Vision: ``fira://224.0.0.1:10002`` (FIRASim ``Environment``), ``ssl://224.5.23.2:10006``
 (SSL-Vision ``SSL_WrapperPacket``), ``grsim://224.5.23.2:10020`` (the same on grSim's port). A
 multicast group is joined on ``?interface=ADDR`` (default 127.0.0.1, safe by default); any
-other address is bound as unicast (``fira://127.0.0.1:10002``; ``0.0.0.0`` listens everywhere).
+other address is bound as unicast (``fira://127.0.0.1:10002``); ``0.0.0.0`` (every interface) and
+system ports are refused.
 
 Radio: ``serial:///dev/ttyUSB0?baud=115200`` (the frame of :mod:`.radio`), ``fira://HOST:PORT``
-(FIRASim ``Packet``, wheel rad/s), ``grsim://HOST:PORT`` (``grSim_Packet``).
+(FIRASim ``Packet``, wheel rad/s), ``grsim://HOST:PORT`` (``grSim_Packet``); one unicast host:
+multicast, broadcast and unspecified addresses are refused.
 """
 
 from __future__ import annotations
@@ -69,8 +71,21 @@ def _split(text: str, schemes: dict, what: str) -> Endpoint:
     return Endpoint(scheme, host, port_default if port is None else port, params=params)
 
 
+def _broadcast(host: str) -> bool:
+    """0.0.0.0, 255.255.255.255 or an address ending in .255 (a /24's broadcast, the usual lab
+    network; a host numbered .255 in a wider network is rare enough to refuse)."""
+    addr = ipaddress.ip_address(host)
+    return addr.is_unspecified or host.endswith(".255")
+
+
 def vision_endpoint(text: str) -> Endpoint:
     ep = _split(text, VISION_SCHEMES, "vision")
+    addr = ipaddress.ip_address(ep.host)
+    if addr.is_unspecified or str(addr) == "255.255.255.255":
+        raise LabError(f"vision {text!r}: listen on one address (a multicast group, 127.0.0.1 or this machine's "
+                       "address on the vision network), not on every interface: anyone on it could feed the lab")
+    if 0 < ep.port < 1024:
+        raise LabError(f"vision {text!r}: port {ep.port} is a system port, not a vision port (1024-65535)")
     iface = ep.params.get("interface", "127.0.0.1")
     try:
         ipaddress.ip_address(iface)
@@ -85,6 +100,7 @@ def radio_endpoint(text: str) -> Endpoint:
         baud = ep.params.get("baud", "115200")
         if not baud.isdigit() or not 1200 <= int(baud) <= 4_000_000:
             raise LabError(f"radio {text!r}: baud must be a number 1200-4000000")
-    elif ep.port == 0 or ep.multicast:
-        raise LabError(f"radio {text!r}: commands go to one unicast HOST:PORT")
+    elif ep.port == 0 or ep.multicast or _broadcast(ep.host):
+        raise LabError(f"radio {text!r}: commands go to one unicast HOST:PORT (not a multicast, broadcast or "
+                       "unspecified address: every robot program on the network would take them)")
     return ep

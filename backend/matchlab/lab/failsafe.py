@@ -159,3 +159,23 @@ class Guardian:
             pass
         self.conn.close()
         self.proc.join(timeout=5)
+
+
+class StopGate:
+    """A radio that sends only zeros once ``stopping()`` says so: a Ctrl-C that lands while the
+    loop is deciding a frame must not let that frame's moving command out after it."""
+
+    def __init__(self, radio: Radio, stopping):
+        self.radio, self.stopping = radio, stopping
+
+    @property
+    def name(self) -> str:
+        return self.radio.name
+
+    def send(self, pulses) -> bytes:
+        if self.stopping():
+            pulses = np.zeros_like(np.asarray(pulses, dtype=np.int64))
+        return self.radio.send(pulses)
+
+    def close(self) -> None:
+        self.radio.close()
