@@ -38,29 +38,48 @@ def _wheels(data: bytes):
     return [(c.wheel_left, c.wheel_right) for c in fira.decode_packet(data).commands]
 
 
-def test_the_estop_is_not_queued_behind_a_drive_flood(client, sim_world, receiver):
-    _open_and_idle(client, sim_world, receiver)
-    with client.websocket_connect("ws://127.0.0.1/ws/lab/drive?token=test-token") as ws:
-        for _ in range(2000):  # as fast as the socket takes them
-            ws.send_json({"robot": 1, "left": 200, "right": 200})
-        receiver.sock.settimeout(5)
-        while not any(w != (0, 0) for w in _wheels(receiver.sock.recv(65535))):
-            pass  # manual drive has reached the radio
-        assert client.post("/api/lab/estop").json()["state"] == "estopped"
-        for _ in range(500):  # keep flooding after the e-stop
-            ws.send_json({"robot": 1, "left": 200, "right": 200})
+def _zeros_only_after_the_first(receiver, wanted: int = 20) -> None:
     after, zeros = [], 0
     receiver.sock.settimeout(2.0)
-    while zeros < 20:
+    while zeros < wanted:
         w = _wheels(receiver.sock.recv(65535))
         after.append(w)
         zeros += all(v == (0, 0) for v in w)
     first = next(i for i, w in enumerate(after) if all(v == (0, 0) for v in w))
     assert all(v == (0, 0) for w in after[first:] for v in w)
+
+
+def test_the_estop_is_not_queued_behind_drive_messages(client, sim_world, receiver):
+    _open_and_idle(client, sim_world, receiver)
+    with client.websocket_connect("ws://127.0.0.1/ws/lab/drive?token=test-token") as ws:
+        for _ in range(150):  # as fast as the socket takes them, within a second's allowance
+            ws.send_json({"robot": 1, "left": 200, "right": 200})
+        receiver.sock.settimeout(5)
+        while not any(w != (0, 0) for w in _wheels(receiver.sock.recv(65535))):
+            pass  # manual drive has reached the radio
+        assert client.post("/api/lab/estop").json()["state"] == "estopped"
+        for _ in range(40):  # and more after the e-stop
+            ws.send_json({"robot": 1, "left": 200, "right": 200})
+    _zeros_only_after_the_first(receiver)
     st = client.get("/api/lab").json()
     assert st["state"] == "estopped"
-    # coalesced: the loop saw tens of drive commands a second, not thousands (one "manual" event)
+    # coalesced: the loop saw at most 50 drive commands a second, not 150 at once (one "manual" event)
     assert sum(e["kind"] == "manual" and "manual drive of robot 1" == e["message"] for e in st["events"]) == 1
+    client.post("/api/lab/close", headers=AUTH)
+
+
+def test_a_drive_flood_is_closed_and_its_robot_stopped(client, sim_world, receiver):
+    _open_and_idle(client, sim_world, receiver)
+    with client.websocket_connect("ws://127.0.0.1/ws/lab/drive?token=test-token") as ws:
+        with pytest.raises(WebSocketDisconnect) as closed:
+            for _ in range(2000):
+                ws.send_json({"robot": 1, "left": 200, "right": 200})
+            while True:
+                ws.receive_json()
+    assert closed.value.code == 1008 and "drive messages a second" in closed.value.reason
+    _zeros_only_after_the_first(receiver, wanted=1)  # released: that robot stops
+    time.sleep(0.3)
+    assert all(v == (0, 0) for data in receiver.packets() for v in _wheels(data))
     client.post("/api/lab/close", headers=AUTH)
 
 

@@ -40,10 +40,12 @@ log = logging.getLogger(__name__)
 TICK_S = 0.005  # the watchdog looks at least this often when no datagram wakes the loop
 STATUS_S = 0.1
 STATUS_FILE_S = 0.5
-ESTOP_ACK_S = 0.25
+ESTOP_ACK_S = 0.5  # a loaded two-core machine delayed a live loop's confirmation past 250 ms
 # The child sends its status every STATUS_S: this long without any message is a loop that hangs
-# (a busy two-core machine delays it by tens of ms, never by half a second)
-SILENT_S = 0.5
+# (SIGSTOP, a deadlock). Not shorter: on this two-core machine shared by a dozen busy processes a
+# live loop's process was once not scheduled for over 500 ms, and killing a live loop is a fault
+# too. A dead loop is noticed at once (end of file), not after this.
+SILENT_S = 2.0
 FAULTED = "faulted"
 COMMANDS = ("start", "stop", "estop", "reset", "drive", "release", "close")
 URGENT = ("stop", "estop")  # on a pipe of their own (run_loop)
@@ -235,6 +237,7 @@ class LabProcess:
         self.closed_reason: str | None = None
         self.fault: str | None = None  # why the parent had to stop the robots itself
         self._closing = False
+        self._running = False
         self._lock = threading.Lock()
         self._urgent_lock = threading.Lock()
         self._opened = threading.Event()
@@ -264,7 +267,7 @@ class LabProcess:
     def _read(self) -> None:
         while True:
             try:
-                if self._opened.is_set() and not self.conn.poll(SILENT_S):
+                if self._running and not self.conn.poll(SILENT_S):
                     if self._closing:
                         continue
                     self.kill()  # before the stop: a loop that wakes again must not drive after it
@@ -286,6 +289,8 @@ class LabProcess:
                 continue
             if kind in ("opened", "status"):
                 self.status = payload
+            if kind == "status":
+                self._running = True  # run_loop has begun: from now on it reports every STATUS_S
             if kind == "opened":
                 self._opened.set()
             if kind == "closed":

@@ -64,17 +64,24 @@ def cancel_job(job_id: int, session: WriteSessionDep, _: WriteTokenDep):
 async def job_events(job_id: int, request: Request, settings: SettingsDep):
     """Server-sent events: one `progress` event whenever status/progress/message change, ending
     with the terminal state."""
+    # the refusal first: it costs nothing, and a flood of requests must not each read the database
+    slot = StreamSlot(request)
+    if slot.refused:
+        raise HTTPException(status.HTTP_429_TOO_MANY_REQUESTS, slot.refused)
     url = settings.resolved_database_url
-    with read_scope(url) as s:
-        job_store.get_job(s, job_id)
+    def exists() -> None:
+        with read_scope(url) as s:
+            job_store.get_job(s, job_id)
+
+    try:
+        await asyncio.to_thread(exists)  # not on the event loop: a flood of these would hold it
+    except BaseException:
+        slot.release()
+        raise
 
     def snapshot() -> dict:
         with read_scope(url) as s:
             return JobOut.from_row(job_store.get_job(s, job_id)).model_dump(mode="json")
-
-    slot = StreamSlot(request)
-    if slot.refused:
-        raise HTTPException(status.HTTP_429_TOO_MANY_REQUESTS, slot.refused)
 
     async def stream():
         last = None

@@ -236,6 +236,10 @@ async def close(request: Request, _: TokenDep):
 
 
 DRIVE_HZ = 50.0  # drive messages forwarded to the loop per client, at most; the newest wins
+# A page sends 10-50 a second; a socket that keeps sending more than this is closed (1008): read
+# and parsed, thousands a second held the event loop the e-stop's request needs
+DRIVE_MAX_PER_S = 200.0
+DRIVE_COOLDOWN_S = 1.0  # and that client's next drive socket is refused this long
 MAX_DRIVE_TEXT = 2000
 
 
@@ -277,10 +281,15 @@ async def drive(ws: WebSocket):
     """Manual drive: ``{"robot": k, "left": p, "right": p}`` (pulses) at 10-50 Hz while a key or the
     joystick is held; ``{"type": "release"}`` lets go. Leaving (or going quiet for the operator
     timeout) ends manual drive and stops that robot. Messages are coalesced: at most
-    :data:`DRIVE_HZ` a second per client reach the loop, the newest of those that came; a bad
-    one is answered ``{"type": "error", "detail": ...}`` naming the field."""
+    :data:`DRIVE_HZ` a second per client reach the loop, the newest of those that came; a socket
+    sending more than :data:`DRIVE_MAX_PER_S` a second is closed (1008); a bad message is
+    answered ``{"type": "error", "detail": ...}`` naming the field."""
     if not _ws_token_ok(ws):
         await ws.close(code=1008, reason="manual drive needs the admin token (?token=... or Authorization: Bearer)")
+        return
+    cooling = ws.app.state.__dict__.setdefault("lab_drive_cooldown", {})  # client -> until (loop time)
+    if cooling.get(client_of(ws), 0.0) > asyncio.get_running_loop().time():  # refused before the handshake
+        await ws.close(code=1008, reason=f"closed for flooding: wait {DRIVE_COOLDOWN_S:g} s")
         return
     await ws.accept()
     slot = StreamSlot(ws)
@@ -291,10 +300,18 @@ async def drive(ws: WebSocket):
     latest: dict = {}
     wake = asyncio.Event()
     forwarder = asyncio.create_task(_forward_drive(ws, svc, latest, wake))
+    clock = asyncio.get_running_loop().time
+    allowance, last = DRIVE_MAX_PER_S, clock()  # a token bucket of one second's messages
     try:
         while True:
             msg = await ws.receive()
             if msg["type"] == "websocket.disconnect":
+                break
+            now = clock()
+            allowance, last = min(DRIVE_MAX_PER_S, allowance + (now - last) * DRIVE_MAX_PER_S) - 1.0, now
+            if allowance < 0:
+                cooling[client_of(ws)] = now + DRIVE_COOLDOWN_S
+                await ws.close(code=1008, reason=f"more than {DRIVE_MAX_PER_S:.0f} drive messages a second")
                 break
             try:
                 if msg.get("text") is None:
