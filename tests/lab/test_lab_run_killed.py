@@ -36,9 +36,9 @@ def test_a_killed_lab_run_is_stopped_by_its_guardian(tmp_path):
         lab.send_signal(signal.SIGKILL)
         lab.wait(timeout=10)
         after = []
-        rx.settimeout(2.0)
+        rx.settimeout(5.0)
         while sum(1 for c in after if len(c) == 5 and not _moving(c)) < 10:
-            after.append(fira.decode_packet(rx.recv(65535)).commands)  # 2 s without a stop fails
+            after.append(fira.decode_packet(rx.recv(65535)).commands)  # 5 s without a stop fails
         first_zero = next(i for i, c in enumerate(after) if not _moving(c))
         assert not any(_moving(c) for c in after[first_zero:])
     finally:

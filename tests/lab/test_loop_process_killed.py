@@ -10,7 +10,7 @@ import socket
 import pytest
 
 from matchlab.lab.config import LabConfig
-from matchlab.lab.process import LabProcess
+from matchlab.lab.process import SILENT_S, LabProcess
 from matchlab.lab.service import LabService
 from matchlab.wire import fira
 
@@ -26,10 +26,10 @@ def _until_moving(receiver, cap: int = 2000) -> None:
     raise AssertionError("the loop never sent a moving command")
 
 
-def _after_fault(receiver, zeros_wanted: int = 10) -> list[list]:
-    """Every command from now until ``zeros_wanted`` all-zero ones came (2 s without one fails)."""
+def _after_fault(receiver, zeros_wanted: int = 10, wait: float = 2.0) -> list[list]:
+    """Every command from now until ``zeros_wanted`` all-zero ones came (``wait`` s without any fails)."""
     out, zeros = [], 0
-    receiver.sock.settimeout(2.0)
+    receiver.sock.settimeout(wait)
     while zeros < zeros_wanted:
         try:
             cmd = _wheels(receiver.sock.recv(65535))
@@ -45,9 +45,9 @@ def _config(sim_world, receiver) -> LabConfig:
     return LabConfig(vision=sim_world.vision_url, radio=receiver.url, strategy="formation", record=False)
 
 
-def _drain_moving_then_stop(receiver) -> None:
+def _drain_moving_then_stop(receiver, wait: float = 2.0) -> None:
     """After the fault: possibly a few moving commands the loop sent before it died, then only zeros."""
-    cmds = _after_fault(receiver)
+    cmds = _after_fault(receiver, wait=wait)
     first_zero = next(i for i, c in enumerate(cmds) if len(c) == 5 and not any(l or r for _, l, r in c))
     assert all(not (l or r) for c in cmds[first_zero:] for _, l, r in c), cmds[first_zero:]
 
@@ -60,7 +60,7 @@ def test_the_parent_stops_the_robots_when_the_loop_process_dies(tmp_path, sim_wo
         lab.send("start")
         _until_moving(receiver)
         os.kill(lab.proc.pid, sig)
-        _drain_moving_then_stop(receiver)
+        _drain_moving_then_stop(receiver, wait=SILENT_S + 5.0)  # a hung loop is silent, not gone
         assert lab.fault is not None and lab.status["state"] == "faulted"
         assert not lab.proc.is_alive()
         receiver.packets()

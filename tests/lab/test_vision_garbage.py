@@ -13,22 +13,22 @@ import socket
 import numpy as np
 import pytest
 
-from matchlab.lab.brains import Plan
+from matchlab.robots.decision import decision
 from matchlab.wire.proto.fira import packet_pb2
 
 from lab_helpers import FRAME, Rig
 
 
 class Forward:
-    """Every robot forward at 40 pulses, whatever it sees."""
+    """Every robot to a point 0.3 m ahead of it, whatever it sees: always moving."""
 
     name = "forward"
 
     def reset(self, setup):
         pass
 
-    def plan(self, snap):
-        return Plan(np.full((snap.n, 2), 40, dtype=np.int64))
+    def decide(self, snap):
+        return decision(snap.own[:, :2] + [0.3, 0.0])
 
 
 def _env(blue, ball=True, ball_xy=(0.1, 0.0)) -> bytes:

@@ -78,6 +78,9 @@ def run(
     old = signal.signal(signal.SIGTERM, interrupted), signal.signal(signal.SIGINT, interrupted)
     loop.radio = StopGate(loop.radio, lambda: flag["stop"])  # after Ctrl-C only zeros leave
     guard = Guardian(cfg)  # a kill -9 of this process leaves no loop to stop the robots: it does
+    if not guard.ready:
+        loop._event("warning", "the guardian process did not start: a kill -9 of lab run would leave the robots on "
+                               "their last command")
     if realtime:
         from matchlab.lab.process import raise_priority
 

@@ -115,6 +115,7 @@ class StopSender:
 
 
 GUARD_HOLD_S = 3.0  # how long an orphaned guardian keeps sending zeros before it exits
+READY_S = 20.0  # the guardian's start (an interpreter, numpy, the codecs) on a loaded machine
 
 
 def _guard(config: dict, conn) -> None:
@@ -128,6 +129,7 @@ def _guard(config: dict, conn) -> None:
     sender = StopSender(LabConfig.from_dict(config))
     try:
         try:
+            conn.send("ready")
             msg = conn.recv()
         except (EOFError, OSError):
             msg = None
@@ -150,6 +152,14 @@ class Guardian:
         self.proc = ctx.Process(target=_guard, args=(config.to_dict(), child), name="matchlab-lab-guard", daemon=False)
         self.proc.start()
         child.close()
+        # ready before the loop drives: a kill in the guardian's first second would find no stop
+        self.ready = self.conn.poll(READY_S) and self._recv() == "ready"
+
+    def _recv(self):
+        try:
+            return self.conn.recv()
+        except (EOFError, OSError):
+            return None
 
     def done(self) -> None:
         """The loop stopped the robots itself: the guardian leaves without sending anything."""

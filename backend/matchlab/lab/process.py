@@ -44,7 +44,8 @@ ESTOP_ACK_S = 0.5  # a loaded two-core machine delayed a live loop's confirmatio
 # The child sends its status every STATUS_S: this long without any message is a loop that hangs
 # (SIGSTOP, a deadlock). Not shorter: on this two-core machine shared by a dozen busy processes a
 # live loop's process was once not scheduled for over 500 ms, and killing a live loop is a fault
-# too. A dead loop is noticed at once (end of file), not after this.
+# too. Counted from the child's "opened" (its run_loop reports at once). A dead loop is noticed at
+# once (end of file), not after this.
 SILENT_S = 2.0
 FAULTED = "faulted"
 COMMANDS = ("start", "stop", "estop", "reset", "drive", "release", "close")
@@ -238,6 +239,8 @@ class LabProcess:
         self.fault: str | None = None  # why the parent had to stop the robots itself
         self._closing = False
         self._running = False
+        self._heard = time.monotonic()
+        self._silenced = False
         self._lock = threading.Lock()
         self._urgent_lock = threading.Lock()
         self._opened = threading.Event()
@@ -267,16 +270,10 @@ class LabProcess:
     def _read(self) -> None:
         while True:
             try:
-                if self._running and not self.conn.poll(SILENT_S):
-                    if self._closing:
-                        continue
-                    self.kill()  # before the stop: a loop that wakes again must not drive after it
-                    self._faulted(f"the lab process sent nothing for {SILENT_S * 1e3:.0f} ms: killed")
-                    self.on_message("closed", self.fault)
-                    return
                 kind, payload = self.conn.recv()
+                self._heard = time.monotonic()
             except (EOFError, OSError, TypeError, ValueError):  # the child ended, or our end was closed
-                if self.closed_reason is None and not self._closing and self._opened.is_set():
+                if self.closed_reason is None and not self._closing and self._opened.is_set() and not self._silenced:
                     self._faulted("the lab process ended without stopping the robots")
                 if self.closed_reason is None:
                     self.closed_reason = self.fault or "the lab process ended"
@@ -289,13 +286,25 @@ class LabProcess:
                 continue
             if kind in ("opened", "status"):
                 self.status = payload
-            if kind == "status":
-                self._running = True  # run_loop has begun: from now on it reports every STATUS_S
+            if kind == "opened" and not self._running:  # from now on it reports every STATUS_S
+                self._running = True
+                threading.Thread(target=self._watch, name="lab-silence", daemon=True).start()
             if kind == "opened":
                 self._opened.set()
             if kind == "closed":
                 self.closed_reason = str(payload)
             self.on_message(kind, payload)
+
+    def _watch(self) -> None:
+        """Silence is watched beside the reader, not by it: a child stopped halfway through a
+        message leaves the reader waiting inside ``recv`` for the rest."""
+        while self.fault is None and self.closed_reason is None:
+            time.sleep(0.05)
+            if not self._closing and time.monotonic() - self._heard > SILENT_S and self.proc.is_alive():
+                self._silenced = True  # the reader's end of file after this kill is not a second fault
+                self.kill()  # before the stop: a loop that wakes again must not drive after it
+                self._faulted(f"the lab process sent nothing for {SILENT_S * 1e3:.0f} ms: killed")
+                return
 
     def _faulted(self, reason: str) -> None:
         """The loop cannot stop the robots any more: this process does, at once and repeatedly."""
