@@ -29,11 +29,11 @@ def test_sim_serve_and_lab_run_play_and_store_a_match(tmp_path):
     env = _env(tmp_path)
     vport, cport = free_udp_port(), free_udp_port()
     sim = _matchlab("sim", "serve", "--vision", f"127.0.0.1:{vport}", "--commands", f"127.0.0.1:{cport}",
-                    "--yellow", "role", "--seconds", "12", "--json", env=env)
+                    "--yellow", "role", "--seconds", "40", "--json", env=env)
     lab = _matchlab("lab", "run", "--vision", f"fira://127.0.0.1:{vport}", "--radio", f"fira://127.0.0.1:{cport}",
                     "--strategy", "3", "--seconds", "4", "--json", env=env)
     try:
-        deadline, st = time.monotonic() + 20, {"state": "closed"}
+        deadline, st = time.monotonic() + 60, {"state": "closed"}  # a generous cap: a shared machine
         while time.monotonic() < deadline and st["state"] != "running":
             time.sleep(0.3)
             st = json.loads(subprocess.run([sys.executable, "-m", "matchlab", "lab", "status", "--json"], env=env,

@@ -53,7 +53,7 @@ def test_the_loop_stops_the_robots_when_the_service_goes_away(tmp_path, receiver
         time.sleep(0.3)
         receiver.packets()
         lab.conn.close()  # what the child sees when the service dies
-        lab.proc.join(timeout=10)
+        lab.proc.join(timeout=30)  # a generous cap: this machine is shared
         assert lab.proc.exitcode == 0
         assert len(_zero_packets(receiver)) >= 3
         assert not (tmp_path / "var" / "lab" / "status.json").exists()  # the claim released

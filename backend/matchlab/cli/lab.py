@@ -60,16 +60,23 @@ def run(
         if not as_json:
             typer.echo(f"{time.strftime('%H:%M:%S', time.localtime(ev['t']))} {ev['kind']}: {ev['message']}", err=True)
 
-    strategy = None
-    if StrategySpec.parse(cfg.strategy).kind == "stored":  # loaded here: the loop never opens the store
-        from matchlab.services.control import load_strategy
-        from matchlab.store.db import upgrade
+    # a kill -9 of this process leaves no loop to stop the robots: the guardian does; it starts
+    # now, beside the loop's opening, and the loop drives once it is ready
+    guard = Guardian(cfg)
+    try:
+        strategy = None
+        if StrategySpec.parse(cfg.strategy).kind == "stored":  # loaded here: the loop never opens the store
+            from matchlab.services.control import load_strategy
+            from matchlab.store.db import upgrade
 
-        upgrade(settings.resolved_database_url)
-        strategy = load_strategy(settings.resolved_database_url, cfg.strategy)
-    loop = open_loop(cfg, clock=RealClock(), strategy=strategy, on_event=say, on_session=sessions.append,
-                     on_frame=pub.send if pub is not None and pub.connected else None,
-                     record_dir=lab_sessions.recordings_dir(settings.data_dir), record_meta={"config": cfg.to_dict()})
+            upgrade(settings.resolved_database_url)
+            strategy = load_strategy(settings.resolved_database_url, cfg.strategy)
+        loop = open_loop(cfg, clock=RealClock(), strategy=strategy, on_event=say, on_session=sessions.append,
+                         on_frame=pub.send if pub is not None and pub.connected else None,
+                         record_dir=lab_sessions.recordings_dir(settings.data_dir), record_meta={"config": cfg.to_dict()})
+    except BaseException:
+        guard.done()  # nothing was driven
+        raise
     flag = {"stop": False}
 
     def interrupted(*_):
@@ -77,8 +84,7 @@ def run(
 
     old = signal.signal(signal.SIGTERM, interrupted), signal.signal(signal.SIGINT, interrupted)
     loop.radio = StopGate(loop.radio, lambda: flag["stop"])  # after Ctrl-C only zeros leave
-    guard = Guardian(cfg)  # a kill -9 of this process leaves no loop to stop the robots: it does
-    if not guard.ready:
+    if not guard.wait_ready():
         loop._event("warning", "the guardian process did not start: a kill -9 of lab run would leave the robots on "
                                "their last command")
     if realtime:

@@ -152,8 +152,11 @@ class Guardian:
         self.proc = ctx.Process(target=_guard, args=(config.to_dict(), child), name="matchlab-lab-guard", daemon=False)
         self.proc.start()
         child.close()
-        # ready before the loop drives: a kill in the guardian's first second would find no stop
-        self.ready = self.conn.poll(READY_S) and self._recv() == "ready"
+
+    def wait_ready(self, timeout: float = READY_S) -> bool:
+        """Whether the guardian stands ready (wait for it before the loop drives: a kill in its
+        first second would find no stop)."""
+        return self.conn.poll(timeout) and self._recv() == "ready"
 
     def _recv(self):
         try:
