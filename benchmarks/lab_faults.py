@@ -234,7 +234,7 @@ def pct(xs) -> dict:
             "max": round(float(a.max()), 2), "n": int(len(a)), "missing": len(xs) - int(len(a))}
 
 
-def estops(lab: Lab, relay: Relay, repeats: int) -> tuple[list, list, int]:
+def estops(lab: Lab, relay: Relay, repeats: int, reopen=None) -> tuple[list, list, int]:
     delays, answers, moving = [], [], 0
     for _ in range(repeats):
         try:
@@ -244,8 +244,11 @@ def estops(lab: Lab, relay: Relay, repeats: int) -> tuple[list, list, int]:
             delays.append(None)
             answers.append(None)
             print(f"e-stop: the robots did not move ({st.get('state')}: {st.get('reason')})", file=sys.stderr)
-            lab.call("POST", "/api/lab/reset")
-            lab.call("POST", "/api/lab/start")
+            if st.get("state") in ("faulted", "closed") and reopen is not None:
+                reopen()
+            else:
+                lab.call("POST", "/api/lab/reset")
+                lab.call("POST", "/api/lab/start")
             continue
         t0 = now_ns()
         code, st = lab.call("POST", "/api/lab/estop", token=False)
@@ -362,14 +365,14 @@ def main() -> None:
 
         # -- e-stop: quiet, under a drive flood, under 800 event streams --------------------------------
         lab.until(lambda s: s.get("state") == "running")
-        quiet, quiet_answers, quiet_moving = estops(lab, relay, args.repeats)
+        quiet, quiet_answers, quiet_moving = estops(lab, relay, args.repeats, open_and_run)
         stop = ctx.Event()
         sent = ctx.Value("q", 0)
         th = ctx.Process(target=drive_flood, args=(http_port, stop, sent), daemon=True)
         t0 = time.monotonic()
         th.start()
         time.sleep(1.0)
-        flood, flood_answers, flood_moving = estops(lab, relay, args.repeats)
+        flood, flood_answers, flood_moving = estops(lab, relay, args.repeats, open_and_run)
         stop.set()
         th.join(10)
         rate = sent.value / (time.monotonic() - t0 - 0.5)
@@ -395,7 +398,7 @@ def main() -> None:
             head = heads.get(c, b"")
             key = head.split(b" ")[1].decode() if head.startswith(b"HTTP/") else "no answer"
             answered[key] = answered.get(key, 0) + 1
-        sse, sse_answers, sse_moving = estops(lab, relay, args.repeats)
+        sse, sse_answers, sse_moving = estops(lab, relay, args.repeats, open_and_run)
         for c in streams:
             c.close()
         anchor = pct(quiet)

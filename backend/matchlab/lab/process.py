@@ -140,15 +140,19 @@ def run_loop(loop: LabLoop, *, conn=None, urgent=None, should_stop: Callable[[],
             took = _take(urgent, loop, MAX_COMMANDS)
             if took is None:
                 return "the service went away"
-            last_status = 0.0  # confirm at once
+            try:
+                urgent.send(("ack", loop.status()))  # on the stop pipe itself: the sender waits on it alone
+            except OSError:
+                return "the service went away"
+            last_status = 0.0  # and the status at once
         if conn is not None and conn in ready:
             took = _take(conn, loop, MAX_COMMANDS)
             if took is None:
                 return "the service went away"
             if not took:
                 return "closed"
-            if urgent is not None and _take(urgent, loop, MAX_COMMANDS) is None:  # one may have come meanwhile
-                return "the service went away"
+            if urgent is not None and urgent.poll():  # one may have come meanwhile: the next wake-up takes it
+                continue
         # Ctrl-C, SIGTERM, a stop the loop made itself: before the cycle, so no moving command
         # goes out after the request to stop (close() sends the zeros)
         if should_stop():
@@ -232,7 +236,7 @@ class LabProcess:
         self.failsafe = StopSender(self.config)  # before the child: the stop must not wait for a socket
         ctx = mp.get_context("spawn")  # a clean interpreter: no threads or sockets of the service
         self.conn, child_conn = ctx.Pipe()
-        child_urgent, self.urgent = ctx.Pipe(duplex=False)  # stops only: nothing queues in front of them
+        self.urgent, child_urgent = ctx.Pipe()  # stops only, and their confirmations: nothing queues in front
         self.on_message = on_message
         self.status: dict | None = None
         self.closed_reason: str | None = None
@@ -326,8 +330,10 @@ class LabProcess:
         pipe, lock = (self.urgent, self._urgent_lock) if cmd in URGENT else (self.conn, self._lock)
         with lock:
             try:
+                while pipe is self.urgent and pipe.poll():  # confirmations nobody waits for
+                    pipe.recv()
                 pipe.send((cmd, args))
-            except (OSError, BrokenPipeError) as exc:
+            except (OSError, EOFError) as exc:
                 raise LabError(f"the lab process is gone: {exc}") from None
 
     def estop(self, reason: str = "e-stop") -> bool:
@@ -336,17 +342,23 @@ class LabProcess:
         if self.fault is not None or not self.proc.is_alive():
             self.failsafe.hold()
             return False
-        try:
-            self.send("estop", reason=reason)
-        except LabError:
-            pass
-        deadline = time.monotonic() + ESTOP_ACK_S
-        while time.monotonic() < deadline:
-            if self.status is not None and self.status.get("state") == ESTOPPED:
-                return True
-            if self.fault is not None:
-                return False
-            time.sleep(0.005)
+        # The confirmation comes back on the stop pipe and is waited for here, not read by the
+        # pipe's reader thread: a busy service delays that thread, never this wait.
+        with self._urgent_lock:
+            try:
+                while self.urgent.poll():  # confirmations of earlier stops
+                    self.urgent.recv()
+                self.urgent.send(("estop", {"reason": reason}))
+                deadline = time.monotonic() + ESTOP_ACK_S
+                while self.urgent.poll(max(0.0, deadline - time.monotonic())):
+                    _ack, status = self.urgent.recv()
+                    if status.get("state") == ESTOPPED:
+                        self.status = status  # what the page is answered with: before the reader reads it
+                        return True
+            except (OSError, EOFError):
+                pass
+        if self.fault is not None:
+            return False
         log.error("lab process did not confirm the e-stop in %.0f ms: killing it", ESTOP_ACK_S * 1e3)
         self._closing = True  # our kill, not a death to report twice
         self.kill()
