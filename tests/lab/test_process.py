@@ -39,7 +39,9 @@ def test_an_unconfirmed_estop_kills_the_loop_and_stops_from_the_service(tmp_path
         os.kill(lab.proc.pid, signal.SIGSTOP)  # a loop that hangs
         assert lab.estop() is False
         assert not lab.proc.is_alive()
-        assert len(_zero_packets(receiver)) == 5  # sent by this process, not the dead loop
+        time.sleep(0.1)
+        assert len(_zero_packets(receiver)) >= 5  # sent by this process (and repeated), not the dead loop
+        assert lab.status["state"] == "faulted"
     finally:
         lab.kill()
 
@@ -51,7 +53,7 @@ def test_the_loop_stops_the_robots_when_the_service_goes_away(tmp_path, receiver
         time.sleep(0.3)
         receiver.packets()
         lab.conn.close()  # what the child sees when the service dies
-        lab.proc.join(timeout=10)
+        lab.proc.join(timeout=30)  # a generous cap: this machine is shared
         assert lab.proc.exitcode == 0
         assert len(_zero_packets(receiver)) >= 3
         assert not (tmp_path / "var" / "lab" / "status.json").exists()  # the claim released

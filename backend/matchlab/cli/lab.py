@@ -38,9 +38,10 @@ def run(
 ):
     """Run the lab's loop here until Ctrl-C (or --seconds): vision in, strategy, radio out; store the session."""
     from matchlab.lab.config import LabConfig, open_loop
+    from matchlab.lab.failsafe import Guardian, StopGate
     from matchlab.lab.loop import ESTOPPED, STOPPED
     from matchlab.lab.process import run_loop
-    from matchlab.lab.record import store_session
+    from matchlab.services import lab_sessions
     from matchlab.lab.status import claim, release
     from matchlab.settings import get_settings
     from matchlab.robots.clock import RealClock
@@ -51,6 +52,7 @@ def run(
                     robots=robots, vision_timeout_ms=vision_timeout_ms, scale=scale, flip=flip, record=record,
                     realtime=realtime).checked()
     claim(settings.data_dir, owner="cli")
+    left_behind = lab_sessions.store_left_behind(settings.data_dir, settings.resolved_database_url)
     sessions = []
     pub = _publisher(live, cfg) if live else None
 
@@ -58,21 +60,33 @@ def run(
         if not as_json:
             typer.echo(f"{time.strftime('%H:%M:%S', time.localtime(ev['t']))} {ev['kind']}: {ev['message']}", err=True)
 
-    strategy = None
-    if StrategySpec.parse(cfg.strategy).kind == "stored":  # loaded here: the loop never opens the store
-        from matchlab.services.control import load_strategy
-        from matchlab.store.db import upgrade
+    # a kill -9 of this process leaves no loop to stop the robots: the guardian does; it starts
+    # now, beside the loop's opening, and the loop drives once it is ready
+    guard = Guardian(cfg)
+    try:
+        strategy = None
+        if StrategySpec.parse(cfg.strategy).kind == "stored":  # loaded here: the loop never opens the store
+            from matchlab.services.control import load_strategy
+            from matchlab.store.db import upgrade
 
-        upgrade(settings.resolved_database_url)
-        strategy = load_strategy(settings.resolved_database_url, cfg.strategy)
-    loop = open_loop(cfg, clock=RealClock(), strategy=strategy, on_event=say, on_session=sessions.append,
-                     on_frame=pub.send if pub is not None and pub.connected else None)
+            upgrade(settings.resolved_database_url)
+            strategy = load_strategy(settings.resolved_database_url, cfg.strategy)
+        loop = open_loop(cfg, clock=RealClock(), strategy=strategy, on_event=say, on_session=sessions.append,
+                         on_frame=pub.send if pub is not None and pub.connected else None,
+                         record_dir=lab_sessions.recordings_dir(settings.data_dir), record_meta={"config": cfg.to_dict()})
+    except BaseException:
+        guard.done()  # nothing was driven
+        raise
     flag = {"stop": False}
 
     def interrupted(*_):
         flag["stop"] = True
 
     old = signal.signal(signal.SIGTERM, interrupted), signal.signal(signal.SIGINT, interrupted)
+    loop.radio = StopGate(loop.radio, lambda: flag["stop"])  # after Ctrl-C only zeros leave
+    if not guard.wait_ready():
+        loop._event("warning", "the guardian process did not start: a kill -9 of lab run would leave the robots on "
+                               "their last command")
     if realtime:
         from matchlab.lab.process import raise_priority
 
@@ -89,15 +103,21 @@ def run(
             why = loop.reason
     finally:
         loop.close(why)  # zeros at once, repeated
+        guard.done()
         signal.signal(signal.SIGTERM, old[0])
         signal.signal(signal.SIGINT, old[1])
         release(settings.data_dir)
         if pub is not None:
             pub.close()
     status = loop.status()
-    result = {"ended": why, "status": status, "match": None}
+    result = {"ended": why, "status": status, "match": None, "matches": [], "left_behind": left_behind,
+              "events": list(loop.events)}
     for rec in sessions:
-        result["match"] = store_session(rec, settings.resolved_database_url, extra={"config": cfg.to_dict()})
+        for path in rec.finish():
+            stored = lab_sessions.store_recording(path, settings.resolved_database_url)
+            if stored is not None:
+                result["matches"].append(stored)
+    result["match"] = result["matches"][0] if result["matches"] else None
     if as_json:
         echo_json(result)
     else:

@@ -49,7 +49,7 @@ from matchlab.lab import LabError
 from matchlab.lab.record import SessionRecorder
 from matchlab.lab.timing import Timing
 from matchlab.lab.tracking import Estimate, Tracker, TrackerSettings
-from matchlab.lab.vision import Observation
+from matchlab.lab.vision import Observation, VisionGate
 from matchlab.lab.watchdog import Watchdog, WatchdogSettings
 from matchlab.model.frame import Frame
 from matchlab.robots.decision import Decision, decide
@@ -110,13 +110,15 @@ class LabLoop:
 
     def __init__(self, settings: LoopSettings, vision, radio, brain: Brain, *, clock,
                  on_event: Callable[[dict], None] | None = None, on_frame: Callable[[Frame], None] | None = None,
-                 on_session: Callable[[SessionRecorder], None] | None = None, record: bool = True):
+                 on_session: Callable[[SessionRecorder], None] | None = None, record: bool = True,
+                 record_dir=None, record_meta: dict | None = None):
         self.settings = settings.checked()
         self.league: League = league_named(settings.league, settings.robots)
         self.n = self.league.robots_per_team
         self.vision, self.radio, self.brain, self.clock = vision, radio, brain, clock
         self.on_event, self.on_frame, self.on_session = on_event, on_frame, on_session
         self.record = record
+        self.record_dir, self.record_meta = record_dir, record_meta  # where sessions are written (record.py)
         self.colour = 0 if settings.colour == "blue" else 1
         self.side: int | None = None if settings.side == "auto" else (0 if settings.side == "left" else 1)
         self.tracker = Tracker(self.n, replace(settings.tracker))
@@ -139,6 +141,8 @@ class LabLoop:
         self._field_checked = False
         self.brain.reset(TeamSetup(n=self.n, pitch=self.league.pitch, robot=self.league.robot,
                                    frame_s=settings.tracker.frame_s))
+        if hasattr(vision, "guard"):  # only a plausible frame feeds the watchdog (vision.VisionGate)
+            vision.guard(VisionGate(self.league.pitch.length, self.league.pitch.width, self.n, self.colour), self._event)
         self._event("open", f"lab open: {settings.colour} robots, side {settings.side}, {self.n} a side, "
                             f"strategy {brain.name}, radio {getattr(radio, 'name', radio)}")
 
@@ -170,7 +174,8 @@ class LabLoop:
         if self.state in (RUNNING, HOLDING):
             return
         if self.record:
-            self.recorder = SessionRecorder(self.league, self._team_names(), started=time.time())
+            self.recorder = SessionRecorder(self.league, self._team_names, started=time.time(),
+                                            directory=self.record_dir, extra=self.record_meta)
         self.tracker.reset()  # no stale velocities from before the run
         self.brain.reset(TeamSetup(n=self.n, pitch=self.league.pitch, robot=self.league.robot,
                                    frame_s=self.settings.tracker.frame_s))
@@ -299,6 +304,9 @@ class LabLoop:
             self._go(STOPPED, f"controller error: {decision.error}", now)
             return
         pulses = command.pulses
+        # a robot not seen within the vision timeout (an id vision stopped sending) is never driven blind
+        seen = est.age[self.colour] <= self.settings.watchdog.vision_timeout
+        pulses = np.where(seen[:, None], pulses, 0)
         if self.manual is not None:
             pulses = pulses.copy()
             pulses[self.manual.robot] = (self.manual.left, self.manual.right)

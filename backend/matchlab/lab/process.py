@@ -9,14 +9,17 @@ arrives. The child sends its status (10 Hz), live frames (30 Hz) and events back
 the parent publishes them (the live channel, the page).
 
 If the pipe closes (the service died or was killed) the child stops the robots and exits. If the
-child does not confirm an e-stop in :data:`ESTOP_ACK_S`, the parent kills it and sends the stop
-itself from a radio of its own.
+child dies (end of file on the pipe without its "closed"), falls silent for :data:`SILENT_S` or
+does not confirm an e-stop in :data:`ESTOP_ACK_S`, the parent sends the stop itself
+(:class:`~matchlab.lab.failsafe.StopSender`, a radio of its own) and keeps sending it; the lab
+then reads "faulted" until it is closed or opened again.
 """
 
 from __future__ import annotations
 
 import gc
 import logging
+import math
 import multiprocessing as mp
 import select
 import signal
@@ -28,6 +31,7 @@ from pathlib import Path
 from matchlab.errors import MatchlabError
 from matchlab.lab import LabError
 from matchlab.lab.config import LabConfig, open_loop
+from matchlab.lab.failsafe import StopSender
 from matchlab.lab.loop import ESTOPPED, LabLoop
 from matchlab.lab.status import claim, release, write_status
 
@@ -36,8 +40,16 @@ log = logging.getLogger(__name__)
 TICK_S = 0.005  # the watchdog looks at least this often when no datagram wakes the loop
 STATUS_S = 0.1
 STATUS_FILE_S = 0.5
-ESTOP_ACK_S = 0.25
+ESTOP_ACK_S = 0.5  # a loaded two-core machine delayed a live loop's confirmation past 250 ms
+# The child sends its status every STATUS_S: this long without any message is a loop that hangs
+# (SIGSTOP, a deadlock). Not shorter: on this two-core machine shared by a dozen busy processes a
+# live loop's process was once not scheduled for over 500 ms, and killing a live loop is a fault
+# too. Counted from the child's "opened" (its run_loop reports at once). A dead loop is noticed at
+# once (end of file), not after this.
+SILENT_S = 2.0
+FAULTED = "faulted"
 COMMANDS = ("start", "stop", "estop", "reset", "drive", "release", "close")
+URGENT = ("stop", "estop")  # on a pipe of their own (run_loop)
 
 
 def raise_priority(priority: int = 10) -> str:
@@ -69,36 +81,82 @@ def apply_command(loop: LabLoop, cmd: str, args: dict) -> bool:
         elif cmd in ("start", "reset"):
             getattr(loop, cmd)()
     except MatchlabError as exc:
-        loop._event("refused", f"{cmd}: {exc}")
-    except (KeyError, TypeError, ValueError) as exc:  # a malformed command must not end the loop
-        loop._event("refused", f"{cmd}: bad arguments {args!r} ({exc})")
+        _refused(loop, cmd, str(exc))
+    except (KeyError, TypeError, ValueError, OverflowError) as exc:  # a malformed command must not end the loop
+        _refused(loop, cmd, f"bad arguments {args!r} ({exc})")
     return True
 
 
-def run_loop(loop: LabLoop, *, conn=None, should_stop: Callable[[], bool] = lambda: False,
+def _refused(loop: LabLoop, cmd: str, why: str) -> None:
+    """An event per refusal, but at most one a second per command: drive messages keep coming
+    while the e-stop is latched, and a flood of events would be a flood on the pipe."""
+    now = time.monotonic()
+    last = _REFUSED.get(cmd, -math.inf)
+    _REFUSED[cmd] = now if now - last >= 1.0 else last
+    if now - last >= 1.0:
+        loop._event("refused", f"{cmd}: {why}")
+
+
+_REFUSED: dict[str, float] = {}
+MAX_COMMANDS = 64  # commands taken from the pipe per wake-up: a flood cannot hold the cycle back
+
+
+def _take(pipe, loop: LabLoop, limit: int) -> bool | None:
+    """Apply up to ``limit`` waiting commands: False to close, None when the pipe broke."""
+    try:
+        for _ in range(limit):
+            if not pipe.poll():
+                break
+            cmd, args = pipe.recv()
+            if not apply_command(loop, cmd, args):
+                return False
+    except (EOFError, OSError):
+        return None
+    return True
+
+
+def run_loop(loop: LabLoop, *, conn=None, urgent=None, should_stop: Callable[[], bool] = lambda: False,
              on_status: Callable[[dict], None] | None = None, data_dir: Path | None = None, owner: str = "",
              until: float | None = None) -> str:
-    """Wait for vision or a command, cycle, report; until told to close. Returns why it ended."""
+    """Wait for vision or a command, cycle, report; until told to close. Returns why it ended.
+
+    ``urgent`` carries only stops and e-stops (:meth:`LabProcess.estop`): it is read before the
+    command pipe at every wake-up, so no backlog of drive messages can hold an e-stop back, and
+    its status goes back at once (the confirmation the page waits for)."""
     # Everything made while opening (modules, the strategy's tables) leaves the collector's view:
     # a full collection then walks only what the frames themselves allocate, not the whole heap.
     gc.collect()
     gc.freeze()
     last_status = last_file = 0.0
     why = "closed"
-    fds = [loop.vision] + ([conn] if conn is not None else [])
+    pipes = [p for p in (urgent, conn) if p is not None]
+    fds = [loop.vision] + pipes
     while True:
         try:
             ready, _, _ = select.select(fds, [], [], min(TICK_S, loop.watchdog.due(loop.clock.now())))
         except InterruptedError:
             ready = []
-        if conn is not None and conn in ready:
-            try:
-                while conn.poll():
-                    cmd, args = conn.recv()
-                    if not apply_command(loop, cmd, args):
-                        return "closed"
-            except (EOFError, OSError):
+        if urgent is not None and urgent in ready:
+            took = _take(urgent, loop, MAX_COMMANDS)
+            if took is None:
                 return "the service went away"
+            try:
+                urgent.send(("ack", loop.status()))  # on the stop pipe itself: the sender waits on it alone
+            except OSError:
+                return "the service went away"
+            last_status = 0.0  # and the status at once
+        if conn is not None and conn in ready:
+            took = _take(conn, loop, MAX_COMMANDS)
+            if took is None:
+                return "the service went away"
+            if not took:
+                return "closed"
+            if urgent is not None and urgent.poll():  # one may have come meanwhile: the next wake-up takes it
+                continue
+        # Ctrl-C, SIGTERM, a stop the loop made itself: before the cycle, so no moving command
+        # goes out after the request to stop (close() sends the zeros)
+        if should_stop():
+            return why
         loop.cycle()
         if should_stop():
             return why
@@ -113,7 +171,7 @@ def run_loop(loop: LabLoop, *, conn=None, should_stop: Callable[[], bool] = lamb
             write_status(data_dir, loop.status(), owner=owner)
 
 
-def _child(config: dict, conn, data_dir: str, database_url: str, strategy: dict | None = None) -> None:
+def _child(config: dict, conn, urgent, data_dir: str, database_url: str, strategy: dict | None = None) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C goes to the service, which closes us
     stop = threading.Event()
     signal.signal(signal.SIGTERM, lambda *_: stop.set())
@@ -129,7 +187,7 @@ def _child(config: dict, conn, data_dir: str, database_url: str, strategy: dict 
     cfg = LabConfig.from_dict(config)
     try:
         claim(Path(data_dir), owner="service")
-        loop = _open(cfg, send, database_url, strategy)
+        loop = _open(cfg, send, data_dir, strategy)
     except MatchlabError as exc:
         send("error", str(exc))
         return
@@ -138,7 +196,7 @@ def _child(config: dict, conn, data_dir: str, database_url: str, strategy: dict 
     send("opened", loop.status())
     why = "closed"
     try:
-        why = run_loop(loop, conn=conn, should_stop=stop.is_set, on_status=lambda s: send("status", s),
+        why = run_loop(loop, conn=conn, urgent=urgent, should_stop=stop.is_set, on_status=lambda s: send("status", s),
                        data_dir=Path(data_dir), owner="service")
     except Exception as exc:  # a bug in the loop: the robots stop before anything else
         why = f"loop failed: {type(exc).__name__}: {exc}"
@@ -146,35 +204,27 @@ def _child(config: dict, conn, data_dir: str, database_url: str, strategy: dict 
     finally:
         loop.close(why)
         send("status", loop.status())
-        for t in list(threading.enumerate()):
-            if t.name == "lab-store":
-                t.join(timeout=30)
         release(Path(data_dir))
         send("closed", why)
 
 
-def _open(cfg: LabConfig, send, database_url: str, strategy: dict | None) -> LabLoop:
+def _open(cfg: LabConfig, send, data_dir: str, strategy: dict | None) -> LabLoop:
     from matchlab.control import Strategy
     from matchlab.robots.clock import RealClock
 
-    def on_session(rec) -> None:  # store off the loop's thread: the robots are stopped already
-        def store() -> None:
-            from matchlab.lab.record import store_session
-
-            try:
-                out = store_session(rec, database_url, extra={"config": cfg.to_dict()})
-            except Exception as exc:  # the match is lost, the lab goes on; say so
-                send("event", {"t": time.time(), "kind": "recording", "state": "", "message": f"not stored: {exc}"})
-                return
-            msg = (f"session stored as match #{out['match_id']} ({out['frames']} frames)" if out else
-                   "session too short to store")
-            send("event", {"t": time.time(), "kind": "recording", "state": "", "message": msg, "result": out})
-
-        threading.Thread(target=store, name="lab-store").start()
+    def on_session(rec) -> None:  # the service stores the files (the lab never opens the database)
+        try:
+            paths = [str(p) for p in rec.finish()]
+        except OSError as exc:
+            send("event", {"t": time.time(), "kind": "recording", "state": "", "message": f"not written: {exc}"})
+            return
+        send("event", {"t": time.time(), "kind": "recording", "state": "", "paths": paths,
+                       "message": f"session recorded: {len(rec)} frames in {len(paths)} file(s)"})
 
     return open_loop(cfg, clock=RealClock(), strategy=None if strategy is None else Strategy.from_dict(strategy),
                      on_event=lambda e: send("event", e),
-                     on_frame=lambda f: send("frame", f.to_dict()), on_session=on_session)
+                     on_frame=lambda f: send("frame", f.to_dict()), on_session=on_session,
+                     record_dir=Path(data_dir) / "lab" / "sessions", record_meta={"config": cfg.to_dict()})
 
 
 class LabProcess:
@@ -183,40 +233,54 @@ class LabProcess:
     def __init__(self, config: LabConfig, *, data_dir: Path, database_url: str,
                  on_message: Callable[[str, object], None], open_timeout: float = 15.0, strategy=None):
         self.config = config.checked()
+        self.failsafe = StopSender(self.config)  # before the child: the stop must not wait for a socket
         ctx = mp.get_context("spawn")  # a clean interpreter: no threads or sockets of the service
         self.conn, child_conn = ctx.Pipe()
+        self.urgent, child_urgent = ctx.Pipe()  # stops only, and their confirmations: nothing queues in front
         self.on_message = on_message
         self.status: dict | None = None
         self.closed_reason: str | None = None
+        self.fault: str | None = None  # why the parent had to stop the robots itself
+        self._closing = False
+        self._running = False
+        self._heard = time.monotonic()
+        self._silenced = False
         self._lock = threading.Lock()
+        self._urgent_lock = threading.Lock()
         self._opened = threading.Event()
         self._error: str | None = None
         # a stored strategy travels loaded (the application layer read it): the child never opens the store
-        self.proc = ctx.Process(target=_child, args=(config.to_dict(), child_conn, str(data_dir), database_url,
-                                                     None if strategy is None else strategy.to_dict()),
+        self.proc = ctx.Process(target=_child, args=(config.to_dict(), child_conn, child_urgent, str(data_dir),
+                                                     database_url, None if strategy is None else strategy.to_dict()),
                                 name="matchlab-lab", daemon=True)
         self.proc.start()
         child_conn.close()
+        child_urgent.close()
         self._reader = threading.Thread(target=self._read, name="lab-pipe", daemon=True)
         self._reader.start()
         if not self._opened.wait(open_timeout):
             self.kill()
+            self.failsafe.close()
             raise LabError(f"the lab process did not open within {open_timeout:g} s")
         if self._error is not None:
             self.proc.join(timeout=5)
+            self.failsafe.close()
             raise LabError(self._error)
 
     @property
     def alive(self) -> bool:
-        return self.proc.is_alive() and self.closed_reason is None
+        return self.proc.is_alive() and self.closed_reason is None and self.fault is None
 
     def _read(self) -> None:
         while True:
             try:
                 kind, payload = self.conn.recv()
+                self._heard = time.monotonic()
             except (EOFError, OSError, TypeError, ValueError):  # the child ended, or our end was closed
+                if self.closed_reason is None and not self._closing and self._opened.is_set() and not self._silenced:
+                    self._faulted("the lab process ended without stopping the robots")
                 if self.closed_reason is None:
-                    self.closed_reason = "the lab process ended"
+                    self.closed_reason = self.fault or "the lab process ended"
                 self._opened.set()
                 self.on_message("closed", self.closed_reason)
                 return
@@ -226,39 +290,85 @@ class LabProcess:
                 continue
             if kind in ("opened", "status"):
                 self.status = payload
+            if kind == "opened" and not self._running:  # from now on it reports every STATUS_S
+                self._running = True
+                threading.Thread(target=self._watch, name="lab-silence", daemon=True).start()
             if kind == "opened":
                 self._opened.set()
             if kind == "closed":
                 self.closed_reason = str(payload)
             self.on_message(kind, payload)
 
+    def _watch(self) -> None:
+        """Silence is watched beside the reader, not by it: a child stopped halfway through a
+        message leaves the reader waiting inside ``recv`` for the rest."""
+        while self.fault is None and self.closed_reason is None:
+            time.sleep(0.05)
+            if not self._closing and time.monotonic() - self._heard > SILENT_S and self.proc.is_alive():
+                self._silenced = True  # the reader's end of file after this kill is not a second fault
+                self.kill()  # before the stop: a loop that wakes again must not drive after it
+                self._faulted(f"the lab process sent nothing for {SILENT_S * 1e3:.0f} ms: killed")
+                return
+
+    def _faulted(self, reason: str) -> None:
+        """The loop cannot stop the robots any more: this process does, at once and repeatedly."""
+        self.failsafe.hold()  # first: everything below can wait, the robots cannot
+        code = self.proc.exitcode
+        if code is None:
+            self.proc.join(timeout=0.2)
+            code = self.proc.exitcode
+        self.fault = reason + ("" if code is None else f" (exit code {code})")
+        log.error("lab fault: %s; the stop is sent from the service", self.fault)
+        self.status = {**(self.status or {}), "state": FAULTED, "reason": self.fault}
+        self.on_message("event", {"t": time.time(), "kind": "fault", "state": FAULTED,
+                                  "message": f"{self.fault}: zeros sent from the service "
+                                             f"({'sent' if self.failsafe.sent else 'NOT sent: ' + self.failsafe.last_error})"})
+
     def send(self, cmd: str, **args) -> None:
         if cmd not in COMMANDS:
             raise LabError(f"unknown lab command {cmd!r}")
-        with self._lock:
+        pipe, lock = (self.urgent, self._urgent_lock) if cmd in URGENT else (self.conn, self._lock)
+        with lock:
             try:
-                self.conn.send((cmd, args))
-            except (OSError, BrokenPipeError) as exc:
+                while pipe is self.urgent and pipe.poll():  # confirmations nobody waits for
+                    pipe.recv()
+                pipe.send((cmd, args))
+            except (OSError, EOFError) as exc:
                 raise LabError(f"the lab process is gone: {exc}") from None
 
     def estop(self, reason: str = "e-stop") -> bool:
-        """E-stop; True when the child confirmed it, False when it had to be killed (and the
-        stop was sent from here)."""
-        try:
-            self.send("estop", reason=reason)
-        except LabError:
-            pass
-        deadline = time.monotonic() + ESTOP_ACK_S
-        while time.monotonic() < deadline:
-            if self.status is not None and self.status.get("state") == ESTOPPED:
-                return True
-            time.sleep(0.005)
+        """E-stop; True when the child confirmed it, False when the stop was sent from here (the
+        child was dead, or had to be killed)."""
+        if self.fault is not None or not self.proc.is_alive():
+            self.failsafe.hold()
+            return False
+        # The confirmation comes back on the stop pipe and is waited for here, not read by the
+        # pipe's reader thread: a busy service delays that thread, never this wait.
+        with self._urgent_lock:
+            try:
+                while self.urgent.poll():  # confirmations of earlier stops
+                    self.urgent.recv()
+                self.urgent.send(("estop", {"reason": reason}))
+                deadline = time.monotonic() + ESTOP_ACK_S
+                while self.urgent.poll(max(0.0, deadline - time.monotonic())):
+                    _ack, status = self.urgent.recv()
+                    if status.get("state") == ESTOPPED:
+                        self.status = status  # what the page is answered with: before the reader reads it
+                        return True
+            except (OSError, EOFError):
+                pass
+        if self.fault is not None:
+            return False
         log.error("lab process did not confirm the e-stop in %.0f ms: killing it", ESTOP_ACK_S * 1e3)
+        self._closing = True  # our kill, not a death to report twice
         self.kill()
-        emergency_stop(self.config)
+        self.failsafe.hold()
+        self.fault = self.fault or f"the lab process did not confirm the e-stop in {ESTOP_ACK_S * 1e3:.0f} ms: killed"
+        self.status = {**(self.status or {}), "state": FAULTED, "reason": self.fault}
         return False
 
     def close(self, timeout: float = 10.0) -> None:
+        self._closing = True
         try:
             self.send("close")
         except LabError:
@@ -266,7 +376,8 @@ class LabProcess:
         self.proc.join(timeout)
         if self.proc.is_alive():
             self.kill()
-            emergency_stop(self.config)
+            self.failsafe.stop()
+        self.failsafe.close()
 
     def kill(self) -> None:
         if self.proc.is_alive():
@@ -276,25 +387,12 @@ class LabProcess:
 
 
 def emergency_stop(config: LabConfig, repeats: int = 5) -> None:
-    """Zero wheel commands from this process, for when the loop's process cannot send them."""
-    import numpy as np
-
-    from matchlab.lab.endpoints import radio_endpoint
-    from matchlab.lab.radio import open_radio
-    from matchlab.robots.league import league as league_named
-
-    lg = league_named(config.league, config.robots)
-    try:
-        radio = open_radio(radio_endpoint(config.radio), yellow=config.colour == "yellow", spec=lg.robot)
-    except MatchlabError as exc:
-        log.error("emergency stop impossible: %s", exc)
-        return
+    """Zero wheel commands from this process, ``repeats`` times a frame apart, for when the loop's
+    process cannot send them."""
+    sender = StopSender(config.checked())
     try:
         for _ in range(repeats):
-            try:
-                radio.send(np.zeros((lg.robots_per_team, 2), dtype=np.int64))
-            except MatchlabError as exc:
-                log.error("emergency stop: %s", exc)
+            sender.stop()
             time.sleep(0.01)
     finally:
-        radio.close()
+        sender.close()

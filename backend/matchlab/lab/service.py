@@ -8,6 +8,7 @@ import logging
 import threading
 import time
 from collections import deque
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from matchlab.errors import ConflictError, MatchlabError
@@ -24,8 +25,11 @@ log = logging.getLogger(__name__)
 
 
 class LabService:
-    def __init__(self, *, data_dir: Path, database_url: str, hub: Hub | None = None):
+    def __init__(self, *, data_dir: Path, database_url: str, hub: Hub | None = None, recordings=None):
+        """``recordings``: what stores a session's files as matches (the application layer's
+        :mod:`matchlab.services.lab_sessions`, given by the API); None keeps them on disk."""
         self.data_dir = Path(data_dir)
+        self.recordings = recordings
         self.database_url = database_url
         self.hub = hub
         self.proc: LabProcess | None = None
@@ -38,6 +42,9 @@ class LabService:
         self._channel = None
         self._side: str | None = None  # the goal the open lab defends, once it knows
         self._frame_error = ""
+        # Stops and e-stops run here, never in a pool the web layer shares with event streams or
+        # database reads: nothing can queue in front of them (api/routes/lab.py)
+        self.stop_pool = ThreadPoolExecutor(max_workers=2, thread_name_prefix="lab-estop")
 
     # -- messages from the child --------------------------------------------------------------------
     def _on_message(self, kind: str, payload) -> None:
@@ -45,8 +52,8 @@ class LabService:
             self._add_event(payload)
             if isinstance(payload, dict) and payload.get("side"):
                 self._side = payload["side"]
-            if isinstance(payload, dict) and payload.get("result"):
-                self.sessions.appendleft(payload["result"])
+            if isinstance(payload, dict) and payload.get("paths"):
+                self._store_later([Path(p) for p in payload["paths"]])
         elif kind == "frame":
             if self._channel is None and self.config is not None and self.open:
                 # opened at the first frame: by then the loop knows which goal we defend
@@ -66,6 +73,33 @@ class LabService:
             self._add_event({"t": time.time(), "kind": "close", "state": "closed", "message": f"lab closed: {payload}"})
             self._close_channel()
 
+    def _store_later(self, paths: list[Path] | None) -> None:
+        """Store recorded files (None: whatever an earlier session left) off the pipe's thread."""
+        if self.recordings is None:
+            return
+
+        def store() -> None:
+            if paths is None:
+                results = self.recordings.store_left_behind(self.data_dir, self.database_url)
+            else:
+                results = []
+                for p in paths:
+                    try:
+                        results.append(self.recordings.store_recording(p, self.database_url))
+                    except Exception as exc:  # the file stays for the next start; say so
+                        results.append({"name": p.name, "error": str(exc)})
+            for out in results:
+                if out is None:
+                    msg = "session too short to store"
+                elif "error" in out:
+                    msg = f"{out['name']} not stored (kept for the next start): {out['error']}"
+                else:
+                    self.sessions.appendleft(out)
+                    msg = f"session stored as match #{out['match_id']} ({out['frames']} frames)"
+                self._add_event({"t": time.time(), "kind": "recording", "state": "", "message": msg, "result": out})
+
+        threading.Thread(target=store, name="lab-store", daemon=True).start()
+
     def _add_event(self, ev: dict) -> None:
         with self._events_lock:
             self._seq += 1
@@ -82,9 +116,12 @@ class LabService:
                 raise ConflictError("a lab is already open: close it first")
             cfg = config.checked()
             strategy = self._stored_strategy(cfg)  # before the child starts: a bad one is refused here
+            if self.proc is not None:  # a faulted lab: its stop repeats until now, and its radio is freed
+                self.proc.close()
             self.config = cfg
             self._side = None
             self._close_channel()
+            self._store_later(None)  # what a crash or a killed service left behind
             self.proc = LabProcess(cfg, data_dir=self.data_dir, database_url=self.database_url,
                                    on_message=self._on_message, strategy=strategy)
             return self.status()
@@ -128,12 +165,14 @@ class LabService:
         return self.status()
 
     def estop(self, reason: str = "e-stop from the Lab page") -> dict:
-        """Always answers: with no lab open there is nothing to stop."""
-        if self.open:
-            confirmed = self.proc.estop(reason)
+        """Always answers: with no lab open there is nothing to stop; with a faulted one the zeros
+        go out from here again."""
+        proc = self.proc
+        if proc is not None and (self.open or proc.fault is not None):
+            confirmed = proc.estop(reason)
             if not confirmed:
-                self._add_event({"t": time.time(), "kind": "estop", "state": "estopped",
-                                 "message": "the lab process did not confirm the e-stop: killed, stop sent from the service"})
+                self._add_event({"t": time.time(), "kind": "estop", "state": "faulted",
+                                 "message": f"e-stop: zeros sent from the service ({proc.fault or 'the lab process is gone'})"})
         return self.status()
 
     def close(self) -> dict:
@@ -146,11 +185,14 @@ class LabService:
 
     def shutdown(self) -> None:
         self.close()
+        self.stop_pool.shutdown(wait=False)
 
     # -- what the page reads ------------------------------------------------------------------------
     def status(self, since: int = 0) -> dict:
         st = dict(self.proc.status or {}) if self.proc is not None else {}
-        if not self.open:
+        if self.proc is not None and self.proc.fault is not None:
+            st = {**st, "state": "faulted", "reason": self.proc.fault}
+        elif not self.open:
             st = {**st, "state": "closed", "reason": (self.proc.closed_reason if self.proc else "") or ""}
         with self._events_lock:
             events = [e for e in self.events if e["seq"] > since]
