@@ -33,6 +33,7 @@ _COMMAND_MODULES: tuple[str, ...] = (
     "matchlab.cli.sim",
     "matchlab.cli.control",
     "matchlab.cli.lab",
+    "matchlab.cli.learn",
 )
 
 

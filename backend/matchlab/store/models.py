@@ -173,3 +173,40 @@ class GameRunRow(Base):
     job_id: Mapped[int | None] = mapped_column(ForeignKey("jobs.id", ondelete="SET NULL"), nullable=True)
     match_id: Mapped[int | None] = mapped_column(ForeignKey("matches.id", ondelete="SET NULL"), nullable=True)
     results_json: Mapped[str] = mapped_column(Text, nullable=False)
+
+
+class LearnRunRow(Base):
+    """A learn run (thesis Fig. 5.4 closed on our own matches): its settings and report."""
+
+    __tablename__ = "learn_runs"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow, nullable=False)
+    job_id: Mapped[int | None] = mapped_column(ForeignKey("jobs.id", ondelete="SET NULL"), nullable=True)
+    params_json: Mapped[str] = mapped_column(Text, nullable=False)
+    opponent: Mapped[str] = mapped_column(String(64), nullable=False)
+    start: Mapped[str] = mapped_column(String(32), nullable=False)  # strategy spec: 1-5 or stored:ID
+    learnt_strategy_id: Mapped[int | None] = mapped_column(ForeignKey("artifacts.id", ondelete="SET NULL"),
+                                                           nullable=True)
+    report_json: Mapped[str] = mapped_column(Text, nullable=False, default="{}")
+
+    links: Mapped[list["LearnLinkRow"]] = relationship(cascade="all, delete-orphan", passive_deletes=True)
+
+
+class LearnLinkRow(Base):
+    """What a learn run played, abstracted and built: one stored match, analysis run, hub or
+    strategy per row (``kind`` says which column holds it)."""
+
+    __tablename__ = "learn_links"
+    __table_args__ = (Index("ix_learn_links_run", "run_id", "kind"),)
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    run_id: Mapped[int] = mapped_column(ForeignKey("learn_runs.id", ondelete="CASCADE"), nullable=False)
+    # match | held-out-start | held-out-learnt | analysis | hub | strategy
+    kind: Mapped[str] = mapped_column(String(16), nullable=False)
+    generation: Mapped[int | None] = mapped_column(Integer, nullable=True)  # 0-based; None for held-out
+    seed: Mapped[int | None] = mapped_column(Integer, nullable=True)
+    match_id: Mapped[int | None] = mapped_column(ForeignKey("matches.id", ondelete="CASCADE"), nullable=True)
+    analysis_id: Mapped[int | None] = mapped_column(ForeignKey("analysis_runs.id", ondelete="CASCADE"), nullable=True)
+    hub_id: Mapped[int | None] = mapped_column(ForeignKey("hubs.id", ondelete="CASCADE"), nullable=True)
+    strategy_id: Mapped[int | None] = mapped_column(ForeignKey("artifacts.id", ondelete="CASCADE"), nullable=True)
