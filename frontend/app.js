@@ -81,7 +81,7 @@ export function showMessage(el, text, kind = "error") {
   fill(el, text ? h("div", { class: `msg ${kind}` }, text) : null);
 }
 
-const PAGES = [["/", "Matches"], ["/analyses.html", "Analyses & hubs"], ["/jobs.html", "Jobs"], ["/games.html", "Games"], ["/sim.html", "Simulator"], ["/lab.html", "Lab"], ["/docs", "API"]];
+const PAGES = [["/", "Matches"], ["/analyses.html", "Analyses & hubs"], ["/jobs.html", "Jobs"], ["/games.html", "Games"], ["/sim.html", "Simulator"], ["/lab.html", "Lab"], ["/learn.html", "Learning"], ["/docs", "API"]];
 
 export function header(active) {
   const input = h("input", { id: "token", type: "password", placeholder: "for delete / robots", value: token() });

@@ -42,6 +42,7 @@ _ROUTERS: tuple[str, ...] = (
     "matchlab.api.routes.sim",
     "matchlab.api.routes.control",
     "matchlab.api.routes.lab",
+    "matchlab.api.routes.learn",
 )
 
 

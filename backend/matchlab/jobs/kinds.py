@@ -57,7 +57,7 @@ _REGISTRY: dict[str, JobKind] = {}
 # matchlab.viewer.clips renders with the viewer's drawing: loaded by name, so that jobs (a layer
 # below the viewer) never imports it.
 _BUILTIN_MODULES = ("matchlab.jobs.builtin", "matchlab.jobs.games", "matchlab.jobs.analysis", "matchlab.jobs.sim",
-                    "matchlab.jobs.control", "matchlab.viewer.clips")
+                    "matchlab.jobs.control", "matchlab.jobs.learn", "matchlab.viewer.clips")
 _loaded: set[str] = set()
 
 

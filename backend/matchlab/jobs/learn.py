@@ -1,0 +1,79 @@
+"""Job kind of the learning loop (issue 25, thesis Fig. 5.4): generations of controlled matches,
+each abstracted and rebuilt into the next strategy, then the held-out comparison; progress per
+generation and match, everything stored in the job's final transaction."""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, Field, field_validator, model_validator
+
+from matchlab.jobs.kinds import JobKind, JobOutput, register
+
+
+class LearnParams(BaseModel):
+    opponent: str = Field("role", description="role, random or stationary")
+    start: str = Field("3", description="the starting strategy: 1-5 (thesis Table 5.1) or stored:ID")
+    generations: int = Field(3, ge=1, le=20)
+    matches: int = Field(4, ge=2, le=20, description="matches per generation")
+    minutes: float = Field(2.0, gt=0, le=10, description="each match, two halves")
+    seed: int = Field(0, ge=0, le=2**31, description="first learning seed")
+    held_out_seeds: list[int] = Field(default_factory=lambda: [9101, 9102], min_length=1, max_length=20)
+    method: str = Field("ours", description="ours, thesis or thesis-full")
+    sub_plays: bool = Field(True, description="also abstract IHIP, IHOP, IAIP, IAOP")
+    max_variables: int = Field(7, ge=1, le=20, description="own variables per representative")
+
+    @field_validator("start")
+    @classmethod
+    def _start(cls, v: str) -> str:
+        text = str(v).strip()
+        if not (text in {"1", "2", "3", "4", "5"} or (text.startswith("stored:") and text[7:].isdigit())):
+            raise ValueError(f"unknown strategy {v!r}: 1-5 (thesis Table 5.1) or stored:ID")
+        return text
+
+    @model_validator(mode="after")
+    def _checked(self):
+        from matchlab.errors import MatchlabError
+
+        try:
+            self.settings()  # an overlap of held-out and learning seeds is a 422 now, not a failed job
+        except MatchlabError as exc:
+            raise ValueError(str(exc)) from None
+        return self
+
+    def settings(self):
+        from matchlab.services.learning import LearnSettings
+
+        d = self.model_dump()
+        d["held_out_seeds"] = tuple(d["held_out_seeds"])
+        d["opponent"] = d["opponent"].lower()
+        return LearnSettings(**d).checked()
+
+
+def _run(ctx, p: LearnParams) -> JobOutput:
+    from matchlab.services import control, learning
+
+    settings = p.settings()
+    if p.start.startswith("stored:"):
+        with ctx.session() as s:
+            start = control.resolve_strategy(p.start, s)
+    else:
+        start = control.resolve_strategy(p.start)
+    result = learning.learn(settings, start, progress=lambda f, m: ctx.progress(0.97 * f, m))
+    summary = learning.report(result)
+
+    def write(session) -> dict:
+        refs = learning.store(session, result, job_id=ctx.job_id)
+        return {"learn_run_id": refs["run_id"], "learnt": refs["learnt"]}
+
+    return JobOutput(summary={k: summary[k] for k in ("held_out", "timings_s")}, write=write)
+
+
+def _matches(p: LearnParams) -> int:
+    return p.generations * p.matches + 2 * len(p.held_out_seeds)
+
+
+# Sized to the work: a 2-minute match takes ~10 s of one core here; abstraction a fraction of it.
+register(JobKind(name="learn", params=LearnParams, run=_run, time_limit_s=6 * 3600,
+                 time_limit=lambda p: 120 + 30 * p.minutes * _matches(p) + 30 * p.generations,
+                 description="the loop of thesis Fig. 5.4 on our own matches: play a strategy, abstract the plays "
+                             "from our matches, rebuild the next strategy from the best hubs, play on; start and "
+                             "learnt strategies compared on held-out seeds"))

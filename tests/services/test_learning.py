@@ -1,0 +1,127 @@
+"""A tiny learn run end to end (thesis Fig. 5.4): the matches it played are stored and linked to
+the run, every abstraction it made is a stored analysis run over those matches, the hubs it
+picked are stored hubs of those runs, and the strategy it learnt is stored and playable. No
+timing and no win is asserted: a few seconds of play decide nothing."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from fastapi.testclient import TestClient
+
+from matchlab.api.app import create_app
+from matchlab.errors import AnalysisError
+from matchlab.services import control, learning
+from matchlab.settings import Settings
+from matchlab.store.db import session_scope, upgrade
+from matchlab.store.models import AnalysisRunRow, HubRow, MatchRow
+
+# 2 generations x 3 matches of 0.3 min against the role-based team, one held-out seed; at these
+# seeds the role team scores in some matches and not others, so "did well" has both sides
+TINY = learning.LearnSettings(opponent="role", start="3", generations=2, matches=3, minutes=0.3, seed=0,
+                              held_out_seeds=(9101,))
+
+
+@pytest.fixture(scope="module")
+def learnt():
+    return learning.learn(TINY, control.resolve_strategy("3"))
+
+
+@pytest.fixture()
+def stored(learnt, tmp_path):
+    url = f"sqlite:///{tmp_path / 'learn.sqlite'}"
+    upgrade(url)
+    with session_scope(url) as s:
+        refs = learning.store(s, learnt)
+    return url, refs
+
+
+def test_each_generation_plays_its_seeds_and_the_next_strategy_comes_from_its_hubs(learnt):
+    gens = learnt.generations
+    assert [g.strategy.name for g in gens][0] == "strategy 3" and len(gens) == 2
+    assert [[m.seed for m in g.matches] for g in gens] == [[0, 1, 2], [3, 4, 5]]
+    assert [len(g.corpus) for g in gens] == [3, 6]  # every match so far, ours only
+    made = [g for g in gens if g.picks]
+    assert made, "no generation found a rebuildable hub: " + repr([g.failures for g in gens])
+    for g in made:
+        for play, pick in g.picks.items():
+            result = g.abstractions[pick.concept]
+            assert learning.PLAY_CONCEPTS[play].count(pick.concept) == 1
+            assert set(pick.rebuildable) <= set(pick.hub.variables) and 1 <= len(pick.rebuildable) <= 7
+            # only our team's primitives, split at our own median goal difference
+            assert {p.team for p in result.measurement.primitives} == {0}
+            assert result.counts["desirable"] > 0 and result.counts["undesirable"] > 0
+            labels = [r.label for r in g.next_strategy.play(play).requirements]
+            assert len(labels) >= len(pick.rebuildable)  # its own variables plus the common ones
+        assert gens.index(g) == len(gens) - 1 or gens[gens.index(g) + 1].strategy is g.next_strategy
+    assert learnt.learnt is gens[-1].next_strategy
+    held = learnt.held_out.report()
+    assert held["seeds"] == [9101] and len(held["start"]["matches"]) == len(held["learnt"]["matches"]) == 1
+
+
+def test_the_run_is_stored_with_its_matches_abstractions_hubs_and_strategy_linked(learnt, stored, tmp_path):
+    url, refs = stored
+    with session_scope(url) as s:
+        rep = learning.load(s, refs["run_id"])
+        links = rep["links"]
+        played = [lk["match_id"] for lk in links if lk["kind"] == "match"]
+        assert len(played) == 6 and [lk["seed"] for lk in links if lk["kind"] == "match"] == [0, 1, 2, 3, 4, 5]
+        for mid, m in zip(played, [m for g in learnt.generations for m in g.matches]):
+            row = s.get(MatchRow, mid)
+            assert (row.score_left, row.score_right) == m.score and row.team_right == "role"
+            assert control.load_track(s, mid) is not None  # stored with the controller's track
+        analyses = [lk for lk in links if lk["kind"] == "analysis"]
+        assert len(analyses) == sum(len(g.abstractions) for g in learnt.generations)
+        for lk in analyses:
+            run = s.get(AnalysisRunRow, lk["analysis_id"])
+            gen = learnt.generations[lk["generation"]]
+            assert json.loads(run.match_ids_json) == played[: len(gen.corpus)]
+        for lk in (lk for lk in links if lk["kind"] == "hub"):
+            assert s.get(HubRow, lk["hub_id"]).run_id == lk["analysis_id"]
+            assert {"kind": "analysis", "generation": lk["generation"], "seed": None,
+                    "analysis_id": lk["analysis_id"]} in links
+        spec = refs["learnt"]
+        assert spec.startswith("stored:") and rep["learnt"]["spec"] == spec
+        assert {"kind": "strategy", "generation": 1 if learnt.generations[1].picks else 0, "seed": None,
+                "strategy_id": int(spec[7:])} in links
+        # the stored strategy is the one learnt, and any controller can play it by its spec
+        assert control.resolve_strategy(spec, s).to_dict() == learnt.learnt.to_dict()
+        held = [lk for lk in links if lk["kind"].startswith("held-out")]
+        assert [(lk["kind"], lk["seed"]) for lk in held] == [("held-out-start", 9101), ("held-out-learnt", 9101)]
+    assert [g["strategy"] for g in rep["generations"]][0] == "3"
+    assert rep["generations"][1]["strategy"] == rep["generations"][0]["next_strategy"]
+
+    settings = Settings(data_dir=tmp_path / "var", database_url=url, token="t")
+    with TestClient(create_app(settings), base_url="http://127.0.0.1") as client:
+        runs = client.get("/api/learn/runs").json()
+        assert [r["id"] for r in runs] == [refs["run_id"]] and runs[0]["learnt"] == spec
+        one = client.get(f"/api/learn/runs/{refs['run_id']}").json()
+        assert one["held_out"]["learnt"]["matches"][0]["match_id"] == held[1]["match_id"]
+        r = client.get("/api/learn/runs/999")
+        assert r.status_code == 404 and "learn run 999" in r.json()["detail"]
+
+
+def test_held_out_seeds_never_seed_learning():
+    with pytest.raises(AnalysisError, match="held_out_seeds: 4 also seed learning matches"):
+        learning.LearnSettings(generations=2, matches=3, seed=0, held_out_seeds=(9101, 4)).checked()
+
+
+def test_the_learn_job_checks_its_parameters_before_it_is_queued():
+    from pydantic import ValidationError
+
+    from matchlab.jobs.learn import LearnParams
+
+    for params, text in (({"held_out_seeds": [1]}, "also seed learning matches"), ({"start": "7"}, "unknown strategy"),
+                         ({"opponent": "dream-team"}, "unknown team"), ({"matches": 1}, "greater than or equal to 2"),
+                         ({"method": "best"}, "unknown 'best'")):
+        with pytest.raises(ValidationError, match=text):
+            LearnParams(**params)
+    assert LearnParams(generations=2).settings().generations == 2
+
+
+def test_goal_figures_are_the_mean_with_a_student_t_interval():
+    f = learning.goal_figures([-2, 0, 1, 1])  # mean 0, s = 1.414, t(0.975, 3) = 3.182
+    assert f["goal_difference"] == 0.0 and f["interval"] == [-2.25, 2.25]
+    assert (f["wins"], f["draws"], f["losses"]) == (2, 1, 1)
+    assert learning.goal_figures([3])["interval"] is None
