@@ -6,6 +6,7 @@ timing and no win is asserted: a few seconds of play decide nothing."""
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 
 import pytest
 from fastapi.testclient import TestClient
@@ -113,7 +114,7 @@ def test_the_learn_job_checks_its_parameters_before_it_is_queued():
     from matchlab.jobs.learn import LearnParams
 
     for params, text in (({"held_out_seeds": [1]}, "also seed learning matches"), ({"start": "7"}, "unknown strategy"),
-                         ({"opponent": "dream-team"}, "unknown team"), ({"matches": 1}, "greater than or equal to 2"),
+                         ({"opponent": "dream-team"}, "unknown opponent"), ({"matches": 1}, "greater than or equal to 2"),
                          ({"method": "best"}, "unknown 'best'")):
         with pytest.raises(ValidationError, match=text):
             LearnParams(**params)
@@ -125,3 +126,18 @@ def test_goal_figures_are_the_mean_with_a_student_t_interval():
     assert f["goal_difference"] == 0.0 and f["interval"] == [-2.25, 2.25]
     assert (f["wins"], f["draws"], f["losses"]) == (2, 1, 1)
     assert learning.goal_figures([3])["interval"] is None
+
+
+def test_a_strategy_of_ours_can_be_the_opponent():
+    from matchlab.control import builtin
+    from matchlab.sim.match import MatchConfig
+
+    cfg = MatchConfig(away="role", minutes=0.2, seed=5)
+    away = control.opponent_team(builtin(1), control.METHODS["ours"], cfg)
+    cm = control.play(builtin(3), control.METHODS["ours"], cfg, away=away)
+    m = cm.match
+    assert m.meta.team_names == ("strategy-3", "opp-strategy-1") and "-v-opp-strategy-1-seed5-" in cm.sim.name
+    moved = abs(m.players[-1, 1] - m.players[0, 1]).max()
+    assert away.errors == 0 and moved > 0.05  # the right team is driven by its controller, not standing
+    with pytest.raises(AnalysisError, match="opponent: '1' is a strategy"):
+        learning.learn(replace(TINY, opponent="1"), builtin(3))

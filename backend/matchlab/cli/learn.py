@@ -44,7 +44,8 @@ def _pm(fig: dict) -> str:
 
 
 def learn(
-    opponent: Annotated[str, typer.Option(help="the other team: role, random or stationary")] = "role",
+    opponent: Annotated[str, typer.Option(help="the other team: role, random, stationary, or a strategy of ours "
+                                               "(1-5 or stored:ID)")] = "role",
     start: Annotated[str, typer.Option(help="the starting strategy: 1-5 (thesis Table 5.1) or stored:ID")] = "3",
     generations: Annotated[int, typer.Option(min=1, max=50, help="generations to play and abstract")] = 3,
     matches: Annotated[int, typer.Option(min=2, max=50, help="matches per generation")] = 4,
@@ -68,8 +69,9 @@ def learn(
                                       minutes=minutes, seed=seed, held_out_seeds=_seeds(held_out_seeds),
                                       method=method, sub_plays=sub_plays, max_variables=max_variables).checked()
     first = _strategy(start)
+    other = _strategy(opponent) if settings.opponent_is_strategy else None
     with progress_bar("learning") as update:
-        result = learning.learn(settings, first, progress=lambda f, _m: update(f))
+        result = learning.learn(settings, first, opponent=other, progress=lambda f, _m: update(f))
     refs = None
     if store:
         with _session() as s:  # everything compressed already: a short write transaction

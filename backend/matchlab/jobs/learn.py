@@ -9,8 +9,15 @@ from pydantic import BaseModel, Field, field_validator, model_validator
 from matchlab.jobs.kinds import JobKind, JobOutput, register
 
 
+def _spec(v: str) -> str:
+    text = str(v).strip()
+    if not (text in {"1", "2", "3", "4", "5"} or (text.startswith("stored:") and text[7:].isdigit())):
+        raise ValueError(f"unknown strategy {v!r}: 1-5 (thesis Table 5.1) or stored:ID")
+    return text
+
+
 class LearnParams(BaseModel):
-    opponent: str = Field("role", description="role, random or stationary")
+    opponent: str = Field("role", description="role, random, stationary, or a strategy of ours: 1-5 or stored:ID")
     start: str = Field("3", description="the starting strategy: 1-5 (thesis Table 5.1) or stored:ID")
     generations: int = Field(3, ge=1, le=20)
     matches: int = Field(4, ge=2, le=20, description="matches per generation")
@@ -24,10 +31,20 @@ class LearnParams(BaseModel):
     @field_validator("start")
     @classmethod
     def _start(cls, v: str) -> str:
-        text = str(v).strip()
-        if not (text in {"1", "2", "3", "4", "5"} or (text.startswith("stored:") and text[7:].isdigit())):
-            raise ValueError(f"unknown strategy {v!r}: 1-5 (thesis Table 5.1) or stored:ID")
-        return text
+        return _spec(v)
+
+    @field_validator("opponent")
+    @classmethod
+    def _opponent(cls, v: str) -> str:
+        from matchlab.teams import TEAMS
+
+        text = str(v).strip().lower()
+        if text in TEAMS:
+            return text
+        try:
+            return _spec(v)
+        except ValueError:
+            raise ValueError(f"unknown opponent {v!r}: {', '.join(sorted(TEAMS))}, or a strategy 1-5 or stored:ID") from None
 
     @model_validator(mode="after")
     def _checked(self):
@@ -44,7 +61,6 @@ class LearnParams(BaseModel):
 
         d = self.model_dump()
         d["held_out_seeds"] = tuple(d["held_out_seeds"])
-        d["opponent"] = d["opponent"].lower()
         return LearnSettings(**d).checked()
 
 
@@ -52,12 +68,10 @@ def _run(ctx, p: LearnParams) -> JobOutput:
     from matchlab.services import control, learning
 
     settings = p.settings()
-    if p.start.startswith("stored:"):
-        with ctx.session() as s:
-            start = control.resolve_strategy(p.start, s)
-    else:
-        start = control.resolve_strategy(p.start)
-    result = learning.learn(settings, start, progress=lambda f, m: ctx.progress(0.97 * f, m))
+    with ctx.session() as s:  # a stored:ID strategy is read from the database
+        start = control.resolve_strategy(p.start, s)
+        opponent = control.resolve_strategy(p.opponent, s) if settings.opponent_is_strategy else None
+    result = learning.learn(settings, start, opponent=opponent, progress=lambda f, m: ctx.progress(0.97 * f, m))
     summary = learning.report(result)
 
     def write(session) -> dict:

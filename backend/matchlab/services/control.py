@@ -140,11 +140,12 @@ def controlled_team(strategy: Strategy, settings: ControllerSettings, cfg: Match
 
 def play(strategy: Strategy, settings: ControllerSettings, cfg: MatchConfig, *,
          progress: Callable[[float], None] | None = None, live: Callable[[Frame], None] | None = None,
-         ball: BallPlaySettings | None = None) -> ControlledMatch:
+         ball: BallPlaySettings | None = None, away=None) -> ControlledMatch:
     """Our team (left, defending x < 0) played by :class:`~matchlab.teams.controller.ControllerBrain`
-    with ``strategy`` against ``cfg.away``; every frame's decision kept in the track. With
-    ``ball`` settings, ball play (:mod:`matchlab.control.ballplay`) pins a goalkeeper, a ball
-    carrier and a defender each frame and the representative is rebuilt by the others."""
+    with ``strategy`` against ``cfg.away``, or against the team object ``away`` (:func:`opponent_team`)
+    when given; every frame's decision kept in the track. With ``ball`` settings, ball play
+    (:mod:`matchlab.control.ballplay`) pins a goalkeeper, a ball carrier and a defender each frame
+    and the representative is rebuilt by the others."""
     cfg = cfg.checked()
     lg = cfg.make_league()
     settings = replace(settings, team=0, frame_period=cfg.frame_s)  # the snapshot is in our own frame
@@ -174,15 +175,25 @@ def play(strategy: Strategy, settings: ControllerSettings, cfg: MatchConfig, *,
         if frame is not None:
             live(frame)
 
-    name = f"control-{cfg.league}-{team.name}-{settings.method}-v-{cfg.away}-seed{cfg.seed}-{cfg.minutes:g}min.jsonl"
+    other = cfg.away if away is None else away.name
+    name = f"control-{cfg.league}-{team.name}-{settings.method}-v-{other}-seed{cfg.seed}-{cfg.minutes:g}min.jsonl"
     extra = {"strategy": strategy.to_dict(), "settings": settings.to_dict()}
     if ball is not None:  # a thesis-method match stays byte for byte what it was
         extra["ball_play"] = asdict(ball)
-    sim = simulation.simulate(cfg, progress=progress, on_frame=on_frame, home=team, name=name,
+    sim = simulation.simulate(cfg, progress=progress, on_frame=on_frame, home=team, away=away, name=name,
                               extra_meta={"control": extra})
     T = sim.match.n_frames
     track = ControlTrack(targets[:T], plays[:T], decided[:T], latency[:T])
     return ControlledMatch(sim, strategy, settings, track, evaluate(strategy, sim.match), errors, ball)
+
+
+def opponent_team(strategy: Strategy, settings: ControllerSettings, cfg: MatchConfig,
+                  ball: BallPlaySettings | None = None) -> BrainTeam:
+    """A controlled team to play against (the right side): :func:`controlled_team` named
+    ``opp-<strategy>`` (so a strategy can meet itself)."""
+    team = controlled_team(strategy, settings, cfg, ball)
+    team.name = f"opp-{team.name}"
+    return team
 
 
 def stored_forms(cm: ControlledMatch) -> tuple[bytes, bytes]:

@@ -57,7 +57,8 @@ OUR_TEAM = 0  # control.play drives the left team
 
 @dataclass(frozen=True)
 class LearnSettings:
-    """One learn run. ``opponent``: role, random, stationary (the simulator's teams)."""
+    """One learn run. ``opponent``: role, random, stationary (the simulator's teams) or a
+    strategy of ours, 1-5 or stored:ID (played by :func:`control.opponent_team`)."""
 
     opponent: str = "role"
     start: str = "3"  # 1-5 (Table 5.1) or stored:ID
@@ -92,8 +93,15 @@ class LearnSettings:
         gens = range(self.generations) if generation is None else [generation]
         return [self.seed + g * self.matches + k for g in gens for k in range(self.matches)]
 
+    @property
+    def opponent_is_strategy(self) -> bool:
+        text = str(self.opponent).strip()
+        return text.isdigit() or text.startswith("stored:")
+
     def config(self, seed: int) -> MatchConfig:
-        return MatchConfig(home="role", away=self.opponent, minutes=self.minutes, seed=seed).checked()
+        # a strategy opponent is a team object; the named team only stands in for the checks
+        away = "role" if self.opponent_is_strategy else self.opponent
+        return MatchConfig(home="role", away=away, minutes=self.minutes, seed=seed).checked()
 
     def concepts(self) -> tuple[str, ...]:
         plays = [c for cs in PLAY_CONCEPTS.values() for c in (cs if self.sub_plays else cs[:1])]
@@ -316,16 +324,24 @@ def _abstract_all(measured: list[dict[str, Measurement]], played: Sequence[Playe
     return threshold, results, failures
 
 
-def _play(strategy: Strategy, settings: LearnSettings, seed: int, say: Callable[[float], None]) -> PlayedMatch:
-    cm = control.play(strategy, control.METHODS[settings.method], settings.config(seed), progress=say)
+def _play(strategy: Strategy, settings: LearnSettings, seed: int, say: Callable[[float], None],
+          opponent: Strategy | None) -> PlayedMatch:
+    cfg, method = settings.config(seed), control.METHODS[settings.method]
+    away = None if opponent is None else control.opponent_team(opponent, method, cfg)
+    cm = control.play(strategy, method, cfg, progress=say, away=away)
     return PlayedMatch(seed, cm, control.stored_forms(cm))
 
 
-def learn(settings: LearnSettings, start: Strategy, *, progress: Progress = lambda f, m: None) -> LearnResult:
-    """Run the loop of the module docstring (``start`` resolved from ``settings.start``)."""
+def learn(settings: LearnSettings, start: Strategy, *, opponent: Strategy | None = None,
+          progress: Progress = lambda f, m: None) -> LearnResult:
+    """Run the loop of the module docstring (``start`` and, for a strategy opponent,
+    ``opponent`` resolved from ``settings.start`` / ``settings.opponent``)."""
     import time
 
     s = settings.checked()
+    if s.opponent_is_strategy != (opponent is not None):
+        raise AnalysisError(f"opponent: {s.opponent!r} " + ("is a strategy: resolve it and pass it" if opponent is None
+                                                            else "is a team of the simulator, not a strategy"))
     t0 = time.perf_counter()
     n = s.config(s.seed).make_league().robots_per_team
     concepts = s.concepts()
@@ -346,7 +362,8 @@ def learn(settings: LearnSettings, start: Strategy, *, progress: Progress = lamb
         t = time.perf_counter()
         mine = []
         for k, seed in enumerate(s.learning_seeds(g)):
-            mine.append(_play(current, s, seed, step(f"generation {g + 1}/{s.generations}: match {k + 1}/{s.matches}")))
+            mine.append(_play(current, s, seed, step(f"generation {g + 1}/{s.generations}: match {k + 1}/{s.matches}"),
+                              opponent))
         timings["play"] += time.perf_counter() - t
         t = time.perf_counter()
         measured += own_measurements(mine, concepts)
@@ -373,8 +390,9 @@ def learn(settings: LearnSettings, start: Strategy, *, progress: Progress = lamb
         say(1.0)
         current = nxt
     t = time.perf_counter()
-    start_held = [_play(start, s, seed, step(f"held out: start, seed {seed}")) for seed in s.held_out_seeds]
-    learnt_held = [_play(current, s, seed, step(f"held out: learnt, seed {seed}")) for seed in s.held_out_seeds]
+    start_held = [_play(start, s, seed, step(f"held out: start, seed {seed}"), opponent) for seed in s.held_out_seeds]
+    learnt_held = [_play(current, s, seed, step(f"held out: learnt, seed {seed}"), opponent)
+                   for seed in s.held_out_seeds]
     timings["held_out"] = time.perf_counter() - t
     timings["total"] = time.perf_counter() - t0
     progress(1.0, "done")
