@@ -41,16 +41,13 @@ import numpy as np
 from matchlab.concepts.measure import Measurement
 from matchlab.concepts.measure.measurement import measure_concepts
 from matchlab.control import Strategy
-from matchlab.control.hubs import HubVariable, representative_from_hub
-from matchlab.control.variables import rebuildable
+from matchlab.control.learnt import PLAY_CONCEPTS, Pick, best_pick
 from matchlab.errors import AnalysisError
 from matchlab.services import abstraction, control
 from matchlab.sim.match import MatchConfig
 
 Progress = Callable[[float, str], None]
 
-# The controller rebuilds two plays (§5.3); their possession sub-plays fall in the same half
-PLAY_CONCEPTS = {"IN HOME": ("IN HOME", "IHIP", "IHOP"), "IN AWAY": ("IN AWAY", "IAIP", "IAOP")}
 STRATEGY_CONCEPT = "WINNING STRATEGY"
 OUR_TEAM = 0  # control.play drives the left team
 
@@ -157,24 +154,6 @@ class PlayedMatch:
 
 
 @dataclass(frozen=True, eq=False)
-class Pick:
-    """The hub a play of the next strategy comes from."""
-
-    play: str
-    concept: str
-    hub: object  # matchlab.concepts.mining.hubs.Hub
-    source: str  # "closed" or "ranked": which list of the run holds it
-    rebuildable: tuple[str, ...]
-
-    def brief(self) -> dict:
-        h = self.hub
-        return {"play": self.play, "concept": self.concept, "variables": list(h.variables),
-                "relations": list(h.relations), "rebuildable": list(self.rebuildable), "support": h.support,
-                "specificity": h.specificity, "rectangle_number": h.rectangle_number,
-                "rebuildable_rectangle": len(self.rebuildable) * h.support}
-
-
-@dataclass(frozen=True, eq=False)
 class Generation:
     index: int
     strategy: Strategy  # what it played
@@ -253,60 +232,6 @@ def _pool(result: abstraction.AbstractionResult) -> list[tuple[str, object]]:
     return [("closed", h) for h in closed] + [("ranked", h) for h in ranked]
 
 
-def _separation(classes) -> dict[str, float]:
-    """|Ga - Ba| / range per variable: how far apart the desirable and undesirable averages are."""
-    out = {}
-    for name, ga, ba, rng in zip(classes.names, classes.desirable_mean, classes.undesirable_mean,
-                                 classes.value_range):
-        sep = abs(ga - ba) / rng if rng and math.isfinite(rng) and rng > 0 else 0.0
-        out[name] = sep if math.isfinite(sep) else 0.0
-    return out
-
-
-def representative(concept: str, names: Sequence[str], relations: Sequence[str], classes, n: int, source: str):
-    """A play representative of hub variables ``names`` (what :func:`control.hub_representative`
-    makes of a stored hub): each at its threshold, plus the concept's common variables."""
-    thresholds = {v.name: v.threshold for v in classes.significant}
-    own = [HubVariable(v, r, float(thresholds[v])) for v, r in zip(names, relations) if v in thresholds]
-    common = [HubVariable(c.name, "=", float(c.value)) for c in classes.common if c.value is not None]
-    return representative_from_hub(concept, own, common, sizes=(n, n), source=source)
-
-
-def best_pick(play: str, results: dict, n: int, label: str, max_variables: int = 7):
-    """(Pick, representative) of the largest rebuildable hub of ``play``'s concepts, or None.
-
-    A hub mined from a few matches holds most variables (nearly every one separates two
-    primitives); the representative keeps its ``max_variables`` rebuildable variables whose
-    desirable and undesirable averages lie furthest apart (Table 5.1's hold 5 to 7). Every
-    primitive holding the hub holds that part of it, so it is a hub of at least the same support;
-    hubs are ranked by the rectangle of what is kept (variables kept x support).
-    """
-    best = None
-    for concept in PLAY_CONCEPTS[play]:
-        result = results.get(concept)
-        if result is None:
-            continue
-        sep = _separation(result.classes)
-        for source, hub in _pool(result):
-            names = sorted((v for v in hub.variables if rebuildable(v)), key=lambda v: -sep.get(v, 0.0))
-            names = tuple(names[:max_variables])
-            if not names:
-                continue
-            key = (len(names) * hub.support, hub.specificity or 0.0, hub.support, -hub.size)
-            if best is None or key > best[0]:
-                best = (key, Pick(play, concept, hub, source, names), result)
-    if best is None:
-        return None
-    _, pick, result = best
-    rel = dict(zip(pick.hub.variables, pick.hub.relations))
-    try:
-        rep = representative(pick.concept, pick.rebuildable, [rel[v] for v in pick.rebuildable], result.classes, n,
-                             f"{label} {pick.concept} hub")
-    except AnalysisError:
-        return None
-    return pick, rep
-
-
 def _abstract_all(measured: list[dict[str, Measurement]], played: Sequence[PlayedMatch], concepts, seed: int):
     """(threshold, {concept: result}, {concept: why not}) over every match played so far."""
     gd = np.array([p.goal_difference for p in played], dtype=np.float64)
@@ -375,7 +300,8 @@ def learn(settings: LearnSettings, start: Strategy, *, opponent: Strategy | None
         threshold, results, failures = _abstract_all(measured, played, concepts, s.seed + g)
         picks, plays = {}, []
         for play in PLAY_CONCEPTS:
-            got = best_pick(play, results, n, f"generation {g + 1}", s.max_variables)
+            got = best_pick(play, {c: (_pool(r), r.classes) for c, r in results.items()}, n, f"generation {g + 1}",
+                            s.max_variables)
             if got is None:
                 failures.setdefault(play, "no hub with a variable the controller can rebuild")
                 plays.append(current.play(play))
