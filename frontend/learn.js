@@ -14,7 +14,7 @@ $("#learn").addEventListener("submit", async ev => {
   ev.preventDefault();
   const d = Object.fromEntries(new FormData(ev.target).entries());
   const params = { opponent: d.opponent, start: d.start.trim(), generations: +d.generations, matches: +d.matches,
-                   minutes: +d.minutes, seed: +d.seed,
+                   minutes: +d.minutes, seed: +d.seed, desirable: d.desirable,
                    held_out_seeds: d.held_out_seeds.split(",").map(s => s.trim()).filter(Boolean).map(Number) };
   try {
     const j = await api("/api/jobs", { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify({ kind: "learn", params }) });

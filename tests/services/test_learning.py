@@ -141,3 +141,30 @@ def test_a_strategy_of_ours_can_be_the_opponent():
     assert away.errors == 0 and moved > 0.05  # the right team is driven by its controller, not standing
     with pytest.raises(AnalysisError, match="opponent: '1' is a strategy"):
         learning.learn(replace(TINY, opponent="1"), builtin(3))
+
+
+def test_did_well_is_above_our_median_or_a_match_won():
+    # own: the median splits our matches; when the rest lie on one side the median joins the other
+    assert learning.criteria([-5, -6, -8, -3], "own")[0] == ("goal_difference > -5.5", "goal_difference < -5.5")
+    assert learning.criteria([0, 0, 1, 0, 0, 0], "own")[0] == ("goal_difference > 0", "goal_difference <= 0")
+    assert learning.criteria([-1, -1, -2], "own")[0] == ("goal_difference >= -1", "goal_difference < -1")
+    assert learning.criteria([0, 0, 0], "own") == (None, "every match so far has goal difference 0: none did "
+                                                         "better or worse")
+    # winners: Listing 4.3 as written, whichever team won
+    assert learning.criteria([-5, -6], "winners")[0] == ("goal_difference > 0", "goal_difference < 0")
+    assert learning.criteria([0, 0], "winners")[0] is None
+
+
+def test_a_representative_leaves_out_ranks_the_team_size_cannot_have():
+    from matchlab.concepts.classify.variables import CommonVariable, SignificantVariable, VariableClasses
+    from matchlab.control.learnt import representative
+
+    names = ("behind_ball_pct", "closer_to_ball_than_opponent_2", "closer_to_ball_than_opponent_7")
+    classes = VariableClasses(names=names, global_mean=(50.0, 1.0, 5.0), desirable_mean=(60.0, 1.0, 5.0),
+                              undesirable_mean=(40.0, 1.0, 5.0), value_range=(40.0, 0.0, 0.0),
+                              significant=(SignificantVariable(0, "behind_ball_pct", ">", 50.0),),
+                              common=(CommonVariable(1, names[1], 1.0, 0.0), CommonVariable(2, names[2], 5.0, 0.0)),
+                              common_tolerance=0.05, n_desirable=2, n_undesirable=2)
+    rep = representative("IN HOME", ["behind_ball_pct"], [">"], classes, 5, "test")
+    assert [(r.name, r.relation, r.robots) for r in rep.requirements] == [
+        ("behind_ball_pct", ">", 3), ("closer_to_ball_than_opponent_2", "=", 1)]  # 50 % of 5 robots, at least

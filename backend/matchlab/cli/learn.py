@@ -57,6 +57,9 @@ def learn(
     sub_plays: Annotated[bool, typer.Option("--sub-plays/--no-sub-plays",
                                             help="also abstract IHIP, IHOP, IAIP, IAOP")] = True,
     max_variables: Annotated[int, typer.Option(min=1, max=20, help="own variables per representative")] = 7,
+    desirable: Annotated[str, typer.Option(help="own: our primitives of matches above our median goal difference; "
+                                                "winners: every primitive of a match's winner, ours or the "
+                                                "opponent's (Listing 4.3)")] = "own",
     store: Annotated[bool, typer.Option("--store/--no-store", help="store the run and what it links")] = True,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
 ):
@@ -67,7 +70,8 @@ def learn(
 
     settings = learning.LearnSettings(opponent=opponent, start=start, generations=generations, matches=matches,
                                       minutes=minutes, seed=seed, held_out_seeds=_seeds(held_out_seeds),
-                                      method=method, sub_plays=sub_plays, max_variables=max_variables).checked()
+                                      method=method, sub_plays=sub_plays, max_variables=max_variables,
+                                      desirable=desirable).checked()
     first = _strategy(start)
     other = _strategy(opponent) if settings.opponent_is_strategy else None
     with progress_bar("learning") as update:

@@ -14,6 +14,7 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
+from matchlab.concepts.catalogue import strategy_catalogue
 from matchlab.concepts.classify.variables import VariableClasses
 from matchlab.concepts.mining.hubs import Hub
 from matchlab.control.hubs import HubVariable, representative_from_hub
@@ -59,8 +60,20 @@ def representative(concept: str, names: Sequence[str], relations: Sequence[str],
     makes of a stored hub, §5.2): each at its threshold, plus the concept's common variables."""
     thresholds = {v.name: v.threshold for v in classes.significant}
     own = [HubVariable(v, r, float(thresholds[v])) for v, r in zip(names, relations) if v in thresholds]
-    common = [HubVariable(c.name, "=", float(c.value)) for c in classes.common if c.value is not None]
+    common = [HubVariable(c.name, "=", float(c.value)) for c in classes.common
+              if c.value is not None and _exists(c.name, n)]
     return representative_from_hub(concept, own, common, sizes=(n, n), source=source)
+
+
+def _exists(name: str, n: int) -> bool:
+    """False for Table 4.4's variables of a rank an ``n``-a-side match cannot have (closer than the
+    7th opponent, marked by 6 players, with 5 a side): constant there, so always common, and
+    nothing for a controller to do."""
+    try:
+        rank = strategy_catalogue().get(name).team_size.rank
+    except KeyError:
+        return True
+    return rank is None or rank <= n
 
 
 def best_pick(play: str, candidates: Mapping[str, tuple[Sequence[tuple[str, Hub]], VariableClasses]], n: int,

@@ -27,6 +27,8 @@ class LearnParams(BaseModel):
     method: str = Field("ours", description="ours, thesis or thesis-full")
     sub_plays: bool = Field(True, description="also abstract IHIP, IHOP, IAIP, IAOP")
     max_variables: int = Field(7, ge=1, le=20, description="own variables per representative")
+    desirable: str = Field("own", description="own: our primitives above our median goal difference; winners: "
+                                              "the primitives of each match's winner (Listing 4.3)")
 
     @field_validator("start")
     @classmethod

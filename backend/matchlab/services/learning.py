@@ -9,12 +9,15 @@ matches our controlled team plays:
 1. generation k plays ``matches`` simulated matches of strategy S_k against the opponent
    (:func:`matchlab.services.control.play`, seeds ``seed + k * matches ...``);
 2. the play concepts of chapter 4 (IN HOME, IN AWAY and their possession sub-plays) and WINNING
-   STRATEGY are abstracted (:func:`matchlab.services.abstraction.abstract`) from *our team's*
-   primitives of every match played so far. Listing 4.3 calls a primitive desirable when its
-   team's goal difference is positive; a team that loses every match has none, so here the
-   threshold is our own median: desirable = our primitives of matches with a goal difference
-   above the median of our matches so far, undesirable = below it, the median itself
-   indifferent (as a draw is in Listing 4.3);
+   STRATEGY are abstracted (:func:`matchlab.services.abstraction.abstract`) from every match
+   played so far (:func:`criteria`). ``desirable="own"`` (the default) learns from *our team's*
+   primitives only. Listing 4.3 calls a primitive desirable when its team's goal difference is
+   positive; a team that loses every match has none, so the threshold is our own median:
+   desirable = our primitives of matches with a goal difference above the median of our matches
+   so far, undesirable = below it, the median itself indifferent (as a draw is in Listing 4.3;
+   when every other match lies on one side, the median joins the other side).
+   ``desirable="winners"`` is Listing 4.3 as written over both teams' primitives: whichever team
+   won a match, ours or the opponent, its primitives are desirable;
 3. S_{k+1} takes, per play, the largest rebuildable hub of that play's concepts (§5.2: "Ignoring
    variables which are purely observable, we select [...] the most significant hubs"; Table 5.1
    orders them by rectangle number, here counted over the rebuildable variables only) with the
@@ -67,6 +70,7 @@ class LearnSettings:
     method: str = "ours"
     sub_plays: bool = True  # also abstract IHIP / IHOP / IAIP / IAOP as candidates for their half
     max_variables: int = 7  # of a representative's own (Table 5.1's hold 5 to 7)
+    desirable: str = "own"  # own: our primitives above our median; winners: Listing 4.3 over both teams
 
     def checked(self) -> "LearnSettings":
         """Itself, or :class:`AnalysisError` naming the first impossible setting."""
@@ -76,6 +80,8 @@ class LearnSettings:
             v = getattr(self, name)
             if not isinstance(v, int) or not lo <= v <= hi:
                 raise AnalysisError(f"{name} must be an integer in [{lo}, {hi}], not {v!r}")
+        if self.desirable not in ("own", "winners"):
+            raise AnalysisError(f"desirable must be own or winners, not {self.desirable!r}")
         if not self.held_out_seeds:
             raise AnalysisError("held_out_seeds: give at least one seed")
         used = set(self.learning_seeds())
@@ -159,7 +165,7 @@ class Generation:
     strategy: Strategy  # what it played
     matches: tuple[PlayedMatch, ...]
     corpus: tuple[int, ...]  # indices (in play order over the run) of the matches its abstraction saw
-    threshold: float | None  # the median goal difference "did well" is measured against
+    criteria: tuple[str, str] | None  # (desirable, undesirable) over the outcome columns; None: no contrast
     abstractions: dict = field(default_factory=dict)  # concept -> AbstractionResult
     failures: dict = field(default_factory=dict)  # concept -> why it gave nothing
     picks: dict = field(default_factory=dict)  # play -> Pick (the next strategy's plays)
@@ -215,14 +221,33 @@ def _joined(parts: Sequence[Measurement]) -> Measurement:
                    matrix=np.vstack([p.matrix for p in parts]), input_hash=key, match_sha256s=shas)
 
 
-def own_measurements(played: Sequence[PlayedMatch], concepts: Sequence[str]) -> list[dict[str, Measurement]]:
-    """Per match, {concept: our team's measured primitives} (each match is measured once per run)."""
-    return [{c: _own_rows(m) for c, m in measure_concepts([p.played.match], concepts).items()} for p in played]
+def measurements(played: Sequence[PlayedMatch], concepts: Sequence[str], own: bool) -> list[dict[str, Measurement]]:
+    """Per match, {concept: its measured primitives}, our team's only when ``own`` (each match is
+    measured once per run)."""
+    out = []
+    for p in played:
+        got = measure_concepts([p.played.match], concepts)
+        out.append({c: _own_rows(m) if own else m for c, m in got.items()})
+    return out
 
 
-def _abstraction_settings(concept: str, threshold: float, seed: int) -> abstraction.AbstractionSettings:
-    return abstraction.AbstractionSettings(concept=concept, desirable=f"goal_difference > {threshold:g}",
-                                           undesirable=f"goal_difference < {threshold:g}", seed=seed)
+def criteria(goal_differences: Sequence[float], mode: str) -> tuple[tuple[str, str] | None, str]:
+    """(desirable, undesirable) expressions over a primitive's outcome columns, or None with the
+    reason there is nothing to contrast (module docstring, step 2)."""
+    gd = np.asarray(goal_differences, dtype=np.float64)
+    if mode == "winners":
+        if not (gd != 0).any():
+            return None, "every match so far was a draw: no winner to learn from"
+        return ("goal_difference > 0", "goal_difference < 0"), ""
+    t = float(np.median(gd))
+    above, below = bool((gd > t).any()), bool((gd < t).any())
+    if not above and not below:
+        return None, f"every match so far has goal difference {t:g}: none did better or worse"
+    if not below:  # the median is the worst: it is what did not do well
+        return (f"goal_difference > {t:g}", f"goal_difference <= {t:g}"), ""
+    if not above:
+        return (f"goal_difference >= {t:g}", f"goal_difference < {t:g}"), ""
+    return (f"goal_difference > {t:g}", f"goal_difference < {t:g}"), ""
 
 
 def _pool(result: abstraction.AbstractionResult) -> list[tuple[str, object]]:
@@ -232,21 +257,21 @@ def _pool(result: abstraction.AbstractionResult) -> list[tuple[str, object]]:
     return [("closed", h) for h in closed] + [("ranked", h) for h in ranked]
 
 
-def _abstract_all(measured: list[dict[str, Measurement]], played: Sequence[PlayedMatch], concepts, seed: int):
-    """(threshold, {concept: result}, {concept: why not}) over every match played so far."""
-    gd = np.array([p.goal_difference for p in played], dtype=np.float64)
-    threshold = float(np.median(gd))
+def _abstract_all(measured: list[dict[str, Measurement]], played: Sequence[PlayedMatch], concepts, seed: int,
+                  mode: str):
+    """(criteria, {concept: result}, {concept: why not}) over every match played so far."""
+    crit, why = criteria([p.goal_difference for p in played], mode)
     results, failures = {}, {}
-    if not (gd > threshold).any() or not (gd < threshold).any():
-        why = f"every match so far has goal difference {threshold:g}: nothing did better or worse"
-        return threshold, results, {c: why for c in concepts}
+    if crit is None:
+        return None, results, {c: why for c in concepts}
     for c in concepts:
         m = _joined([per[c] for per in measured])
+        settings = abstraction.AbstractionSettings(concept=c, desirable=crit[0], undesirable=crit[1], seed=seed)
         try:
-            results[c] = abstraction.abstract([], _abstraction_settings(c, threshold, seed), measurement=m)
+            results[c] = abstraction.abstract([], settings, measurement=m)
         except AnalysisError as exc:
             failures[c] = str(exc)
-    return threshold, results, failures
+    return crit, results, failures
 
 
 def _play(strategy: Strategy, settings: LearnSettings, seed: int, say: Callable[[float], None],
@@ -291,13 +316,13 @@ def learn(settings: LearnSettings, start: Strategy, *, opponent: Strategy | None
                               opponent))
         timings["play"] += time.perf_counter() - t
         t = time.perf_counter()
-        measured += own_measurements(mine, concepts)
+        measured += measurements(mine, concepts, own=s.desirable == "own")
         played += mine
         timings["measure"] += time.perf_counter() - t
         say = step(f"generation {g + 1}/{s.generations}: abstracting {len(played)} matches")
         say(0.0)
         t = time.perf_counter()
-        threshold, results, failures = _abstract_all(measured, played, concepts, s.seed + g)
+        crit, results, failures = _abstract_all(measured, played, concepts, s.seed + g, s.desirable)
         picks, plays = {}, []
         for play in PLAY_CONCEPTS:
             got = best_pick(play, {c: (_pool(r), r.classes) for c, r in results.items()}, n, f"generation {g + 1}",
@@ -311,7 +336,7 @@ def learn(settings: LearnSettings, start: Strategy, *, opponent: Strategy | None
         timings["abstract"] += time.perf_counter() - t
         nxt = current if not picks else Strategy(f"learnt vs {s.opponent} g{g + 1}", tuple(plays),
                                                  f"learnt from our matches vs {s.opponent}, generation {g + 1}")
-        generations.append(Generation(g, current, tuple(mine), tuple(range(len(played))), threshold, results,
+        generations.append(Generation(g, current, tuple(mine), tuple(range(len(played))), crit, results,
                                       failures, picks, nxt))
         say(1.0)
         current = nxt
@@ -349,7 +374,9 @@ def report(result: LearnResult, refs: dict | None = None) -> dict:
         hubs = [{**p.brief(), **gref.get("hubs", {}).get(play, {})} for play, p in g.picks.items()]
         gens.append({"generation": g.index + 1, "strategy": gref.get("strategy", g.strategy.name),
                      "strategy_name": g.strategy.name, **g.figures(), "matches": matches,
-                     "threshold": g.threshold, "corpus_matches": len(g.corpus), "hubs": hubs,
+                     "criteria": None if g.criteria is None else {"desirable": g.criteria[0],
+                                                                  "undesirable": g.criteria[1]},
+                     "corpus_matches": len(g.corpus), "hubs": hubs,
                      "abstractions": [{**_abstraction_brief(c, r), "analysis": gref.get("analyses", {}).get(c)}
                                       for c, r in g.abstractions.items()],
                      "not_abstracted": g.failures,
