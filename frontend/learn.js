@@ -49,15 +49,15 @@ function plot(rep) {
                     error_y: { type: "data", symmetric: false, array: up, arrayminus: down },
                     text: gens.map(g => plotText(g.strategy_name)), hovertemplate: "%{text}: %{y:.2f}<extra></extra>" }];
   const held = rep.held_out, last = x.length + 1;
-  for (const [side, color] of [["start", "#e0a458"], ["learnt", "#6cc070"]]) {
+  for (const [side, color, dx] of [["start", "#e0a458", -0.15], ["learnt", "#6cc070", 0.15]]) {
     const f = held[side];
     if (f.goal_difference == null) continue;
-    traces.push({ name: `held out: ${side}`, x: [last], y: [f.goal_difference], type: "scatter", mode: "markers",
+    traces.push({ name: `held out: ${side}`, x: [last + dx], y: [f.goal_difference], type: "scatter", mode: "markers",
                   marker: { color, size: 10 },
                   error_y: f.interval ? { type: "data", symmetric: false, array: [f.interval[1] - f.goal_difference],
                                           arrayminus: [f.goal_difference - f.interval[0]] } : undefined });
   }
-  Plotly.newPlot("plot", traces, plotTheme({ margin: { t: 20 }, xaxis: { title: "generation (last: held out)", dtick: 1 },
+  Plotly.newPlot("plot", traces, plotTheme({ margin: { t: 20 }, xaxis: { title: "generation", tickvals: [...x, last], ticktext: [...x.map(String), "held out"] },
                                              yaxis: { title: "goal difference per match" } }),
                  { displaylogo: false, responsive: true });
 }
