@@ -56,7 +56,8 @@ def test_each_generation_plays_its_seeds_and_the_next_strategy_comes_from_its_hu
             labels = [r.label for r in g.next_strategy.play(play).requirements]
             assert len(labels) >= len(pick.rebuildable)  # its own variables plus the common ones
         assert gens.index(g) == len(gens) - 1 or gens[gens.index(g) + 1].strategy is g.next_strategy
-    assert learnt.learnt is gens[-1].next_strategy
+    # the learnt one is the strategy built and played (generation 2's), not the last one built
+    assert learnt.learnt is (gens[1].strategy if gens[1].strategy is not gens[0].strategy else gens[1].next_strategy)
     held = learnt.held_out.report()
     assert held["seeds"] == [9101] and len(held["start"]["matches"]) == len(held["learnt"]["matches"]) == 1
 
@@ -84,8 +85,7 @@ def test_the_run_is_stored_with_its_matches_abstractions_hubs_and_strategy_linke
                     "analysis_id": lk["analysis_id"]} in links
         spec = refs["learnt"]
         assert spec.startswith("stored:") and rep["learnt"]["spec"] == spec
-        assert {"kind": "strategy", "generation": 1 if learnt.generations[1].picks else 0, "seed": None,
-                "strategy_id": int(spec[7:])} in links
+        assert int(spec[7:]) in [lk["strategy_id"] for lk in links if lk["kind"] == "strategy"]
         # the stored strategy is the one learnt, and any controller can play it by its spec
         assert control.resolve_strategy(spec, s).to_dict() == learnt.learnt.to_dict()
         held = [lk for lk in links if lk["kind"].startswith("held-out")]
@@ -168,3 +168,22 @@ def test_a_representative_leaves_out_ranks_the_team_size_cannot_have():
     rep = representative("IN HOME", ["behind_ball_pct"], [">"], classes, 5, "test")
     assert [(r.name, r.relation, r.robots) for r in rep.requirements] == [
         ("behind_ball_pct", ">", 3), ("closer_to_ball_than_opponent_2", "=", 1)]  # 50 % of 5 robots, at least
+
+
+def test_the_learnt_strategy_is_the_best_played_on_its_learning_matches():
+    from types import SimpleNamespace as NS
+
+    from matchlab.control import builtin
+
+    start, a, b, c = builtin(3), builtin(1), builtin(2), builtin(4)
+
+    def gen(strategy, nxt, gd):
+        return NS(strategy=strategy, next_strategy=nxt, figures=lambda: {"goal_difference": gd})
+
+    gens = [gen(start, a, -5.0), gen(a, b, -2.5), gen(b, c, -7.0)]  # the role run's shape: a did best
+    assert learning.choose_learnt(gens, start, "best") is a  # a played generation 2 at -2.5
+    assert learning.choose_learnt(gens, start, "last") is c
+    assert learning.choose_learnt(gens[:1], start, "best") is a  # nothing built was played yet
+    assert learning.choose_learnt([gen(start, start, 0.0)], start, "best") is start  # nothing built
+    tie = [gen(start, a, -5.0), gen(a, b, -2.0), gen(b, c, -2.0)]
+    assert learning.choose_learnt(tie, start) is b  # a tie goes to the later (more matches behind it)

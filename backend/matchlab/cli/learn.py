@@ -60,6 +60,8 @@ def learn(
     desirable: Annotated[str, typer.Option(help="own: our primitives of matches above our median goal difference; "
                                                 "winners: every primitive of a match's winner, ours or the "
                                                 "opponent's (Listing 4.3)")] = "own",
+    keep: Annotated[str, typer.Option(help="the learnt strategy: best (of those built and played, on their own "
+                                           "learning matches) or last (built from every match, never played)")] = "best",
     store: Annotated[bool, typer.Option("--store/--no-store", help="store the run and what it links")] = True,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
 ):
@@ -71,7 +73,7 @@ def learn(
     settings = learning.LearnSettings(opponent=opponent, start=start, generations=generations, matches=matches,
                                       minutes=minutes, seed=seed, held_out_seeds=_seeds(held_out_seeds),
                                       method=method, sub_plays=sub_plays, max_variables=max_variables,
-                                      desirable=desirable).checked()
+                                      desirable=desirable, keep=keep).checked()
     first = _strategy(start)
     other = _strategy(opponent) if settings.opponent_is_strategy else None
     with progress_bar("learning") as update:
@@ -97,6 +99,9 @@ def learn(
         f = h[side]
         typer.echo(f"  {side:<7} goal difference {_pm(f)}  W{f['wins']} D{f['draws']} L{f['losses']}")
     typer.echo(f"  learnt - start, paired by seed: {_pm(h['learnt_minus_start'])}")
+    played_in = rep["learnt"]["played_in"]
+    typer.echo(f"learnt: {result.learnt.name}" + (f" (played in generation {', '.join(map(str, played_in))})"
+                                                   if played_in else " (never played while learning)"))
     if refs:
         typer.echo(f"stored as learn run #{refs['run_id']}; learnt strategy {refs['learnt']}")
 

@@ -29,6 +29,8 @@ class LearnParams(BaseModel):
     max_variables: int = Field(7, ge=1, le=20, description="own variables per representative")
     desirable: str = Field("own", description="own: our primitives above our median goal difference; winners: "
                                               "the primitives of each match's winner (Listing 4.3)")
+    keep: str = Field("best", description="the learnt strategy: best (of those built and played, on their own "
+                                          "learning matches) or last (built from every match)")
 
     @field_validator("start")
     @classmethod

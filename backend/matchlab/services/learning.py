@@ -23,8 +23,10 @@ matches our controlled team plays:
    orders them by rectangle number, here counted over the rebuildable variables only) with the
    concept's common variables; a play whose abstraction gave no rebuildable hub keeps S_k's.
 
-After G generations the learnt strategy S_G and the starting one S_0 play the held-out seeds
-(never used while learning) and are reported side by side, with 95 % intervals.
+After G generations the learnt strategy (:func:`choose_learnt`: by default the best of those the
+run built and played, judged on its own learning matches; ``keep="last"``: S_G) and the starting
+one S_0 play the held-out seeds (never used while learning) and are reported side by side, with
+95 % intervals.
 
 Everything is computed in memory; :func:`store` then writes the matches (with the controller's
 track), the analysis runs with their hubs, the strategies (``stored:ID``, playable by ``control
@@ -71,6 +73,7 @@ class LearnSettings:
     sub_plays: bool = True  # also abstract IHIP / IHOP / IAIP / IAOP as candidates for their half
     max_variables: int = 7  # of a representative's own (Table 5.1's hold 5 to 7)
     desirable: str = "own"  # own: our primitives above our median; winners: Listing 4.3 over both teams
+    keep: str = "best"  # the learnt strategy: best (on the matches it played while learning) or last built
 
     def checked(self) -> "LearnSettings":
         """Itself, or :class:`AnalysisError` naming the first impossible setting."""
@@ -82,6 +85,8 @@ class LearnSettings:
                 raise AnalysisError(f"{name} must be an integer in [{lo}, {hi}], not {v!r}")
         if self.desirable not in ("own", "winners"):
             raise AnalysisError(f"desirable must be own or winners, not {self.desirable!r}")
+        if self.keep not in ("best", "last"):
+            raise AnalysisError(f"keep must be best or last, not {self.keep!r}")
         if not self.held_out_seeds:
             raise AnalysisError("held_out_seeds: give at least one seed")
         used = set(self.learning_seeds())
@@ -340,16 +345,30 @@ def learn(settings: LearnSettings, start: Strategy, *, opponent: Strategy | None
                                       failures, picks, nxt))
         say(1.0)
         current = nxt
+    learnt = choose_learnt(generations, start, s.keep)
     t = time.perf_counter()
     start_held = [_play(start, s, seed, step(f"held out: start, seed {seed}"), opponent) for seed in s.held_out_seeds]
-    learnt_held = [_play(current, s, seed, step(f"held out: learnt, seed {seed}"), opponent)
+    learnt_held = [_play(learnt, s, seed, step(f"held out: learnt, seed {seed}"), opponent)
                    for seed in s.held_out_seeds]
     timings["held_out"] = time.perf_counter() - t
     timings["total"] = time.perf_counter() - t0
     progress(1.0, "done")
-    return LearnResult(s, start, tuple(generations), current,
+    return LearnResult(s, start, tuple(generations), learnt,
                        HeldOut(tuple(s.held_out_seeds), tuple(start_held), tuple(learnt_held)),
                        {k: round(v, 2) for k, v in timings.items()})
+
+
+def choose_learnt(generations: Sequence[Generation], start: Strategy, keep: str = "best") -> Strategy:
+    """The strategy the run hands on. ``last``: the one built from every match (never played while
+    learning). ``best``: of the strategies the run built *and played*, the one with the best mean
+    goal difference on its own learning matches (a later one on a tie); chosen on learning seeds
+    only, so the held-out seeds still judge it fairly. With nothing built and played (one
+    generation), the last one built; with nothing built, ``start``."""
+    last = generations[-1].next_strategy if generations else start
+    played = [g for g in generations if g.strategy is not start]
+    if keep == "last" or not played:
+        return last or start
+    return max(reversed(played), key=lambda g: g.figures()["goal_difference"]).strategy
 
 
 # -- the report ---------------------------------------------------------------------------------
@@ -387,7 +406,9 @@ def report(result: LearnResult, refs: dict | None = None) -> dict:
             m["match_id"] = mid
     return {"run_id": refs.get("run_id"), "settings": result.settings.to_dict(),
             "start": {"spec": result.settings.start, **result.start.to_dict()},
-            "learnt": {"spec": refs.get("learnt"), **result.learnt.to_dict()},
+            "learnt": {"spec": refs.get("learnt"), "keep": result.settings.keep,
+                       "played_in": [g.index + 1 for g in result.generations if g.strategy is result.learnt],
+                       **result.learnt.to_dict()},
             "generations": gens, "held_out": held, "timings_s": result.timings_s}
 
 
@@ -445,7 +466,10 @@ def store(session, result: LearnResult, *, job_id: int | None = None) -> dict:
             links.append({"kind": "strategy", "generation": g.index, "strategy_id": sid})
         gref["next_strategy"] = spec
         refs["generations"].append(gref)
-    refs["learnt"] = spec
+    specs = {id(result.start): result.settings.start}
+    for g, gref in zip(result.generations, refs["generations"]):
+        specs.setdefault(id(g.next_strategy), gref["next_strategy"])
+    spec = refs["learnt"] = specs[id(result.learnt)]
     refs["held_out"] = {"start": match_ids(result.held_out.start, None, "held-out-start"),
                         "learnt": match_ids(result.held_out.learnt, None, "held-out-learnt")}
     learnt_id = int(spec[7:]) if spec.startswith("stored:") else None
