@@ -11,7 +11,7 @@ run is stored (matches, analysis runs, hubs, strategies, linked by the learn run
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Optional
 
 import typer
 
@@ -62,6 +62,8 @@ def learn(
                                                 "opponent's (Listing 4.3)")] = "own",
     keep: Annotated[str, typer.Option(help="the learnt strategy: best (of those built and played, on their own "
                                            "learning matches) or last (built from every match, never played)")] = "best",
+    ball_play: Annotated[Optional[bool], typer.Option("--ball-play/--no-ball-play", help="goalkeeper, ball carrier "
+                         "and defender before the rebuild (default: on with ours, off with the thesis's methods)")] = None,
     store: Annotated[bool, typer.Option("--store/--no-store", help="store the run and what it links")] = True,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
 ):
@@ -73,7 +75,7 @@ def learn(
     settings = learning.LearnSettings(opponent=opponent, start=start, generations=generations, matches=matches,
                                       minutes=minutes, seed=seed, held_out_seeds=_seeds(held_out_seeds),
                                       method=method, sub_plays=sub_plays, max_variables=max_variables,
-                                      desirable=desirable, keep=keep).checked()
+                                      desirable=desirable, keep=keep, ball_play=ball_play).checked()
     first = _strategy(start)
     other = _strategy(opponent) if settings.opponent_is_strategy else None
     with progress_bar("learning") as update:

@@ -31,6 +31,8 @@ class LearnParams(BaseModel):
                                               "the primitives of each match's winner (Listing 4.3)")
     keep: str = Field("best", description="the learnt strategy: best (of those built and played, on their own "
                                           "learning matches) or last (built from every match)")
+    ball_play: bool | None = Field(None, description="goalkeeper, ball carrier and defender before the rebuild "
+                                                     "(default: on with ours, off with the thesis's methods)")
 
     @field_validator("start")
     @classmethod

@@ -74,6 +74,7 @@ class LearnSettings:
     max_variables: int = 7  # of a representative's own (Table 5.1's hold 5 to 7)
     desirable: str = "own"  # own: our primitives above our median; winners: Listing 4.3 over both teams
     keep: str = "best"  # the learnt strategy: best (on the matches it played while learning) or last built
+    ball_play: bool | None = None  # goalkeeper, carrier and defender before the rebuild; None: the method's default
 
     def checked(self) -> "LearnSettings":
         """Itself, or :class:`AnalysisError` naming the first impossible setting."""
@@ -282,8 +283,9 @@ def _abstract_all(measured: list[dict[str, Measurement]], played: Sequence[Playe
 def _play(strategy: Strategy, settings: LearnSettings, seed: int, say: Callable[[float], None],
           opponent: Strategy | None) -> PlayedMatch:
     cfg, method = settings.config(seed), control.METHODS[settings.method]
-    away = None if opponent is None else control.opponent_team(opponent, method, cfg)
-    cm = control.play(strategy, method, cfg, progress=say, away=away)
+    ball = control.ball_play_for(settings.method, settings.ball_play)
+    away = None if opponent is None else control.opponent_team(opponent, method, cfg, ball)
+    cm = control.play(strategy, method, cfg, progress=say, away=away, ball=ball)
     return PlayedMatch(seed, cm, control.stored_forms(cm))
 
 
