@@ -1,6 +1,6 @@
 // The learning page: start a learn run (a job), list the runs, show one: goal difference per
 // generation with its 95 % interval, the held-out comparison, the learnt representatives, links.
-import { $, api, fill, followJob, h, header, plotTheme, plotText, showMessage, table } from "/static/app.js";
+import { $, api, fill, followJob, h, header, plotLayout, plotText, showMessage, table } from "/static/app.js";
 
 header("/learn.html");
 
@@ -57,8 +57,8 @@ function plot(rep) {
                   error_y: f.interval ? { type: "data", symmetric: false, array: [f.interval[1] - f.goal_difference],
                                           arrayminus: [f.goal_difference - f.interval[0]] } : undefined });
   }
-  Plotly.newPlot("plot", traces, plotTheme({ margin: { t: 20 }, xaxis: { title: "generation", tickvals: [...x, last], ticktext: [...x.map(String), "held out"] },
-                                             yaxis: { title: "goal difference per match" } }),
+  Plotly.newPlot("plot", traces, plotLayout("Goal difference per match, 95 % interval", "generation", "goal difference per match",
+                                             { xaxis: { tickvals: [...x, last], ticktext: [...x.map(String), "held out"] } }),
                  { displaylogo: false, responsive: true });
 }
 
