@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from matchlab.control import ControllerSettings, builtin, decide
-from matchlab.control.ballplay import (BallPlaySettings, BallPlayState, ball_play, crossing, keep_out,
-                                        team_targets)
+from matchlab.control.ballplay import (BallPlaySettings, BallPlayState, ball_play, beyond_last, crossing,
+                                        keep_out, team_targets)
 from matchlab.control.controller import remainder
 from matchlab.model.pitch import MIROSOT_PITCH
 from matchlab.robots.league import league
@@ -176,3 +176,37 @@ def test_the_remainder_asks_the_free_robots_for_what_the_pinned_ones_do_not_give
     rest = remainder(rep, fixed, 3)
     for r, q in zip(rep.requirements, rest.requirements):
         assert q.relation == r.relation and q.robots == min(max(r.robots - 1, 0), 3)
+
+
+def test_an_at_most_requirement_counts_a_pinned_robot_where_it_goes_too():
+    fs = random_frames(30, seed=13)
+    st, state = builtin(2), None
+    pins = np.array([True, False, False, False, False])
+    for ball, home, away in zip(fs.ball, fs.home, fs.away):
+        going = np.full((5, 2), np.nan)
+        going[0] = ball  # the carrier on its way to the ball
+        d, state = decide(st, P, ball, home, away, state=state, pinned=pins, pinned_at=going)
+        assert np.array_equal(d.targets[pins], home[pins]) and d.placed[~pins].all()
+        stand = d.model.evaluate(home[:1])[0][0].astype(np.int64)
+        there = d.model.evaluate(ball[None])[0][0].astype(np.int64)
+        free = d.model.evaluate(d.targets[~pins])[0].sum(axis=0)
+        at_most = np.array([r.relation == "<" for r in d.representative.requirements])
+        assert np.array_equal(d.counts, free + np.where(at_most, np.maximum(stand, there), stand))
+
+
+def test_the_carrier_waits_inside_every_opponent_while_the_ball_is_in_their_corner():
+    s = BallPlaySettings()
+    opp = np.array([[L - 0.05, 0.0], [0.5, 0.3], [0.2, -0.4], [-0.3, 0.1], [0.8, -0.2]])
+    goal = np.array([-L, 0.0])
+    furthest = np.hypot(*(opp - goal).T).max()
+    corner = np.array([L - 0.03, 0.5])
+    wait = beyond_last(corner, opp, P, s)
+    assert wait is not None and np.hypot(*(wait - goal)) == pytest.approx(furthest - s.last_margin)
+    (ax, ay), (bx, by) = wait - goal, corner - goal
+    assert ax * by - ay * bx == pytest.approx(0.0, abs=1e-12)  # on the line from our goal to the ball
+    assert beyond_last(np.array([L - 0.03, 0.05]), opp, P, s) is None  # in their goal mouth: a shot
+    assert beyond_last(np.array([0.3, 0.5]), opp, P, s) is None  # inside the opponents: play it
+    assert beyond_last(corner, opp, P, BallPlaySettings(last_margin=0.0)) is None
+    own = np.array([[-L + 0.05, 0.0, 0.0], [0.9, 0.4, 0.0], [0.0, 0.0, 0.0], [-0.4, 0.3, 0.0], [-0.2, -0.5, 0.0]])
+    bp, _ = ball_play(corner, np.zeros(2), own, opp, P, settings=s)
+    assert bp.carrier == 1 and bp.targets[1, :2].tolist() == wait.tolist() and bp.final_speed[1] == 0.0

@@ -20,6 +20,9 @@ we defend x = -L) and the state the previous frame left in, a :class:`BallPlay` 
   of the opponents' goal mouth furthest from every opponent's path (:func:`shot_aim`); with
   ``passes`` on, when every shot is blocked and a team-mate stands free further up, the aim is
   a pass into its Voronoi cell (:func:`pass_aim`, thesis §3.4.1's team space).
+- **The carrier stays inside every opponent** while the ball lies beyond them outside their
+  goal mouth (their corners; :func:`beyond_last`): no shot is on there, and a carrier further
+  from our goal than every opponent breaks IN AWAY's x37 = 5, which no other robot can mend.
 - **Defender** (ball in our half; the robot nearest the spot, kept by a margin): on the line
   from our goal centre to the ball (:func:`cover_point`).
 - **Only the keeper enters our goal area** (:func:`keep_out`, applied by :func:`team_targets`
@@ -70,6 +73,8 @@ class BallPlaySettings:
     keep_out: float = 0.05  # m round our goal area no robot but the keeper enters (0 or less: no rule)
     stall_radius: float = 0.05  # m: a carrier this near a target that is no push has stalled
     wait_back: float = 0.3  # m behind the ball the carrier waits at the opponents' restarts
+    last_margin: float = 0.08  # m nearer our goal than every opponent the carrier waits while the
+    # ball lies beyond them outside their goal mouth (0 or less: no rule)
     strike: StrikeParams = field(default_factory=StrikeParams)
 
 
@@ -247,6 +252,25 @@ def pass_aim(ball, own: np.ndarray, opp: np.ndarray, carrier: int, keeper: int, 
 
 # --- the stage -----------------------------------------------------------------------------------
 
+def beyond_last(b: np.ndarray, opp: np.ndarray, pitch: Pitch, s: BallPlaySettings) -> np.ndarray | None:
+    """Where the carrier waits, (2,), when the ball lies further from our goal than every
+    opponent and outside their goal mouth (their corners), else None. Every representative's
+    IN AWAY asks all our robots nearer our goal than the opponent furthest from it (x37 = 5,
+    Table 5.2); a carrier chasing a ball into the corners breaks that and no other robot can
+    mend it, while a ball there is no shot (robots cannot kick, §2.3.1): it waits on the line
+    from our goal centre to the ball, ``last_margin`` inside the furthest opponent."""
+    seen = opp[np.isfinite(opp).all(axis=1)] if len(opp) else opp
+    if s.last_margin <= 0 or not len(seen) or abs(float(b[1])) <= pitch.goal_width / 2.0:
+        return None
+    goal = np.array([-pitch.half_length, 0.0])
+    reach = float(np.hypot(*(seen - goal).T).max()) - s.last_margin
+    d = b - goal
+    dist = float(np.hypot(*d))
+    if dist <= reach or reach <= 0:
+        return None
+    return goal + d * (reach / dist)
+
+
 def ball_play(ball, ball_vel, own, opp, pitch: Pitch, *, mode: str = "play_on", ours: bool | None = None,
               settings: BallPlaySettings = BallPlaySettings(),
               state: BallPlayState | None = None) -> tuple[BallPlay, BallPlayState]:
@@ -292,6 +316,9 @@ def ball_play(ball, ball_vel, own, opp, pitch: Pitch, *, mode: str = "play_on", 
             targets[carrier] = (b[0] - s.wait_back, b[1], 0.0)  # outside the centre circle
         else:
             targets[carrier], final[carrier] = _strike(own[carrier], b, v, aim, pitch, s)
+            wait = beyond_last(b, opp, pitch, s)
+            if wait is not None:
+                targets[carrier], final[carrier] = (wait[0], wait[1], math.nan), 0.0
         roles[carrier] = "ball"
     defender = -1
     if carrier >= 0:

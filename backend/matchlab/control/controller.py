@@ -98,12 +98,14 @@ class Decision:
 
 def decide(strategy: Strategy, pitch: Pitch, ball, home, away, *, t: float | None = None,
            settings: ControllerSettings = ControllerSettings(),
-           state: ControlState | None = None, pinned=None) -> tuple[Decision, ControlState]:
+           state: ControlState | None = None, pinned=None, pinned_at=None) -> tuple[Decision, ControlState]:
     """One frame (see the module docstring). ``ball`` (2,), ``home`` (N, 2) our robots in slot
     order, ``away`` (m, 2) the opponents, metres; ``t`` s (default: frames ``frame_period`` apart).
     ``pinned`` (N,) bool: robots another stage (ball play, :mod:`.ballplay`) places; they hold
     here, count where they stand, and the others rebuild what is left of the representative
-    (:func:`remainder`). None or none pinned: the controller as without that stage."""
+    (:func:`remainder`). ``pinned_at`` (N, 2): where the pinned robots are going (NaN: holding);
+    an "at most" requirement counts each of them where it stands or where it goes, whichever
+    counts more (:func:`pinned_counts`). None or none pinned: the controller as without that stage."""
     state = state or ControlState()
     obs = observe(ball, home, away, pitch, n_home=strategy.team_size)
     pins = None
@@ -131,7 +133,8 @@ def decide(strategy: Strategy, pitch: Pitch, ball, home, away, *, t: float | Non
     model = pitch_model(rep, pitch, settings.team, used, robots, obs.opponents)
     fixed = None
     if pins is not None:  # the pinned robots count where they stand; the rest is to rebuild
-        fixed = model.evaluate(obs.home[pins])[0].sum(axis=0).astype(np.int64)
+        fixed = pinned_counts(model, rep, obs.home[pins], None if pinned_at is None else
+                              np.asarray(pinned_at, dtype=np.float64).reshape(-1, 2)[: len(pins)][pins])
         model = replace(model, representative=remainder(rep, fixed, len(robots)))
     prev = state if (settings.hysteresis and state.play == rep.play) else None
     kept = still_good(model, robots, obs, settings, prev) if settings.targets == "segments" else None
@@ -168,6 +171,22 @@ def decide(strategy: Strategy, pitch: Pitch, ball, home, away, *, t: float | Non
         depth[slots] = clear
     return decision, ControlState(state.frame + 1, rep.play, targets, tuple(sorted(keys)), ball_track, searched, best,
                                   depth)
+
+
+def pinned_counts(model: PitchModel, rep: PlayRepresentative, stand: np.ndarray,
+                  going: np.ndarray | None) -> np.ndarray:
+    """(R,) the pinned robots' counts: where they stand (``stand`` (P, 2)), and for an "at most"
+    ('<') requirement the larger of that and the count where they go (``going`` (P, 2), NaN rows:
+    holding). A carrier still on its way to the ball is not yet "near the ball"; counted where it
+    stands, the free robots would fill the ball's "at most k" places it is about to take (x28-x32,
+    Table 5.2) and the frame breaks as it arrives."""
+    now = model.evaluate(stand)[0].sum(axis=0).astype(np.int64)
+    if going is None:
+        return now
+    then = np.where(np.isfinite(going).all(axis=1)[:, None], going, stand)
+    later = model.evaluate(then)[0].sum(axis=0).astype(np.int64)
+    at_most = np.array([r.relation == "<" for r in rep.requirements])
+    return np.where(at_most, np.maximum(now, later), now)
 
 
 def remainder(rep: PlayRepresentative, fixed: np.ndarray, n: int) -> PlayRepresentative:
@@ -226,9 +245,9 @@ class Controller:
         self.settings = settings
         self.state = ControlState()
 
-    def __call__(self, ball, home, away, t: float | None = None, pinned=None) -> Decision:
+    def __call__(self, ball, home, away, t: float | None = None, pinned=None, pinned_at=None) -> Decision:
         decision, self.state = decide(self.strategy, self.pitch, ball, home, away, t=t, settings=self.settings,
-                                      state=self.state, pinned=pinned)
+                                      state=self.state, pinned=pinned, pinned_at=pinned_at)
         return decision
 
     def reset(self) -> None:

@@ -57,7 +57,8 @@ class ControllerBrain:
         bp, self.ball_state = ball_play(snap.ball, snap.ball_vel, snap.own, snap.opp, self.pitch, mode=snap.mode,
                                         ours=snap.ours, settings=self.ball, state=self.ball_state)
         d, self.state = decide(self.played, self.pitch, snap.ball, snap.own[:, :2], snap.opp[:, :2], t=snap.t,
-                               settings=self.frame_settings, state=self.state, pinned=bp.pinned)
+                               settings=self.frame_settings, state=self.state, pinned=bp.pinned,
+                               pinned_at=bp.targets[:, :2])
         out = team_targets(bp, d.targets, self.pitch, self.ball.keep_out)
         roles = tuple(r or ("shape" if p else "hold") for r, p in zip(bp.roles, d.placed.tolist()))
         name = self.strategy.name
