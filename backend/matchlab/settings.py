@@ -51,11 +51,6 @@ class Settings(BaseSettings):
     # event loop a wake-up per frame or per poll; past these a new one is refused (429 / 1013).
     max_streams_per_client: int = Field(16, ge=1)
     max_streams: int = Field(64, ge=1)
-    # Work done while the request waits, beyond which the answer is a job to follow (202): a
-    # measurement over more matches than this not measured before, a clip of more frames than
-    # this at 960 px (wider clips count by their pixels).
-    max_sync_matches: int = 2
-    max_sync_export_frames: int = 600
     # What an uploaded or imported log may hold (matchlab.io.limits.ReadLimits takes its defaults
     # from here; README "Settings"). A full RoboCup game is ~7 500 frames, 25 MB of text, 4-5x
     # its gzip, with a 4 KB server_param line and ~22 KB of metadata; a 60 Hz robot tracking log
@@ -85,6 +80,17 @@ class Settings(BaseSettings):
     db_busy_timeout_s: float = 30.0
     # A running job whose heartbeat is older than this is presumed lost and retried.
     job_stale_after_s: float = 15.0
+    # What one job may cost (matchlab.jobs.kinds.Cost): a job whose estimate is over either is
+    # refused with a 422 naming the parameters, and its process runs under an address-space
+    # limit of job_memory_bytes, so a wrong estimate fails the job, never the machine. Sized
+    # for 2 cores and 24 GB: one worker at 4 GB beside the service and two upload readers at
+    # 3 GB each; two hours of one worker's CPU at most.
+    job_memory_bytes: int = Field(4 << 30, ge=256 << 20)
+    job_max_seconds: float = Field(2 * 3600.0, gt=0)
+    # Jobs queued or running at once per client: a token holder (the owner) and each anonymous
+    # loopback client (no token). The owner's jobs are taken from the queue first.
+    job_quota_owner: int = Field(20, ge=1)
+    job_quota_anonymous: int = Field(2, ge=0)
 
     @field_validator("database_url")
     @classmethod

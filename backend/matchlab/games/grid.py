@@ -35,9 +35,17 @@ def distance_table(width: int, height: int) -> np.ndarray:
     """(C, C) int16 chessboard distance between every pair of cells, C = width * height."""
     if width < 1 or height < 1:
         raise AnalysisError(f"grid must be at least 1 x 1, got {width} x {height}")
-    y, x = np.divmod(np.arange(width * height), width)
-    table = np.maximum(np.abs(x[:, None] - x[None, :]), np.abs(y[:, None] - y[None, :]))
-    table = table.astype(np.int16)
+    if max(width, height) > np.iinfo(np.int16).max:
+        raise AnalysisError(f"grid sides must be at most {np.iinfo(np.int16).max} cells, got {width} x {height}")
+    y, x = np.divmod(np.arange(width * height, dtype=np.int16), np.int16(width))
+    # Filled one grid row at a time in int16: the table is 2 C^2 bytes, and building it in one
+    # int64 expression took four int64 C x C temporaries (16 times that: 2.4 GB for 100 x 100).
+    table = np.empty((x.size, x.size), dtype=np.int16)
+    dy = np.empty(x.size, dtype=np.int16)
+    for r in range(height):
+        rows = slice(r * width, (r + 1) * width)
+        np.abs(y - np.int16(r), out=dy)
+        np.maximum(np.abs(x[rows, None] - x[None, :]), dy[None, :], out=table[rows])
     table.setflags(write=False)
     return table
 
@@ -61,8 +69,16 @@ def team_distances(positions: np.ndarray, width: int, height: int) -> np.ndarray
     Returns (..., 2, C) int16, C = width * height (flattened grid).
     """
     table = distance_table(width, height)
-    maps = table[cell_index(positions, width)]  # (..., 2, n, C)
-    return maps.min(axis=-2)
+    cells = cell_index(positions, width)  # (..., 2, n)
+    lead = cells.shape[:-2]
+    flat = cells.reshape((-1,) + cells.shape[-2:])
+    out = np.empty((flat.shape[0], 2, table.shape[0]), dtype=table.dtype)
+    # A game's whole history at once gathers (T, 2, n, C) maps (6.4 GB for 2000 ticks of 20 a
+    # side on 200 x 200): a few ticks at a time instead, about 32 MB of maps each.
+    step = max(1, (1 << 24) // max(1, flat.shape[1] * flat.shape[2] * table.shape[0]))
+    for lo in range(0, flat.shape[0], step):
+        np.min(table[flat[lo:lo + step]], axis=-2, out=out[lo:lo + step])
+    return out.reshape(lead + (2, table.shape[0]))
 
 
 def ownership(positions: np.ndarray, width: int, height: int) -> np.ndarray:

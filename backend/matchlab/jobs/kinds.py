@@ -25,6 +25,39 @@ class JobOutput:
     write: Callable[[Session], dict] | None = None
 
 
+# What the interpreter of a job's process maps before the job allocates anything (numpy, scipy,
+# OpenCV, SQLAlchemy, the kinds' imports, their threads' stacks): ~0.7 GB of address space
+# measured here, rounded up. Every estimate starts from it, because the limit a job runs under
+# (MATCHLAB_JOB_MEMORY_BYTES) is on its whole address space.
+BASE_MEMORY_BYTES = 1 << 30
+
+
+@dataclass(frozen=True)
+class Cost:
+    """What one job is expected to take, from its parameters: the peak address space of its
+    process (``BASE_MEMORY_BYTES`` included) and its seconds of one core here. ``grows_with``
+    names the parameters the figures grow with (what a refusal names), ``what`` says how much
+    work they make (``"200 x 200 cells, 20 a side, 2000 ticks"``)."""
+
+    memory_bytes: float
+    seconds: float
+    grows_with: tuple[str, ...]
+    what: str
+
+    def to_dict(self) -> dict:
+        return {"memory_bytes": int(self.memory_bytes), "seconds": round(float(self.seconds), 1),
+                "grows_with": list(self.grows_with), "what": self.what}
+
+
+class ParamRefused(MatchlabError):
+    """A parameter that is valid on its own but cannot be run: against the store (a match with
+    fewer frames, a strategy not stored) or the settings (more frames than MATCHLAB_MAX_FRAMES)."""
+
+    def __init__(self, param: str, message: str):
+        self.param = param
+        super().__init__(message)
+
+
 @dataclass(frozen=True)
 class JobKind:
     name: str
@@ -33,20 +66,27 @@ class JobKind:
     description: str = ""
     # Hashes of everything the job reads (e.g. match sha256s), for reuse of identical jobs.
     inputs: Callable[[Session, BaseModel], list[str]] = lambda _s, _p: []
-    # The most any job of this kind may run; ``time_limit`` sizes one job's limit to its
-    # parameters (matches, games...), below that ceiling.
+    # The cost of a job with these parameters (checked before it is accepted; its time limit
+    # follows it): ``cost(params, session, settings)``, raising ParamRefused for a parameter
+    # the store or the settings rule out. None: a small fixed cost (test kinds).
+    cost: Callable[[Any, Session, Any], Cost] | None = None
+    # The most any job of this kind may run, whatever its estimate.
     time_limit_s: float = 3600.0
-    time_limit: Callable[[Any], float] | None = None
     max_attempts: int = 3
 
-    def limit_for(self, params: BaseModel) -> float:
-        """Seconds a job with these parameters may run before it is stopped."""
-        if self.time_limit is None:
-            return self.time_limit_s
-        return float(min(self.time_limit_s, max(MIN_TIME_LIMIT_S, self.time_limit(params))))
+    def estimate(self, params: BaseModel, session: Session, settings) -> Cost:
+        if self.cost is None:
+            return Cost(BASE_MEMORY_BYTES, 1.0, (), "a job of fixed size")
+        return self.cost(params, session, settings)
+
+    def limit_for(self, cost: Cost) -> float:
+        """Seconds a job of this cost may run before it is stopped: a few times its estimate
+        (a loaded machine runs it slower than measured), never under a minute."""
+        return float(min(self.time_limit_s, max(MIN_TIME_LIMIT_S, TIME_LIMIT_FACTOR * cost.seconds + 60.0)))
 
 
 MIN_TIME_LIMIT_S = 60.0
+TIME_LIMIT_FACTOR = 4.0
 
 
 class UnknownJobKind(MatchlabError):

@@ -5,7 +5,9 @@ from __future__ import annotations
 import json
 from datetime import datetime, timedelta, timezone
 
-from sqlalchemy import select
+from pathlib import Path
+
+from sqlalchemy import func, select
 from sqlalchemy.orm import Session
 
 from matchlab.store.models import AnalysisRunRow, ArtifactRow, GameRunRow, JobRow, MatchRow
@@ -38,7 +40,9 @@ def add_job(session: Session, **columns) -> JobRow:
 _REFERENCES = {"run_id": AnalysisRunRow, "game_run_id": GameRunRow, "match_id": MatchRow, "artifact_id": ArtifactRow}
 
 
-def result_alive(session: Session, job: JobRow) -> bool:
+def result_alive(session: Session, job: JobRow, data_dir: Path | None = None) -> bool:
+    """Whether everything the job's result points at is still stored: rows, and files in the
+    data directory (``"file"``: a path relative to it, e.g. a replay clip)."""
     try:
         result = json.loads(job.result_json or "{}")
     except ValueError:
@@ -48,16 +52,21 @@ def result_alive(session: Session, job: JobRow) -> bool:
     refs = [(model, result[key]) for key, model in _REFERENCES.items() if result.get(key) is not None]
     artifacts = result.get("artifacts") or {}
     refs += [(ArtifactRow, i) for i in (artifacts.values() if isinstance(artifacts, dict) else [])]
+    if result.get("file") is not None:
+        name = result["file"]
+        if data_dir is None or not isinstance(name, str) or not (Path(data_dir) / name).is_file():
+            return False
     return all(isinstance(i, int) and get_row(session, model, i) is not None for model, i in refs)
 
 
-def reusable_job(session: Session, input_hash: str, *, stale_after_s: float = 15.0) -> JobRow | None:
+def reusable_job(session: Session, input_hash: str, *, stale_after_s: float = 15.0,
+                 data_dir: Path | None = None) -> JobRow | None:
     """The newest succeeded job with these inputs whose results are all still stored, else one
     that is queued or running on a live worker, else None (never a dead one)."""
     done = session.scalars(select(JobRow).where(JobRow.input_hash == input_hash, JobRow.status == "succeeded")
                            .order_by(JobRow.id.desc()).limit(5))
     for job in done:
-        if result_alive(session, job):
+        if result_alive(session, job, data_dir):
             return job
     cutoff = datetime.now(timezone.utc) - timedelta(seconds=stale_after_s)
     for job in session.scalars(select(JobRow).where(JobRow.input_hash == input_hash,
@@ -88,3 +97,16 @@ def running_jobs(session: Session) -> list[JobRow]:
 
 def queued_jobs(session: Session) -> list[JobRow]:
     return list(session.scalars(select(JobRow).where(JobRow.status == "queued")))
+
+
+def count_active(session: Session, client: str) -> int:
+    """Jobs of ``client`` that are queued or running (its quota's count)."""
+    return int(session.scalar(select(func.count()).select_from(JobRow)
+                              .where(JobRow.client == client, JobRow.status.in_(("queued", "running")))) or 0)
+
+
+def active_job(session: Session, input_hash: str) -> JobRow | None:
+    """The newest queued or running job with these inputs (what a GET of its result names)."""
+    return session.scalar(select(JobRow).where(JobRow.input_hash == input_hash,
+                                               JobRow.status.in_(("queued", "running")))
+                          .order_by(JobRow.id.desc()).limit(1))

@@ -5,7 +5,7 @@ from __future__ import annotations
 from datetime import datetime, timezone
 
 from sqlalchemy import (
-    Boolean, DateTime, Float, ForeignKey, Index, Integer, LargeBinary, String, Text, UniqueConstraint,
+    BigInteger, Boolean, DateTime, Float, ForeignKey, Index, Integer, LargeBinary, String, Text, UniqueConstraint,
 )
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, relationship
 
@@ -72,7 +72,8 @@ class JobRow(Base):
     """One unit of off-request work (analysis run, tournament...). See matchlab.jobs."""
 
     __tablename__ = "jobs"
-    __table_args__ = (Index("ix_jobs_input_hash", "input_hash"), Index("ix_jobs_status", "status"))
+    __table_args__ = (Index("ix_jobs_input_hash", "input_hash"), Index("ix_jobs_status", "status"),
+                      Index("ix_jobs_client_status", "client", "status"))
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True)
     kind: Mapped[str] = mapped_column(String(64), nullable=False)
@@ -94,6 +95,13 @@ class JobRow(Base):
     traceback: Mapped[str | None] = mapped_column(Text, nullable=True)
     result_json: Mapped[str | None] = mapped_column(Text, nullable=True)
     reused_from: Mapped[int | None] = mapped_column(Integer, nullable=True)
+    # Who submitted it (its quota: "owner", or "anon:<address>"), and its place in the queue.
+    client: Mapped[str | None] = mapped_column(String(128), nullable=True)
+    priority: Mapped[int] = mapped_column(Integer, nullable=False, default=0, server_default="0")
+    # What it was expected to cost (matchlab.jobs.kinds.Cost) and the peak resident memory of
+    # the process that ran it, in bytes.
+    estimate_json: Mapped[str | None] = mapped_column(Text, nullable=True)
+    peak_rss_bytes: Mapped[int | None] = mapped_column(BigInteger, nullable=True)
 
 
 class AnalysisRunRow(Base):
