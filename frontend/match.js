@@ -65,25 +65,24 @@ function clipLinks() {
   }
 }
 
-// A clip: rendered while the request waits when short; a long or wide one is a job (202), which
-// we follow, then ask again for the stored clip.
+// A clip is made by POST (a job: 202, which we follow; 200 when it is made already), then
+// fetched by GET of the same URL.
 async function fetchClip(fmt) {
   const url = $(`#clip-${fmt}`).href;
-  for (;;) {
-    const r = await fetch(url, { headers: token() ? { Authorization: "Bearer " + token() } : {} });
-    if (r.status === 202) {
-      const job = (await r.json()).job;
-      showMessage($("#clip-msg"), `a long clip: rendering it as job #${job.id}…`, "info");
-      await followJob(job.id);
-      continue;
-    }
-    if (!r.ok) {
-      let detail = `the clip could not be made (${r.status})`;
-      try { detail = (await r.json()).detail || detail; } catch {}
-      throw new Error(detail);
-    }
-    return await r.blob();
+  const auth = token() ? { Authorization: "Bearer " + token() } : {};
+  const made = await fetch(url, { method: "POST", headers: auth });
+  if (made.status === 202) {
+    const job = (await made.json()).job;
+    showMessage($("#clip-msg"), `rendering the clip as job #${job.id}…`, "info");
+    await followJob(job.id);
+  } else if (!made.ok) {
+    let detail = `the clip could not be made (${made.status})`;
+    try { detail = (await made.json()).detail || detail; } catch {}
+    throw new Error(typeof detail === "string" ? detail : JSON.stringify(detail));
   }
+  const r = await fetch(url, { headers: auth });
+  if (!r.ok) throw new Error(`the clip could not be fetched (${r.status})`);
+  return await r.blob();
 }
 
 async function followJob(id) {

@@ -84,13 +84,14 @@ class Settings(BaseSettings):
     # refused with a 422 naming the parameters, and its process runs under an address-space
     # limit of job_memory_bytes, so a wrong estimate fails the job, never the machine. Sized
     # for 2 cores and 24 GB: one worker at 4 GB beside the service and two upload readers at
-    # 3 GB each; two hours of one worker's CPU at most.
+    # 3 GB each; two hours of one core at most. Its time limit is a few times its estimate.
     job_memory_bytes: int = Field(4 << 30, ge=256 << 20)
     job_max_seconds: float = Field(2 * 3600.0, gt=0)
-    # Jobs queued or running at once per client: a token holder (the owner) and each anonymous
-    # loopback client (no token). The owner's jobs are taken from the queue first.
-    job_quota_owner: int = Field(20, ge=1)
-    job_quota_anonymous: int = Field(2, ge=0)
+    # Jobs queued or running at once per client: the owner (the admin token, the CLI) and each
+    # anonymous loopback client (a browser or script without the token). The owner's jobs are
+    # taken from the queue first.
+    job_quota_owner: int = Field(50, ge=1)
+    job_quota_anonymous: int = Field(4, ge=0)
 
     @field_validator("database_url")
     @classmethod

@@ -96,3 +96,38 @@ def _stall_in_commit(ctx, p: StallParams) -> JobOutput:
 
 register(JobKind(name="stall-commit", params=StallParams, run=_stall_in_commit,
                  description="test: stalls inside its commit on the first attempt", time_limit_s=120))
+
+
+class StuckParams(BaseModel):
+    seconds: int = Field(default=60, ge=1, le=600)
+
+
+def _stuck(ctx, p: StuckParams) -> JobOutput:
+    """Inside one C call that never returns to the interpreter (libc sleep with the stop signal
+    masked, as a native library that masks signals would be): only ending the process stops it."""
+    import ctypes
+    import signal
+
+    ctx.progress(0.1, "inside C")
+    signal.pthread_sigmask(signal.SIG_BLOCK, [signal.SIGUSR2])
+    try:
+        ctypes.CDLL(None).sleep(p.seconds)
+    finally:
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, [signal.SIGUSR2])
+    return JobOutput(summary={"slept": p.seconds})
+
+
+class HogParams(BaseModel):
+    bytes: int = Field(ge=1)
+
+
+def _hog(ctx, p: HogParams) -> JobOutput:
+    """Allocates and touches ``bytes`` at once (a job whose estimate was too low)."""
+    import numpy as np
+
+    a = np.ones(p.bytes, dtype=np.uint8)
+    return JobOutput(summary={"sum": int(a[:: 1 << 20].sum())})
+
+
+register(JobKind(name="stuck", params=StuckParams, run=_stuck, description="test: blocked inside one C call"))
+register(JobKind(name="hog", params=HogParams, run=_hog, description="test: allocates more than estimated"))

@@ -125,17 +125,3 @@ def test_kill_9_of_the_worker_parent_restarts_the_pool(client, settings, env, mo
         assert wait_for(client, later["id"], lambda d: d["status"] in TERMINAL, timeout=60)["status"] == "succeeded"
     finally:
         pool.stop()
-
-
-def test_time_limits_are_sized_to_the_work():
-    # issue 15, case 7: an abstract job of two matches could run for 6 h
-    from matchlab.jobs.analysis import AbstractParams
-    from matchlab.jobs.games import TournamentParams
-    from matchlab.jobs.kinds import get_kind, load_kinds
-
-    load_kinds()
-    abstract = get_kind("abstract")
-    assert abstract.limit_for(AbstractParams(match_ids=[1, 2])) == 300 + 2 * 90 + 30
-    assert abstract.limit_for(AbstractParams(match_ids=list(range(1, 501)), validation_samples=100)) == 6 * 3600
-    assert get_kind("stpg-tournament").limit_for(TournamentParams(games=10)) == 120 + 2.5 * 10 * 45
-    assert get_kind("analyse-match").limit_for(get_kind("analyse-match").params(match_id=1)) == 600

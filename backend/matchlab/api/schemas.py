@@ -120,13 +120,20 @@ class JobOut(BaseModel):
     traceback: str | None
     result: dict | None
     reused: bool = False
+    worker: str | None = Field(None, description="host:pid of the worker process that runs or ran it")
+    time_limit_s: float | None = Field(None, description="seconds it may run (a few times its estimate)")
+    estimate: dict | None = Field(None, description="what it was expected to cost: memory_bytes (peak address "
+                                                    "space), seconds (one core), grows_with, what")
+    peak_rss_bytes: int | None = Field(None, description="peak resident memory of the process that ran it")
 
     @classmethod
     def from_row(cls, j: JobRow, *, reused: bool = False) -> "JobOut":
         return cls(id=j.id, kind=j.kind, params=json.loads(j.params_json), status=j.status, progress=j.progress,
                    message=j.message, attempts=j.attempts, created_at=j.created_at, started_at=j.started_at,
                    finished_at=j.finished_at, error=j.error, traceback=j.traceback,
-                   result=json.loads(j.result_json) if j.result_json else None, reused=reused)
+                   result=json.loads(j.result_json) if j.result_json else None, reused=reused, worker=j.worker,
+                   time_limit_s=j.time_limit_s, estimate=json.loads(j.estimate_json) if j.estimate_json else None,
+                   peak_rss_bytes=j.peak_rss_bytes)
 
 
 class KindOut(BaseModel):

@@ -180,10 +180,17 @@ def run(
 
 def worker(workers: Annotated[int | None, typer.Option(help="worker processes (default: cores - 1)")] = None):
     """Run job workers against the configured database and queue (more machines may share them)."""
+    from matchlab.jobs.lock import LOCKED_EXIT, claim, holder
     from matchlab.jobs.queue import run_consumer
     from matchlab.jobs.service import start_reaper
 
     settings = _settings()
+    settings.ensure_dirs()
+    lock = claim(settings.data_dir)  # held for our life (huey's workers inherit it)
+    if lock is None:
+        typer.echo(f"matchlab worker: another worker pool serves {settings.data_dir} ({holder(settings.data_dir)}); "
+                   "one pool per data directory", err=True)
+        raise typer.Exit(LOCKED_EXIT)
     n = workers if workers is not None else settings.workers
     if settings.worker_nice:
         os.nice(settings.worker_nice)  # huey's worker processes inherit it

@@ -30,7 +30,9 @@ LEFT_OWNED, RIGHT_OWNED, SHARED = 0, 1, 2
 _STRUCTURE = {8: np.ones((3, 3), bool), 4: ndimage.generate_binary_structure(2, 1)}
 
 
-@lru_cache(maxsize=16)
+# One grid at a time: a table is 2 C^2 bytes (3.2 GB for 200 x 200), and a worker process that
+# kept the tables of its earlier games would run its next game over its memory limit.
+@lru_cache(maxsize=1)
 def distance_table(width: int, height: int) -> np.ndarray:
     """(C, C) int16 chessboard distance between every pair of cells, C = width * height."""
     if width < 1 or height < 1:

@@ -8,8 +8,8 @@ from typing import Annotated
 from pydantic import AfterValidator, BaseModel, Field
 
 from matchlab.concepts.measure.primitives import get_concept
-from matchlab.errors import AnalysisError
-from matchlab.jobs.kinds import JobKind, JobOutput, register
+from matchlab.errors import AnalysisError, NotFoundError
+from matchlab.jobs.kinds import BASE_MEMORY_BYTES, Cost, JobKind, JobOutput, ParamRefused, register
 from matchlab.store import matches as match_store
 
 
@@ -53,7 +53,7 @@ class AbstractParams(BaseModel):
     top: int = Field(20, ge=1, le=200)
     closed_min_support: float | None = Field(None, gt=0, description="list maximal hubs with at least this support")
     n_train: int = Field(25, ge=2)
-    seed: int = 0
+    seed: int = Field(0, ge=0, le=2**32 - 1, description="random seed")
     validation_samples: int = Field(1, ge=1, le=100, description="training samples (seeds seed, seed+1, ...) "
                                                                  "the held-out accuracies are measured on")
     include_outcome_variables: bool = False
@@ -160,16 +160,43 @@ def _multilevel(ctx, p: MultilevelParams) -> JobOutput:
     return JobOutput(summary={"multilevel": report})
 
 
-# Sized to the work, measured here: a full RoboCup match measures in ~5-10 s and each validation
-# sample costs a few seconds; the limits leave ten times that (the ceiling stays 6 h).
+def corpus_frames(session, match_ids: list[int]) -> list[int]:
+    """Frames of each stored match of a corpus; ParamRefused naming ``match_ids`` for an id no
+    match has (before the job is accepted, not when it runs)."""
+    try:
+        return [match_store.get_match_row(session, i).n_frames for i in match_ids]
+    except NotFoundError as exc:
+        raise ParamRefused("match_ids", str(exc)) from None
+
+
+# Measured here (benchmarks/job_caps.py): a stored frame measures and analyses in ~ANALYSIS_FRAME_S
+# of one core (a full RoboCup match of ~7 500 frames in 5-10 s); a match being analysed takes
+# ~ANALYSIS_FRAME_BYTES a frame (its arrays, Voronoi cells, events), a match held for a whole
+# job (multilevel) ~HELD_FRAME_BYTES, and each validation sample a few seconds.
+ANALYSIS_FRAME_S = 1.5e-3
+ANALYSIS_FRAME_BYTES = 48 << 10
+HELD_FRAME_BYTES = 8 << 10
+
+
+def _corpus_cost(hold_all: bool, extra_s: float = 0.0):
+    def cost(p, session, _settings) -> Cost:
+        frames = corpus_frames(session, p.match_ids)
+        memory = ANALYSIS_FRAME_BYTES * max(frames) + (HELD_FRAME_BYTES * sum(frames) if hold_all else 0)
+        samples = getattr(p, "validation_samples", 0)
+        return Cost(BASE_MEMORY_BYTES + (256 << 20) + memory, ANALYSIS_FRAME_S * sum(frames) + extra_s + 5.0 * samples,
+                    ("match_ids",) + (("validation_samples",) if samples else ()),
+                    f"{len(frames)} matches of {sum(frames)} frames")
+
+    return cost
+
+
 register(JobKind(name="abstract", params=AbstractParams, run=_abstract, inputs=_corpus_inputs,
-                 time_limit_s=6 * 3600,
-                 time_limit=lambda p: 300 + 90 * len(p.match_ids) + 30 * p.validation_samples,
+                 cost=_corpus_cost(False), time_limit_s=6 * 3600,
                  description="abstraction run of a concept over stored matches: variables, hubs, validation (Fig. 4.1)"))
 register(JobKind(name="measure", params=MeasureParams, run=_measure, inputs=_corpus_inputs, time_limit_s=6 * 3600,
-                 time_limit=lambda p: 120 + 90 * len(p.match_ids),
+                 cost=_corpus_cost(False),
                  description="primitives x variables of a concept over stored matches (what GET /api/primitives "
-                             "serves; queued by it when the measurement is large)"))
+                             "serves once POST /api/primitives has measured it)"))
 register(JobKind(name="multilevel", params=MultilevelParams, run=_multilevel, inputs=_corpus_inputs,
-                 time_limit_s=6 * 3600, time_limit=lambda p: 300 + 180 * len(p.match_ids),
+                 cost=_corpus_cost(True), time_limit_s=6 * 3600,
                  description="Tables 4.15-4.17: the four level N+1 plays against their level N plays (§4.9)"))

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pydantic import BaseModel, Field
 
-from matchlab.jobs.kinds import JobKind, JobOutput, register
+from matchlab.jobs.kinds import BASE_MEMORY_BYTES, Cost, JobKind, JobOutput, register
 from matchlab.store import matches as match_store
 
 
@@ -15,6 +15,14 @@ class AnalyseMatchParams(BaseModel):
 
 def _match_inputs(session, p: AnalyseMatchParams) -> list[str]:
     return [match_store.get_match_row(session, p.match_id).sha256]
+
+
+def _cost(p: AnalyseMatchParams, session, settings) -> Cost:
+    from matchlab.jobs.analysis import ANALYSIS_FRAME_BYTES, ANALYSIS_FRAME_S, corpus_frames
+
+    (frames,) = corpus_frames(session, [p.match_id])
+    return Cost(BASE_MEMORY_BYTES + (256 << 20) + ANALYSIS_FRAME_BYTES * frames, ANALYSIS_FRAME_S * frames,
+                ("match_id",), f"a match of {frames} frames")
 
 
 def _analyse_match(ctx, p: AnalyseMatchParams) -> JobOutput:
@@ -33,5 +41,6 @@ register(JobKind(
     run=_analyse_match,
     description="spatial report and events of one stored match",
     inputs=_match_inputs,
-    time_limit_s=600,
+    cost=_cost,
+    time_limit_s=3600,
 ))

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pydantic import BaseModel, Field, field_validator, model_validator
 
-from matchlab.jobs.kinds import JobKind, JobOutput, register
+from matchlab.jobs.kinds import BASE_MEMORY_BYTES, Cost, JobKind, JobOutput, ParamRefused, register
 
 
 class ControlMatchParams(BaseModel):
@@ -19,7 +19,7 @@ class ControlMatchParams(BaseModel):
     ball_play: bool | None = Field(None, description="goalkeeper, ball carrier and defender before the rebuild "
                                                      "(default: on with ours, off with the thesis's methods)")
     opponent: str = Field("role", description="role, random or stationary")
-    seed: int = 0
+    seed: int = Field(0, ge=0, le=2**32 - 1, description="random seed")
     minutes: float = Field(10.0, gt=0, le=60, description="whole match, two halves")
     live: str | None = Field(None, description="live channel name: the viewer shows the match and the overlay")
 
@@ -45,7 +45,7 @@ class ControlMatchParams(BaseModel):
     @classmethod
     def _strategy(cls, v: str) -> str:
         text = str(v).strip()
-        if not (text in {"1", "2", "3", "4", "5"} or (text.startswith("stored:") and text[7:].isdigit())):
+        if not (text in {"1", "2", "3", "4", "5"} or (text.startswith("stored:") and text[7:].isdigit() and len(text) <= 7 + 18)):
             raise ValueError(f"unknown strategy {v!r}: 1-5 (thesis Table 5.1) or stored:ID")
         return text
 
@@ -100,9 +100,25 @@ def _run(ctx, p: ControlMatchParams) -> JobOutput:
     return JobOutput(summary=summary, write=write)
 
 
-# Sized to the work: a match watched live runs in real time (a minute and a half a minute here).
-register(JobKind(name="control-match", params=ControlMatchParams, run=_run, time_limit_s=3600,
-                 time_limit=lambda p: 120 + 90 * p.minutes,
+def _cost(p: ControlMatchParams, session, settings) -> Cost:
+    from matchlab.jobs.sim import SIM_FRAME_BYTES, SIM_FRAME_S, SimRules, _check_frames
+
+    frames = _check_frames(SimRules(minutes=p.minutes), settings)
+    if p.strategy.startswith("stored:"):
+        from matchlab.errors import MatchlabError
+        from matchlab.services.control import resolve_strategy
+
+        try:
+            resolve_strategy(p.strategy, session)
+        except MatchlabError as exc:
+            raise ParamRefused("strategy", str(exc)) from None
+    # The controller's selection and targets add about as much per frame as the simulation.
+    per_frame = max(2 * SIM_FRAME_S, 0.032) if p.live else 2 * SIM_FRAME_S
+    return Cost(BASE_MEMORY_BYTES + (128 << 20) + 2 * SIM_FRAME_BYTES * frames, frames * per_frame, ("minutes",),
+                f"one controlled {p.minutes:g}-minute match ({frames} frames)")
+
+
+register(JobKind(name="control-match", params=ControlMatchParams, run=_run, cost=_cost, time_limit_s=3600,
                  description="the representative controller (thesis ch. 5) drives one simulated Mirosot team "
                              "against another; stored with its track and scored as Table 5.6"))
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 from pydantic import BaseModel, Field, field_validator, model_validator
 
 from matchlab.errors import AnalysisError
-from matchlab.jobs.kinds import JobKind, JobOutput, register
+from matchlab.jobs.kinds import BASE_MEMORY_BYTES, Cost, JobKind, JobOutput, register
 from matchlab.services import games as game_service
 
 
@@ -18,11 +18,15 @@ class StpgRules(BaseModel):
     players: int = Field(5, ge=1, le=20)
     ticks: int = Field(100, ge=1, le=2000)
     condition: str = Field("i", description="winning condition i..vii (thesis §3.2.1)")
-    cells: int = Field(0, ge=0, description="M for conditions iii-vi")
-    hold: int = Field(0, ge=0, description="N for conditions v-vi")
+    cells: int = Field(0, ge=0, le=200 * 200, description="M for conditions iii-vi (at most the grid's cells)")
+    hold: int = Field(0, ge=0, le=2000, description="N for conditions v-vi (at most the ticks)")
 
     @model_validator(mode="after")
     def _rules(self):
+        if self.cells > self.width * self.height:
+            raise ValueError(f"cells (M) = {self.cells} is more than the grid's {self.width * self.height} cells")
+        if self.hold > self.ticks:
+            raise ValueError(f"hold (N) = {self.hold} is more than the game's {self.ticks} ticks")
         self.config()  # the winning condition's own checks (M and N present where needed)
         return self
 
@@ -64,7 +68,7 @@ def _stpg_names(names: list[str] | None) -> list[str] | None:
 class StpgGameParams(StpgRules):
     home: str = "Cooperative"
     away: str = "Team Grow"
-    seed: int = 0
+    seed: int = Field(0, ge=0, le=2**32 - 1, description="random seed")
 
     @field_validator("home", "away")
     @classmethod
@@ -74,7 +78,7 @@ class StpgGameParams(StpgRules):
 
 class TournamentParams(StpgRules):
     games: int = Field(10, ge=1, le=200, description="games per pairing (the thesis plays 10)")
-    seed: int = 0
+    seed: int = Field(0, ge=0, le=2**32 - 1, description="random seed")
     strategies: list[str] | None = Field(None, description="default: all ten of §3.2.2")
     ordered: bool = Field(False, description="play both orders of each pair (the thesis plays 45 unordered pairs)")
 
@@ -87,7 +91,7 @@ class TournamentParams(StpgRules):
 class VoronoiSeriesParams(BaseModel):
     strategies: list[str] | None = Field(None, description="default: all ten of Table 3.5")
     games: int = Field(100, ge=1, le=2000)
-    seed: int = 0
+    seed: int = Field(0, ge=0, le=2**32 - 1, description="random seed")
 
     @field_validator("strategies")
     @classmethod
@@ -102,7 +106,14 @@ class RoundsParams(BaseModel):
     games: int = Field(10, ge=1, le=200)
     rounds: int = Field(50, ge=1, le=500)
     max_step: float = Field(2.0, gt=0, le=64)
-    seed: int = 0
+    seed: int = Field(0, ge=0, le=2**32 - 1, description="random seed")
+
+    @field_validator("strategies")
+    @classmethod
+    def _strategies(cls, v):
+        from matchlab.games import VORONOI_STRATEGIES
+
+        return _known(v, VORONOI_STRATEGIES)
 
 
 def _store_run(game: str, params: BaseModel, results: dict, match=None):
@@ -167,21 +178,63 @@ def _run_rounds(ctx, p: RoundsParams) -> JobOutput:
     return JobOutput(summary={"ranking": result["ranking"]}, write=_store_run("voronoi-rounds", p, result))
 
 
-register(JobKind(name="stpg-game", params=StpgGameParams, run=_run_stpg_game, time_limit_s=600,
-                 description="one Space-Time Possession Game, stored as a match for the viewer (thesis §3.2)"))
 def _pairs(strategies: list[str] | None, default: int, ordered: bool = False) -> int:
     n = len(strategies) if strategies else default
     return n * (n - 1) // (1 if ordered else 2)
 
 
-# Sized to the work, measured here: an STPG game ~0.25 s, a one-round Voronoi game ~0.04 s, an
-# N-round game ~0.01 s a round; the limits leave about ten times that.
-register(JobKind(name="stpg-tournament", params=TournamentParams, run=_run_tournament, time_limit_s=6 * 3600,
-                 time_limit=lambda p: 120 + 2.5 * p.games * _pairs(p.strategies, 10, p.ordered),
+# Measured here (benchmarks/job_caps.py prints the figures of the last run): a game's memory is
+# its chessboard distance table, 2 C^2 bytes for C = width x height cells (built once, shared
+# by the game's players), plus ~16 bytes per cell and tick of history (positions, ownership,
+# the replay); its time is ~7 ns per table entry to build, then per move (a player a tick)
+# ~50 us plus ~10 ns per cell. 140 x 140, 20 ticks: 0.83 GB resident, 2.5 s.
+def _stpg_game_cost(p: StpgRules) -> tuple[float, float]:
+    c = p.width * p.height
+    memory = 2.0 * c * c + 16.0 * c * (p.ticks + 1)
+    seconds = 7e-9 * c * c + p.ticks * 2 * p.players * (5e-5 + 1e-8 * c)
+    return memory, seconds
+
+
+def _grid_what(p: StpgRules) -> str:
+    return f"{p.width} x {p.height} cells, {p.players} a side, {p.ticks} ticks"
+
+
+def _stpg_cost(p: StpgGameParams, _session, _settings) -> Cost:
+    memory, seconds = _stpg_game_cost(p)
+    return Cost(BASE_MEMORY_BYTES + memory, seconds, ("width", "height", "ticks", "players"),
+                f"one game of {_grid_what(p)}")
+
+
+def _tournament_cost(p: TournamentParams, _session, _settings) -> Cost:
+    # Games run one after another in the worker (or one per Dask worker, each as large).
+    memory, seconds = _stpg_game_cost(p)
+    games = p.games * _pairs(p.strategies, 10, p.ordered)
+    return Cost(BASE_MEMORY_BYTES + memory, 2 * 7e-9 * (p.width * p.height) ** 2 + games * (seconds - 7e-9 * (p.width * p.height) ** 2),
+                ("games", "width", "height", "ticks", "players", "strategies"),
+                f"{games} games of {_grid_what(p)}")
+
+
+# A one-round Voronoi game ~0.04 s, an N-round game ~0.01 s a round and pair of strategies;
+# both hold a few markers and a Voronoi diagram at a time (tens of MB).
+def _series_cost(p: VoronoiSeriesParams, _session, _settings) -> Cost:
+    n = len(p.strategies) if p.strategies else 10
+    return Cost(BASE_MEMORY_BYTES + (64 << 20), 0.04 * p.games * n, ("games", "strategies"),
+                f"{p.games} one-round games for each of {n} strategies")
+
+
+def _rounds_cost(p: RoundsParams, _session, _settings) -> Cost:
+    n = len(p.strategies) if p.strategies else 5  # STRONG_WEAK_MIX
+    return Cost(BASE_MEMORY_BYTES + (64 << 20), 0.01 * p.games * p.rounds * n * n, ("games", "rounds", "strategies"),
+                f"{p.games} games of {p.rounds} rounds for {n * n} pairings")
+
+
+register(JobKind(name="stpg-game", params=StpgGameParams, run=_run_stpg_game, cost=_stpg_cost, time_limit_s=3600,
+                 description="one Space-Time Possession Game, stored as a match for the viewer (thesis §3.2)"))
+register(JobKind(name="stpg-tournament", params=TournamentParams, run=_run_tournament, cost=_tournament_cost,
+                 time_limit_s=6 * 3600,
                  description="every pairing of STPG strategies: Tables 3.3 (wins) and 3.4 (areas)"))
-register(JobKind(name="voronoi-series", params=VoronoiSeriesParams, run=_run_voronoi_series, time_limit_s=6 * 3600,
-                 time_limit=lambda p: 120 + 0.5 * p.games * (len(p.strategies) if p.strategies else 10),
-                 description="one-round Voronoi games per strategy: Table 3.5 and Fig. 3.16"))
-register(JobKind(name="voronoi-rounds", params=RoundsParams, run=_run_rounds, time_limit_s=6 * 3600,
-                 time_limit=lambda p: 120 + 0.1 * p.games * p.rounds * (len(p.strategies) if p.strategies else 3) ** 2,
+register(JobKind(name="voronoi-series", params=VoronoiSeriesParams, run=_run_voronoi_series, cost=_series_cost,
+                 time_limit_s=6 * 3600, description="one-round Voronoi games per strategy: Table 3.5 and Fig. 3.16"))
+register(JobKind(name="voronoi-rounds", params=RoundsParams, run=_run_rounds, cost=_rounds_cost,
+                 time_limit_s=6 * 3600,
                  description="N-round Voronoi games: strong vs weak vs mixed marking over time (§3.5)"))

@@ -19,6 +19,7 @@ import sys
 import threading
 import time
 
+from matchlab.jobs.lock import LOCKED_EXIT, PARENT_ENV, end_orphan, holder
 from matchlab.settings import Settings
 
 log = logging.getLogger(__name__)
@@ -52,12 +53,15 @@ class WorkerPool:
     def _spawn(self) -> None:
         s = self.settings
         env = dict(os.environ, MATCHLAB_DATA_DIR=str(s.data_dir.resolve()), DATABASE_URL=s.resolved_database_url)
+        env[PARENT_ENV] = str(os.getpid())  # workers.pid names us: a later serve ends the pool if we are gone
         # Its own process group, so stopping it also stops huey's worker processes.
         self.proc = subprocess.Popen([sys.executable, "-m", "matchlab", "worker", "--workers", str(s.workers)],
                                      env=env, start_new_session=True)
         self._started = time.monotonic()
 
     def start(self) -> "WorkerPool":
+        self.settings.ensure_dirs()
+        end_orphan(self.settings.data_dir)  # left by a serve killed with -9 (jobs/lock.py)
         self._spawn()
         self._thread.start()
         return self
@@ -70,6 +74,10 @@ class WorkerPool:
                     continue
                 code, old = self.proc.returncode, self.proc.pid
             _killpg(old, signal.SIGKILL)  # its orphaned huey workers
+            if code == LOCKED_EXIT:
+                log.error("job worker pool not started: another pool serves %s (%s)", self.settings.data_dir,
+                          holder(self.settings.data_dir))
+                return
             quick_deaths = quick_deaths + 1 if time.monotonic() - self._started < 10 else 0
             delay = min(MAX_BACKOFF_S, 2.0 ** quick_deaths - 1)
             log.error("job worker pool (pid %s) exited with %s; starting a new one in %.0f s", old, code, delay)

@@ -34,12 +34,13 @@ def get_huey(settings: Settings) -> Huey:
     return _queue(settings)[0]
 
 
-def _run_job(job_id: int, database_url: str, dask_address: str, job_modules: str, stale_after_s: float,
-             memory_bytes: int | None = None) -> str:
+def _run_job(job_id: int, database_url: str, dask_address: str, job_modules: str, stale_after_s: float) -> str:
     from matchlab.jobs.runner import execute
+    from matchlab.settings import get_settings
 
+    # The memory limit is the worker's own setting (its machine), not the submitter's.
     return execute(job_id, database_url, dask_address=dask_address, job_modules=job_modules,
-                   stale_after_s=stale_after_s, memory_bytes=memory_bytes)
+                   stale_after_s=stale_after_s, memory_bytes=get_settings().job_memory_bytes)
 
 
 def enqueue(settings: Settings, job_id: int, *, priority: int = 0) -> None:
@@ -47,8 +48,7 @@ def enqueue(settings: Settings, job_id: int, *, priority: int = 0) -> None:
     queue's storage orders by priority: huey's SQLite storage does, its plain Redis one not)."""
     huey, run_job = _queue(settings)
     run_job(job_id, settings.resolved_database_url, settings.dask_address, settings.job_modules,
-            settings.job_stale_after_s, settings.job_memory_bytes,
-            priority=priority if priority and huey.storage.priority else None)
+            settings.job_stale_after_s, priority=priority if priority and huey.storage.priority else None)
 
 
 def pending_job_ids(settings: Settings) -> set[int]:

@@ -1,10 +1,17 @@
 """Executing one job in a worker: claim, run under a watchdog, store the result atomically.
 
 The watchdog thread writes the heartbeat and progress every half second, reads the job's
-cancel flag, and enforces the kind's time limit. When the job must stop it sets the context's
-interrupt flag and, if the job runs on the process's main thread (huey process workers),
-raises :class:`JobInterrupted` there through SIGUSR2 so even code that never reports progress
-stops within a second.
+cancel flag, and enforces the job's time limit (sized to its estimate). When the job must stop
+it sets the context's interrupt flag and, if the job runs on the process's main thread (huey
+process workers), raises :class:`JobInterrupted` there through SIGUSR2. Python runs that signal
+handler only between bytecodes, so a job inside one long numpy or C call would not see it: if
+the job has not stopped ``HARD_STOP_S`` after the signal, the watchdog records the outcome and
+ends the worker process itself (huey's consumer starts another). A cancel thus stops within a
+second, whatever the job is doing.
+
+The job runs under an address-space limit (RLIMIT_AS, ``MATCHLAB_JOB_MEMORY_BYTES``), as the
+upload readers do: a job whose estimate was wrong fails with a MemoryError, the machine never
+runs out of memory.
 """
 
 from __future__ import annotations
@@ -24,12 +31,14 @@ from sqlalchemy.exc import OperationalError
 from matchlab.jobs.context import JobContext, JobInterrupted
 from matchlab.jobs.kinds import get_kind, load_kinds
 from matchlab.store import jobs as job_store
-from matchlab.store.db import session_scope
+from matchlab.store.db import read_scope, session_scope
 from matchlab.store.models import JobRow
 
 log = logging.getLogger(__name__)
 TERMINAL = ("succeeded", "failed", "cancelled")
 HEARTBEAT_S = 0.5
+CANCEL_POLL_S = 0.1
+HARD_STOP_S = 0.4
 
 
 def _now() -> datetime:
@@ -73,19 +82,29 @@ class _Watchdog(threading.Thread):
         self.done = threading.Event()
 
     def run(self) -> None:
-        last = None
-        while not self.done.wait(HEARTBEAT_S):
-            snap = self.ctx.snapshot()
+        last, beat = None, 0.0
+        # The cancel flag is read every CANCEL_POLL_S (a read blocks no writer); the heartbeat and
+        # progress are written every HEARTBEAT_S.
+        while not self.done.wait(CANCEL_POLL_S):
             try:
-                with session_scope(self.url) as s:
-                    job = job_store.find_job(s, self.ctx.job_id)
-                    if job is None:
-                        return
-                    job.heartbeat_at = _now()
-                    if snap != last:
-                        job.progress, job.message = snap
-                        last = snap
-                    cancel = job.cancel_requested
+                if time.monotonic() - beat >= HEARTBEAT_S:
+                    snap = self.ctx.snapshot()
+                    with session_scope(self.url) as s:
+                        job = job_store.find_job(s, self.ctx.job_id)
+                        if job is None:
+                            return
+                        job.heartbeat_at = _now()
+                        if snap != last:
+                            job.progress, job.message = snap
+                            last = snap
+                        cancel = job.cancel_requested
+                    beat = time.monotonic()
+                else:
+                    with read_scope(self.url) as s:
+                        job = job_store.find_job(s, self.ctx.job_id)
+                        if job is None:
+                            return
+                        cancel = job.cancel_requested
             except Exception as exc:  # noqa: BLE001 - a DB hiccup must not kill the job; retry next beat
                 log.warning("job %s: heartbeat not written (%s: %s); retrying", self.ctx.job_id,
                             type(exc).__name__, exc)
@@ -99,7 +118,70 @@ class _Watchdog(threading.Thread):
                 self.ctx.interrupt(reason)
                 if self.main_thread:
                     os.kill(os.getpid(), signal.SIGUSR2)
+                    if not self.done.wait(HARD_STOP_S):
+                        self._end_process(reason)
                 return
+
+    def _end_process(self, reason: str) -> None:
+        """The job is inside code that never returns to the interpreter: record its outcome and
+        end this worker process (SIGKILL: no cleanup of ours can run inside that call either)."""
+        status, fields = _interrupted_fields(reason, self.ctx.time_limit_s)
+        fields["message"] += " (its worker process was ended to stop it)"
+        fields["peak_rss_bytes"] = peak_rss_bytes()
+        try:
+            _finish(self.url, self.ctx.job_id, status, fields, 5.0)
+        finally:
+            os.kill(os.getpid(), signal.SIGKILL)
+
+
+def _interrupted_fields(reason: str, time_limit_s: float) -> tuple[str, dict]:
+    status = "cancelled" if reason == "cancelled" else "failed"
+    return status, {"error": None if status == "cancelled" else f"time limit of {time_limit_s:g} s exceeded",
+                    "message": "cancelled" if status == "cancelled" else "time limit exceeded"}
+
+
+def peak_rss_bytes() -> int | None:
+    """This process's peak resident memory since :func:`reset_peak_rss` (Linux VmHWM)."""
+    try:
+        with open("/proc/self/status") as fh:
+            for line in fh:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return None
+
+
+def reset_peak_rss() -> None:
+    """Start this process's peak resident memory afresh (a worker process runs many jobs)."""
+    try:
+        with open("/proc/self/clear_refs", "w") as fh:
+            fh.write("5")
+    except OSError:
+        pass
+
+
+class _AddressSpace:
+    """The job's address-space limit (soft RLIMIT_AS), restored when the job ends; None: no limit."""
+
+    def __init__(self, limit: int | None):
+        self.limit, self.previous = limit, None
+
+    def __enter__(self):
+        if self.limit:
+            import resource
+
+            self.previous = resource.getrlimit(resource.RLIMIT_AS)
+            hard = self.previous[1]
+            soft = self.limit if hard == resource.RLIM_INFINITY else min(self.limit, hard)
+            resource.setrlimit(resource.RLIMIT_AS, (soft, hard))
+        return self
+
+    def __exit__(self, *_):
+        if self.previous is not None:
+            import resource
+
+            resource.setrlimit(resource.RLIMIT_AS, self.previous)
 
 
 def _raise_interrupt(_signum, _frame):
@@ -124,7 +206,7 @@ def _retrying(what: str, job_id: int, fn, *, for_s: float):
 
 
 def execute(job_id: int, database_url: str, *, dask_address: str = "", job_modules: str = "",
-            stale_after_s: float = 15.0) -> str:
+            stale_after_s: float = 15.0, memory_bytes: int | None = None) -> str:
     """Run job ``job_id`` to a terminal state (unless another worker holds it). Returns status.
 
     A claim that keeps failing (the database locked for longer than ``stale_after_s``) raises and
@@ -155,10 +237,12 @@ def execute(job_id: int, database_url: str, *, dask_address: str = "", job_modul
     dog = _Watchdog(database_url, ctx, main)
     dog.start()
     status, fields = "failed", {}
+    reset_peak_rss()
     try:
         try:
             params = kind.params.model_validate(json.loads(job.params_json))
-            output = kind.run(ctx, params)
+            with _AddressSpace(memory_bytes):
+                output = kind.run(ctx, params)
         finally:
             dog.done.set()
             dog.join()
@@ -168,20 +252,23 @@ def execute(job_id: int, database_url: str, *, dask_address: str = "", job_modul
                 row = job_store.get_job(s, job_id)
                 row.status, row.progress, row.finished_at = "succeeded", 1.0, _now()
                 row.message = "done"
+                row.peak_rss_bytes = peak_rss_bytes()
                 row.result_json = json.dumps({**output.summary, **(refs or {})}, default=str)
 
         _retrying("storing the result", job_id, commit, for_s=stale_after_s)
         return "succeeded"
     except JobInterrupted:
-        reason = ctx._interrupt or "cancelled"
-        status = "cancelled" if reason == "cancelled" else "failed"
-        fields = {"error": None if status == "cancelled" else f"time limit of {job.time_limit_s:g} s exceeded",
-                  "message": "cancelled" if status == "cancelled" else "time limit exceeded"}
+        status, fields = _interrupted_fields(ctx._interrupt or "cancelled", job.time_limit_s)
+    except MemoryError:
+        fields = {"error": f"out of memory: the job's address space is limited to {memory_bytes or 0:,} bytes "
+                           "(MATCHLAB_JOB_MEMORY_BYTES) and its estimate was too low; make its parameters smaller",
+                  "traceback": traceback.format_exc(), "message": "failed (memory limit)"}
     except Exception as exc:  # noqa: BLE001 - every failure is recorded on the job
         fields = {"error": f"{type(exc).__name__}: {exc}", "traceback": traceback.format_exc(), "message": "failed"}
     finally:
         if main:
             signal.signal(signal.SIGUSR2, previous or signal.SIG_DFL)
+    fields["peak_rss_bytes"] = peak_rss_bytes()
     _finish(database_url, job_id, status, fields, stale_after_s)
     return status
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 from pydantic import BaseModel, Field, field_validator, model_validator
 
 from matchlab.errors import MatchlabError
-from matchlab.jobs.kinds import JobKind, JobOutput, register
+from matchlab.jobs.kinds import BASE_MEMORY_BYTES, Cost, JobKind, JobOutput, ParamRefused, register
 
 
 def _team(v: str) -> str:
@@ -47,7 +47,7 @@ class SimRules(BaseModel):
 class SimMatchParams(SimRules):
     home: str = "role"
     away: str = "role"
-    seed: int = 0
+    seed: int = Field(0, ge=0, le=2**32 - 1, description="random seed")
     live: str | None = Field(None, description="live channel name: the viewer shows the match while it runs")
 
     @field_validator("home", "away")
@@ -59,7 +59,7 @@ class SimMatchParams(SimRules):
 class SimTournamentParams(SimRules):
     teams: list[str] = Field(default_factory=lambda: ["role", "random", "stationary"], min_length=2, max_length=8)
     games: int = Field(1, ge=1, le=20, description="matches per ordered pairing")
-    seed: int = 0
+    seed: int = Field(0, ge=0, le=2**32 - 1, description="random seed")
     minutes: float = Field(2.0, gt=0, le=60)
 
     @field_validator("teams")
@@ -116,12 +116,51 @@ def _run_tournament(ctx, p: SimTournamentParams) -> JobOutput:
                      write=lambda session: simulation.store_tournament(session, p.model_dump(mode="json"), result))
 
 
-# Sized to the work: a match watched live runs in real time after waiting for its viewer, so a
-# minute of match may take a minute and a half here (the ceilings stay 1 h and 6 h).
-register(JobKind(name="sim-match", params=SimMatchParams, run=_run_match, time_limit_s=3600,
-                 time_limit=lambda p: 120 + 90 * p.minutes,
+def match_frames(p: SimRules) -> int:
+    """Camera frames of one match of these rules (what the stored match holds)."""
+    return int(round(p.minutes * 60.0 / p.config().frame_s)) + 1
+
+
+def _check_frames(p: SimRules, settings) -> int:
+    """A match longer than MATCHLAB_MAX_FRAMES would run to the end and then not be stored:
+    refused up front instead, naming the minutes that fit."""
+    frames = match_frames(p)
+    if frames > settings.max_frames:
+        fit = (settings.max_frames - 1) * p.config().frame_s / 60.0
+        raise ParamRefused("minutes", f"{p.minutes:g} minutes are {frames} frames, more than a match may hold "
+                                      f"(MATCHLAB_MAX_FRAMES={settings.max_frames}): at most {fit:.1f} minutes")
+    return frames
+
+
+# Measured here (benchmarks/job_caps.py): a simulated frame takes ~SIM_FRAME_S of one core
+# (both teams, the referee, vision) and the finished match ~SIM_FRAME_BYTES of memory per frame
+# while it is compressed and stored; a match watched live runs in real time (after waiting for
+# its viewer), one frame per frame period.
+SIM_FRAME_S = 2e-3
+SIM_FRAME_BYTES = 8 << 10
+
+
+def _frame_seconds(p, live: bool, frame_s: float) -> float:
+    return max(SIM_FRAME_S, frame_s) if live else SIM_FRAME_S
+
+
+def _match_cost(p: SimMatchParams, _session, settings) -> Cost:
+    frames = _check_frames(p, settings)
+    return Cost(BASE_MEMORY_BYTES + (128 << 20) + SIM_FRAME_BYTES * frames,
+                frames * _frame_seconds(p, bool(p.live), p.config().frame_s), ("minutes",),
+                f"one {p.minutes:g}-minute match ({frames} frames)")
+
+
+def _tournament_cost(p: SimTournamentParams, _session, settings) -> Cost:
+    frames = _check_frames(p, settings)
+    matches = p.games * len(p.teams) * (len(p.teams) - 1)
+    return Cost(BASE_MEMORY_BYTES + (128 << 20) + SIM_FRAME_BYTES * frames, matches * frames * SIM_FRAME_S,
+                ("minutes", "games", "teams"), f"{matches} matches of {p.minutes:g} minutes ({frames} frames each)")
+
+
+register(JobKind(name="sim-match", params=SimMatchParams, run=_run_match, cost=_match_cost, time_limit_s=3600,
                  description="one simulated Mirosot/VSS match (role-based team of Listing 2.1 and others), "
                              "stored as a match with its events and team space"))
-register(JobKind(name="sim-tournament", params=SimTournamentParams, run=_run_tournament, time_limit_s=6 * 3600,
-                 time_limit=lambda p: 120 + 90 * p.minutes * p.games * len(p.teams) * (len(p.teams) - 1),
+register(JobKind(name="sim-tournament", params=SimTournamentParams, run=_run_tournament, cost=_tournament_cost,
+                 time_limit_s=6 * 3600,
                  description="every ordered pairing of simulated teams plays K matches: a league table"))

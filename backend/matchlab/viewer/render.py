@@ -184,8 +184,8 @@ def hud_text(team_names: tuple[str, str], frame) -> str:
 
 def render_clip(match: Match, start: int, stop: int, *, overlays: Overlays = Overlays(), width: int = 960,
                 owner: tuple[np.ndarray, np.ndarray] | None = None,
-                max_frames: int | None = MAX_CLIP_FRAMES) -> Iterator[np.ndarray]:
-    """Images of frames ``start:stop`` of ``match``. ``owner``: per-frame (team, slot) arrays
+                max_frames: int | None = MAX_CLIP_FRAMES, step: int = 1) -> Iterator[np.ndarray]:
+    """Images of frames ``start:stop:step`` of ``match``. ``owner``: per-frame (team, slot) arrays
     from the events engine; without them the nearest player within kickable distance owns the ball.
     ``max_frames`` caps a clip rendered inside an HTTP request; the CLI passes None."""
     if not 0 <= start < stop <= match.n_frames:
@@ -196,7 +196,7 @@ def render_clip(match: Match, start: int, stop: int, *, overlays: Overlays = Ove
     r = Renderer(meta.pitch, width=width, overlays=overlays, player_radius=meta.constants.player_radius,
                  player_ids=(meta.teams[0].player_ids, meta.teams[1].player_ids))
     k = max(2, int(round(overlays.trail_seconds * meta.frame_rate_hz)))
-    for i in range(start, stop):
+    for i in range(start, stop, max(1, step)):
         frame = frame_at(match, i)
         who = "nearest"
         if owner is not None:
@@ -257,56 +257,106 @@ def _encode_mp4v(images: Iterator[np.ndarray], first: np.ndarray, fps: float, pa
         writer.release()
 
 
-def encode(images: Iterable[np.ndarray], fps: float, fmt: str = "mp4", *, codec: str = "auto") -> bytes:
-    """Write BGR images as an MP4 or an animated GIF.
+# A GIF for the web: at most GIF_MAX_FPS frames a second and GIF_MAX_WIDTH pixels wide, each
+# frame with its own palette of GIF_COLOURS (the drawing has few colours: pitch, lines, two
+# teams, cells), no dithering (flat colours compress). A 30 s clip of a 10 Hz log: see
+# benchmarks/job_caps.py (README "Exports").
+GIF_MAX_FPS = 10.0
+GIF_MAX_WIDTH = 480
+GIF_COLOURS = 32
+
+
+def _encode_gif(images: Iterator[np.ndarray], first: np.ndarray, fps: float, path: str, exe: str) -> None:
+    """Stream BGR images through ffmpeg into an animated GIF at ``path`` (no frame kept here)."""
+    import subprocess
+
+    h, w = first.shape[:2]
+    graph = (f"split[a][b];[a]palettegen=max_colors={GIF_COLOURS}:stats_mode=single:reserve_transparent=0[p];"
+             "[b][p]paletteuse=new=1:dither=none")
+    cmd = [exe, "-hide_banner", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "bgr24",
+           "-s", f"{w}x{h}", "-r", f"{fps:.6f}", "-i", "-", "-lavfi", graph, "-loop", "0", "-f", "gif", path]
+    proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stderr=subprocess.PIPE)
+    try:
+        proc.stdin.write(np.ascontiguousarray(first).tobytes())
+        for img in images:
+            proc.stdin.write(np.ascontiguousarray(img).tobytes())
+        proc.stdin.close()
+        err = proc.stderr.read()
+        if proc.wait() != 0:
+            raise AnalysisError(f"ffmpeg could not encode the GIF: {err.decode(errors='replace')[:200]}")
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+
+
+def encode_to(images: Iterable[np.ndarray], fps: float, fmt: str, path: str, *, codec: str = "auto") -> None:
+    """Write BGR images as an MP4 or an animated GIF to ``path``, one frame at a time (the
+    frames are never all in memory: a 200-frame 1920 px clip held 3.5 GB when they were).
 
     ``codec`` (MP4 only): ``"h264"`` (libx264 from imageio-ffmpeg), ``"mp4v"`` (OpenCV), or
-    ``"auto"``: H.264 when the ffmpeg binary is there, else mp4v.
+    ``"auto"``: H.264 when the ffmpeg binary is there, else mp4v. A GIF needs the ffmpeg binary.
     """
     if fmt not in FORMATS:
         raise AnalysisError(f"unknown video format {fmt!r}; choose from {', '.join(FORMATS)}")
-    if fmt == "gif":
-        anim = cv2.Animation()
-        anim.frames = list(images)
-        if not anim.frames:
-            raise AnalysisError("no frames to encode")
-        anim.durations = [int(round(1000 / fps))] * len(anim.frames)
-        anim.loop_count = 0
-        ok, buf = cv2.imencodeanimation(".gif", anim)
-        if not ok:
-            raise AnalysisError("OpenCV could not encode the GIF")
-        return bytes(buf)
+    if not (np.isfinite(fps) and fps > 0):
+        raise AnalysisError(f"the frame rate must be a positive number, got {fps}")
     if codec not in ("auto", "h264", "mp4v"):
         raise AnalysisError(f"unknown MP4 codec {codec!r}; choose from auto, h264, mp4v")
-    exe = _ffmpeg_exe() if codec != "mp4v" else None
-    if codec == "h264" and exe is None:
-        raise AnalysisError("H.264 needs the ffmpeg binary of the imageio-ffmpeg package")
+    exe = _ffmpeg_exe() if codec != "mp4v" or fmt == "gif" else None
+    if exe is None and (codec == "h264" or fmt == "gif"):
+        raise AnalysisError(f"{'a GIF' if fmt == 'gif' else 'H.264'} needs the ffmpeg binary of the imageio-ffmpeg package")
     images = iter(images)
     first = next(images, None)
     if first is None:
         raise AnalysisError("no frames to encode")
-    fd, path = tempfile.mkstemp(suffix=".mp4", prefix="matchlab-clip-")
+    if fmt == "gif":
+        _encode_gif(images, first, fps, path, exe)
+    elif exe is not None:
+        _encode_h264(images, first, fps, path)
+    else:
+        _encode_mp4v(images, first, fps, path)
+
+
+def encode(images: Iterable[np.ndarray], fps: float, fmt: str = "mp4", *, codec: str = "auto") -> bytes:
+    """:func:`encode_to` a temporary file and return its bytes (the CLI, the viewer's download)."""
+    fd, path = tempfile.mkstemp(suffix=f".{fmt}", prefix="matchlab-clip-")
     os.close(fd)
     try:
-        if exe is not None:
-            _encode_h264(images, first, fps, path)
-        else:
-            _encode_mp4v(images, first, fps, path)
+        encode_to(images, fps, fmt, path, codec=codec)
         with open(path, "rb") as fh:
             return fh.read()
     finally:
         os.unlink(path)
 
 
+def clip_plan(frame_rate_hz: float, start: int, stop: int, fmt: str, width: int, speed: float
+              ) -> tuple[range, float, int]:
+    """(frames drawn, fps, width) of a clip: a GIF skips frames down to GIF_MAX_FPS and is drawn
+    at most GIF_MAX_WIDTH wide; an MP4 keeps every frame at ``width``."""
+    fps = frame_rate_hz * speed
+    if fmt != "gif":
+        return range(start, stop), fps, width
+    step = max(1, int(np.ceil(fps / GIF_MAX_FPS)))
+    return range(start, stop, step), fps / step, min(width, GIF_MAX_WIDTH)
+
+
 def export_clip(match: Match, start: int, stop: int, *, overlays: Overlays = Overlays(), fmt: str = "mp4",
                 width: int = 960, speed: float = 1.0, owner=None, max_frames: int | None = MAX_CLIP_FRAMES,
-                progress: Callable[[Iterator[np.ndarray]], Iterable[np.ndarray]] | None = None) -> bytes:
-    """A clip of frames ``start:stop`` as MP4 or GIF bytes, played at ``speed`` × real time.
-    ``progress`` wraps the stream of rendered images (e.g. a progress bar)."""
-    if not 0 < speed <= 16:
-        raise AnalysisError(f"speed must be in (0, 16], got {speed}")
+                progress: Callable[[Iterator[np.ndarray]], Iterable[np.ndarray]] | None = None,
+                path: str | None = None) -> bytes | None:
+    """A clip of frames ``start:stop`` as MP4 or GIF, played at ``speed`` × real time: written
+    to ``path`` (returns None), else returned as bytes. ``progress`` wraps the stream of
+    rendered images (e.g. a progress bar)."""
+    if not 1 / 16 <= speed <= 16:
+        raise AnalysisError(f"speed must be in [1/16, 16], got {speed}")
     if not 160 <= width <= 1920:
         raise AnalysisError(f"width must be between 160 and 1920 pixels, got {width}")
-    fps = match.meta.frame_rate_hz * speed
-    images = render_clip(match, start, stop, overlays=overlays, width=width, owner=owner, max_frames=max_frames)
-    return encode(images if progress is None else progress(images), fps, fmt)
+    frames, fps, width = clip_plan(match.meta.frame_rate_hz, start, stop, fmt, width, speed)
+    images = render_clip(match, start, stop, overlays=overlays, width=width, owner=owner, max_frames=max_frames,
+                         step=frames.step)
+    images = images if progress is None else progress(images)
+    if path is None:
+        return encode(images, fps, fmt)
+    encode_to(images, fps, fmt, path)
+    return None

@@ -11,8 +11,8 @@ from typing import Annotated, Literal
 from fastapi import APIRouter, Query, Response, status
 from pydantic import BaseModel, Field
 
-from matchlab.api.deps import Offset, SessionDep, SettingsDep, TokenDep, WriteSessionDep, WriteTokenDep
-from matchlab.api.jobs import queue_job
+from matchlab.api.deps import Offset, SessionDep, SettingsDep, TokenDep, WriteSessionDep
+from matchlab.api.jobs import ClientDep, queue_job
 from matchlab.api.schemas import ValidationOut
 from matchlab.concepts.mining.hubs import thin_evidence
 from matchlab.store import analyses
@@ -92,9 +92,9 @@ def list_runs(session: SessionDep, concept: str | None = None,
 
 
 @router.post("", status_code=status.HTTP_201_CREATED, responses={422: {"description": "invalid parameters"}})
-def start_run(body: dict, settings: SettingsDep, _: WriteTokenDep):
+def start_run(body: dict, settings: SettingsDep, client: ClientDep):
     """Queue an ``abstract`` job with these parameters (see GET /api/jobs/kinds); returns the job."""
-    return queue_job(settings, "abstract", body)
+    return queue_job(settings, "abstract", body, client=client)
 
 
 @router.get("/{run_id}", response_model=RunDetail)

@@ -11,7 +11,7 @@ from fastapi.responses import StreamingResponse
 
 from matchlab.api.connections import StreamSlot
 from matchlab.api.deps import Offset, SessionDep, SettingsDep, WriteSessionDep, WriteTokenDep
-from matchlab.api.jobs import queue_job
+from matchlab.api.jobs import ClientDep, queue_job
 from matchlab.api.schemas import JobIn, JobOut, KindOut
 from matchlab.jobs import service
 from matchlab.jobs.kinds import all_kinds, load_kinds
@@ -31,9 +31,10 @@ def list_kinds(settings: SettingsDep):
 
 @router.post("", response_model=JobOut, status_code=status.HTTP_201_CREATED,
              responses={200: {"model": JobOut, "description": "an identical job already exists (reused)"},
-                        422: {"description": "unknown kind or invalid parameters"}})
-def submit_job(body: JobIn, settings: SettingsDep, _: WriteTokenDep):
-    return queue_job(settings, body.kind, body.params, reuse=body.reuse)
+                        422: {"description": "unknown kind, invalid parameters, or over the kind's cost caps (the estimate and the setting that raises the cap are named)"},
+                        429: {"description": "the client has as many jobs queued or running as its quota"}})
+def submit_job(body: JobIn, settings: SettingsDep, client: ClientDep):
+    return queue_job(settings, body.kind, body.params, reuse=body.reuse, client=client)
 
 
 @router.get("", response_model=list[JobOut])
