@@ -1,6 +1,7 @@
-"""Requests cannot make the service do unbounded work (issue 15, case 1 and case 3): ids are
-deduplicated and capped, large measurements and long clips become jobs (202) whose stored result
-the same request then serves, bodies are bounded, and nothing holds the database while it computes."""
+"""Requests cannot make the service do unbounded work (issue 15, cases 1 and 3; issue 27): ids
+are deduplicated and capped, measurements and clips are made by a POST (a job, 202) and served
+by a GET, which never starts work; bodies are bounded, and nothing holds the database while it
+computes."""
 
 from __future__ import annotations
 
@@ -21,16 +22,34 @@ def _upload(client, frames: int) -> int:
     return r.json()["match"]["id"]
 
 
-def test_one_id_repeated_5000_times_is_measured_once(client):
+def _run_here(settings, job_id: int) -> None:
+    """Run a queued job in this process, as a worker would (no worker in these tests)."""
+    from matchlab.jobs.runner import execute
+
+    assert execute(job_id, settings.resolved_database_url, data_dir=settings.data_dir) == "succeeded"
+
+
+def _measured(client, settings, ids: list[int], concept: str = "PASS") -> None:
+    r = client.post("/api/primitives", json={"match_ids": ids, "concept": concept})
+    if r.status_code == 202:
+        _run_here(settings, r.json()["job"]["id"])
+    else:
+        assert r.status_code == 200 and r.json()["ready"], r.text
+
+
+def test_one_id_repeated_5000_times_is_measured_once(client, settings):
     # the issue's GET: a 10 KB URL naming one match 5000 times; ~0.28 s of CPU each and a
     # 524 MB artifact; now the same as naming it once
     mid = _upload(client, 6)
+    _measured(client, settings, [mid])
     once = client.get("/api/primitives", params={"match_ids": str(mid), "concept": "PASS"})
     assert once.status_code == 200
     many = client.get("/api/primitives", params={"match_ids": ",".join([str(mid)] * 5000), "concept": "PASS"})
     assert many.status_code == 200, many.text
     assert many.json()["cached"] is True and many.json()["total"] == once.json()["total"]
     assert many.json()["summary"] == once.json()["summary"]
+    again = client.post("/api/primitives", json={"match_ids": [mid] * 500, "concept": "PASS"})
+    assert again.status_code == 200 and again.json()["ready"]  # measured already: no second job
 
 
 def test_more_ids_than_the_limit_are_422_naming_it(client, settings):
@@ -42,41 +61,57 @@ def test_more_ids_than_the_limit_are_422_naming_it(client, settings):
     assert r.status_code == 422
 
 
-def test_a_large_measurement_is_a_job_and_then_served_from_the_store(client, settings, tmp_path):
-    ids = [_upload(client, f) for f in (4, 5, 6)]  # over max_sync_matches = 2
+def test_a_get_never_measures_it_says_how_and_the_post_does(client, settings):
+    # issue 27: <img src=/api/primitives?...> on another site's page queued jobs
+    ids = [_upload(client, f) for f in (4, 5, 6)]
     q = {"match_ids": ",".join(map(str, ids)), "concept": "PASS"}
     r = client.get("/api/primitives", params=q)
-    assert r.status_code == 202 and r.headers["location"] == f"/api/jobs/{r.json()['job']['id']}"
-    assert "MATCHLAB_MAX_SYNC_MATCHES" in r.json()["detail"] and r.json()["job"]["kind"] == "measure"
-    again = client.get("/api/primitives", params=q)
-    assert again.status_code == 202 and again.json()["job"]["id"] == r.json()["job"]["id"]  # one job, not two
-    # run the job here (no worker in this test), as a worker would
-    from matchlab.jobs.runner import execute
-
-    assert execute(r.json()["job"]["id"], settings.resolved_database_url) == "succeeded"
+    assert r.status_code == 404 and "POST /api/primitives" in r.json()["detail"]
+    assert client.get("/api/jobs").json() == []  # the GET queued nothing
+    made = client.post("/api/primitives", json={"match_ids": ids, "concept": "PASS"})
+    assert made.status_code == 202 and made.headers["location"] == f"/api/jobs/{made.json()['job']['id']}"
+    assert made.json()["job"]["kind"] == "measure"
+    busy = client.get("/api/primitives", params=q)
+    assert busy.status_code == 409 and f"job {made.json()['job']['id']}" in busy.json()["detail"]
+    twice = client.post("/api/primitives", json={"match_ids": ids, "concept": "PASS"})
+    assert twice.status_code == 202 and twice.json()["job"]["id"] == made.json()["job"]["id"]  # one job, not two
+    _run_here(settings, made.json()["job"]["id"])
     done = client.get("/api/primitives", params=q)
     assert done.status_code == 200 and done.json()["cached"] is True
     csv = client.get("/api/primitives.csv", params=q).text.splitlines()
     assert "match_sha256" in csv[0].split(",") and len(csv) == 1 + done.json()["total"]
 
 
-def test_a_long_clip_is_a_job_and_then_served_from_the_store(client, settings):
-    mid = _upload(client, 12)
-    settings_cap = settings.max_sync_export_frames
-    short = client.get(f"/api/matches/{mid}/export.gif", params={"start": 0, "stop": 4, "width": 160})
-    assert short.status_code == 200 and short.content[:3] == b"GIF"
-    wide = {"start": 0, "stop": 12, "width": 1920}  # 12 frames at 1920 px cost 48 at 960 px
-    settings.max_sync_export_frames = 40
-    try:
-        r = client.get(f"/api/matches/{mid}/export.gif", params=wide)
-        assert r.status_code == 202 and r.json()["job"]["kind"] == "export-clip", r.text
-        from matchlab.jobs.runner import execute
+def test_a_post_from_another_site_starts_nothing(client):
+    mid = _upload(client, 4)
+    evil = {"Origin": "https://evil.example"}
+    assert client.post("/api/primitives", json={"match_ids": [mid]}, headers=evil).status_code == 403
+    assert client.post(f"/api/matches/{mid}/export.gif", params={"stop": 3}, headers=evil).status_code == 403
+    assert client.get("/api/jobs").json() == []
 
-        assert execute(r.json()["job"]["id"], settings.resolved_database_url) == "succeeded"
-        served = client.get(f"/api/matches/{mid}/export.gif", params=wide)
-        assert served.status_code == 200 and served.content[:3] == b"GIF"
-    finally:
-        settings.max_sync_export_frames = settings_cap
+
+def test_a_clip_is_made_by_post_kept_as_a_file_and_served_by_get(client, settings):
+    mid = _upload(client, 12)
+    wide = {"start": 0, "stop": 12, "width": 1920}
+    r = client.get(f"/api/matches/{mid}/export.gif", params=wide)
+    assert r.status_code == 404 and f"POST /api/matches/{mid}/export.gif" in r.json()["detail"]
+    assert client.get("/api/jobs").json() == []
+    made = client.post(f"/api/matches/{mid}/export.gif", params=wide)
+    assert made.status_code == 202 and made.json()["job"]["kind"] == "export-clip", made.text
+    assert client.get(f"/api/matches/{mid}/export.gif", params=wide).status_code == 409
+    _run_here(settings, made.json()["job"]["id"])
+    served = client.get(f"/api/matches/{mid}/export.gif", params=wide)
+    assert served.status_code == 200 and served.content[:3] == b"GIF"
+    files = list((settings.data_dir / "clips").glob("*.gif"))
+    assert len(files) == 1 and files[0].read_bytes() == served.content  # a file, not a database row
+    from sqlalchemy import select
+
+    from matchlab.store.db import read_scope
+    from matchlab.store.models import ArtifactRow
+
+    with read_scope(settings.resolved_database_url) as s:
+        assert list(s.scalars(select(ArtifactRow).where(ArtifactRow.kind == "clip"))) == []
+    assert client.post(f"/api/matches/{mid}/export.gif", params=wide).json()["ready"] is True
 
 
 def test_request_bodies_are_bounded(client, settings):
@@ -104,28 +139,3 @@ def test_reads_take_no_write_lock(client, settings):
         with pytest.raises(Exception, match="read transaction"):
             row.name = "x"
             s.flush()
-
-
-def test_a_long_request_does_not_stall_uploads(live, shared_rcg):
-    # issue 15, case 3: a 4.5 s primitives call blocked every other database request
-    import httpx
-
-    with httpx.Client(timeout=120) as h:
-        mid = h.post(live.url + "/api/matches", files={"file": (shared_rcg[0].name, shared_rcg[0].read_bytes())})
-        mid = mid.json()["match"]["id"]
-        slow = {}
-
-        def measure():
-            slow["r"] = httpx.get(live.url + "/api/primitives", params={"match_ids": mid}, timeout=300)
-
-        t = threading.Thread(target=measure)
-        t.start()
-        time.sleep(0.3)
-        stored_while = 0
-        for k in range(3):
-            r = h.post(live.url + "/api/matches", files={"file": (f"t{k}.rcg", rcg_bytes(frames=3 + k, score_at=None))})
-            assert r.status_code == 201, r.text
-            stored_while += t.is_alive()
-        t.join()
-    assert slow["r"].status_code == 200
-    assert stored_while >= 1  # uploads were stored while the measurement ran

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from conftest import run_job
+from conftest import TERMINAL, run_job, wait_for
 
 
 @pytest.fixture()
@@ -62,15 +62,21 @@ def test_strategy_abstraction_lists_maximal_hubs(client, worker, corpus):
                                                                          "ranked_time_budget_s": -1}})
     assert bad.status_code == 422 and "ranked_time_budget_s" in str(bad.json()["detail"])
     bad = client.post("/api/jobs", json={"kind": "abstract", "params": {"concept": "PASS", "match_ids": [999]}})
-    assert bad.status_code == 404
+    assert bad.status_code == 422 and bad.json()["detail"][0]["loc"] == ["body", "params", "match_ids"]
+    assert "match 999 not found" in bad.json()["detail"][0]["msg"]
 
 
-def test_primitives_api_measures_once_and_serves_csv(client, corpus):
+def test_primitives_api_measures_once_and_serves_csv(client, worker, corpus):
     ids = ",".join(map(str, corpus[:2]))
+    assert client.get("/api/primitives", params={"match_ids": ids, "concept": "PASS"}).status_code == 404
+    made = client.post("/api/primitives", json={"match_ids": corpus[:2], "concept": "PASS"})
+    assert made.status_code == 202, made.text
+    assert wait_for(client, made.json()["job"]["id"], lambda d: d["status"] in TERMINAL,
+                    timeout=180)["status"] == "succeeded"
     first = client.get("/api/primitives", params={"match_ids": ids, "concept": "PASS", "limit": 5})
     assert first.status_code == 200, first.text
     d = first.json()
-    assert d["cached"] is False and d["total"] == d["summary"]["primitives"] and len(d["rows"]) == 5
+    assert d["cached"] is True and d["total"] == d["summary"]["primitives"] and len(d["rows"]) == 5
     assert d["aliases"][0] == "x1" and d["variables"][0] == "pass_duration"
     again = client.get("/api/primitives", params={"match_ids": ids, "concept": "PASS", "limit": 5}).json()
     assert again["cached"] is True and again["rows"] == d["rows"]

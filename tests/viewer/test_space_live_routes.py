@@ -77,16 +77,28 @@ def test_timeline_lists_kick_offs_and_goals(client):
     assert client.get(f"/api/matches/{mid}/timeline").json()["cached"] is True
 
 
-def test_export_mp4_and_gif(client):
+def _made(client, settings, url: str, params: dict):
+    """POST makes the clip (a job, run here as a worker would), then GET serves it."""
+    from matchlab.jobs.runner import execute
+
+    made = client.post(url, params=params)
+    assert made.status_code == 202, made.text
+    assert execute(made.json()["job"]["id"], settings.resolved_database_url, data_dir=settings.data_dir) == "succeeded"
+    return client.get(url, params=params)
+
+
+def test_export_mp4_and_gif(client, settings):
     mid = upload(client, long_match_bytes())
-    r = client.get(f"/api/matches/{mid}/export.mp4", params={"start": 0, "stop": 20, "overlays": "cells,trees,trails",
-                                                             "width": 320})
+    r = _made(client, settings, f"/api/matches/{mid}/export.mp4",
+              {"start": 0, "stop": 20, "overlays": "cells,trees,trails", "width": 320})
     assert r.status_code == 200 and r.headers["content-type"] == "video/mp4" and r.content[4:8] == b"ftyp"
     assert f"match-{mid}-0-20.mp4" in r.headers["content-disposition"]
-    g = client.get(f"/api/matches/{mid}/export.gif", params={"stop": 3, "width": 200})
+    g = _made(client, settings, f"/api/matches/{mid}/export.gif", {"stop": 3, "width": 200})
     assert g.status_code == 200 and g.content[:6] == b"GIF89a"
     bad = client.get(f"/api/matches/{mid}/export.mp4", params={"overlays": "voronoi"})
-    assert bad.status_code == 422 and "unknown overlay" in bad.json()["detail"]
+    assert bad.status_code == 422 and "unknown overlay" in json.dumps(bad.json()["detail"])
+    assert client.post(f"/api/matches/{mid}/export.mp4", params={"overlays": "<script>"}).status_code == 422
+    assert client.post(f"/api/matches/{mid}/export.mp4", params={"speed": 1e-300}).status_code == 422
     assert client.get(f"/api/matches/{mid}/export.avi").status_code == 404
     assert client.get(f"/api/matches/{mid}/export.mp4", params={"start": 10, "stop": 5}).status_code == 422
 

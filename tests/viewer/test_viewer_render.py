@@ -74,3 +74,40 @@ def test_clips_encode_as_mp4_and_gif():
         render.export_clip(m, 3, 3)
     with pytest.raises(AnalysisError, match="video format"):
         render.encode([], 10, "avi")
+
+
+def test_the_encoders_stream_frames_instead_of_holding_them(tmp_path):
+    # issue 27: encode() held every frame (3.5 GB for 200 frames at 1920 px); now each frame goes
+    # to the encoder as it is drawn. 120 frames of 1920 x 1088 are 750 MB; the peak stays a few.
+    import tracemalloc
+
+    one = 1920 * 1088 * 3
+
+    def frames():
+        for k in range(120):
+            img = np.zeros((1088, 1920, 3), np.uint8)
+            img[:, : 16 * (k + 1) % 1920] = (40, 160, 40)
+            yield img
+
+    for fmt in ("mp4", "gif"):
+        tracemalloc.start()
+        render.encode_to(frames(), 10.0, fmt, str(tmp_path / f"c.{fmt}"))
+        peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+        assert peak < 8 * one, (fmt, peak)
+        assert (tmp_path / f"c.{fmt}").stat().st_size > 0
+    with pytest.raises(AnalysisError, match="frame rate"):
+        render.encode_to(frames(), 1e-300 * 0, "mp4", str(tmp_path / "z.mp4"))
+
+
+def test_a_30_s_gif_of_a_real_match_is_sized_for_the_web(shared_rcg, tmp_path):
+    # issue 27: a 30 s GIF from the match page was 69 MB; now at most 10 fps, 480 px wide, a
+    # palette of its own per frame: at most 10 MB.
+    m = read_match(shared_rcg[0].read_bytes(), name=shared_rcg[0].name)
+    frames = int(30 * m.meta.frame_rate_hz)
+    path = tmp_path / "clip.gif"
+    render.export_clip(m, 1000, 1000 + frames, fmt="gif", width=960, path=str(path))
+    size = path.stat().st_size
+    assert path.read_bytes()[:6] == b"GIF89a" and size <= 10 << 20, size
+    plan, fps, width = render.clip_plan(m.meta.frame_rate_hz, 1000, 1000 + frames, "gif", 960, 1.0)
+    assert fps <= render.GIF_MAX_FPS and width == render.GIF_MAX_WIDTH and len(plan) == frames // plan.step

@@ -24,8 +24,10 @@ class JobInterrupted(MatchlabError):
 class JobContext:
     """Handed to a kind's ``run``. Thread-safe: the worker's watchdog reads progress from it."""
 
-    def __init__(self, job_id: int, database_url: str, *, dask_address: str = "", time_limit_s: float = 3600.0):
+    def __init__(self, job_id: int, database_url: str, *, dask_address: str = "", time_limit_s: float = 3600.0,
+                 data_dir=None):
         self.job_id = job_id
+        self.data_dir = data_dir  # where a job keeps files (clips); None: the worker's setting
         self.database_url = database_url
         self.dask_address = dask_address
         self.time_limit_s = time_limit_s

@@ -38,9 +38,10 @@ def _run_job(job_id: int, database_url: str, dask_address: str, job_modules: str
     from matchlab.jobs.runner import execute
     from matchlab.settings import get_settings
 
-    # The memory limit is the worker's own setting (its machine), not the submitter's.
+    # The memory limit and the data directory are the worker's own (its machine), not the submitter's.
+    mine = get_settings()
     return execute(job_id, database_url, dask_address=dask_address, job_modules=job_modules,
-                   stale_after_s=stale_after_s, memory_bytes=get_settings().job_memory_bytes)
+                   stale_after_s=stale_after_s, memory_bytes=mine.job_memory_bytes, data_dir=mine.data_dir)
 
 
 def enqueue(settings: Settings, job_id: int, *, priority: int = 0) -> None:

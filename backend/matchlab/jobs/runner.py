@@ -206,7 +206,7 @@ def _retrying(what: str, job_id: int, fn, *, for_s: float):
 
 
 def execute(job_id: int, database_url: str, *, dask_address: str = "", job_modules: str = "",
-            stale_after_s: float = 15.0, memory_bytes: int | None = None) -> str:
+            stale_after_s: float = 15.0, memory_bytes: int | None = None, data_dir=None) -> str:
     """Run job ``job_id`` to a terminal state (unless another worker holds it). Returns status.
 
     A claim that keeps failing (the database locked for longer than ``stale_after_s``) raises and
@@ -231,7 +231,8 @@ def execute(job_id: int, database_url: str, *, dask_address: str = "", job_modul
                                                   "traceback": traceback.format_exc(), "message": "failed"},
                 stale_after_s)
         return "failed"
-    ctx = JobContext(job_id, database_url, dask_address=dask_address, time_limit_s=job.time_limit_s)
+    ctx = JobContext(job_id, database_url, dask_address=dask_address, time_limit_s=job.time_limit_s,
+                     data_dir=data_dir)
     main = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGUSR2, _raise_interrupt) if main else None
     dog = _Watchdog(database_url, ctx, main)

@@ -90,7 +90,7 @@ def render_to(match, p: ClipParams, path: Path, *, progress=None) -> None:
 
     pos = possession(match)  # the ball's owner as the events engine sees it (thesis §4.2)
     path.parent.mkdir(parents=True, exist_ok=True)
-    part = path.with_name(f".{path.name}.{os.getpid()}.part")
+    part = path.with_name(f".part-{os.getpid()}-{path.name}")  # keeps the extension ffmpeg picks the format by
     try:
         r.export_clip(match, p.start, p.stop, overlays=r.Overlays.parse(p.overlays), fmt=p.fmt, width=p.width,
                       speed=p.speed, owner=(pos.team, pos.player), max_frames=None, progress=progress,
@@ -107,7 +107,7 @@ def _inputs(session, p: ClipParams) -> list[str]:
 def _run(ctx, p: ClipParams) -> JobOutput:
     from matchlab.settings import get_settings
 
-    data_dir = get_settings().data_dir
+    data_dir = Path(ctx.data_dir or get_settings().data_dir)
     with ctx.session() as s:
         sha = match_store.get_match_row(s, p.match_id).sha256
         match = match_store.load_match(s, p.match_id)
