@@ -19,6 +19,7 @@ from starlette.websockets import WebSocketDisconnect
 
 from factories import rcg_bytes
 from matchlab.api.app import FRONTEND_DIR, create_app
+from matchlab.api.security import PAGE_CSP
 
 AUTH = {"Authorization": "Bearer test-token"}
 FILE = {"file": ("tiny.rcg", rcg_bytes(), "application/octet-stream")}
@@ -34,6 +35,7 @@ def test_requests_for_a_foreign_host_are_refused(client):
 @pytest.mark.parametrize("headers", [
     {"Origin": "http://evil.example"},
     {"Origin": "http://127.0.0.1:9999"},  # another local origin (the issue's no-cors multipart POST)
+    {"Origin": "https://127.0.0.1"},  # issue 27: same host and port, another scheme
     {"Origin": "null"},
     {"Sec-Fetch-Site": "cross-site"},
 ])
@@ -103,8 +105,12 @@ def test_every_page_and_answer_carries_a_strict_policy(client):
         assert "script-src 'self'" in csp and "object-src 'none'" in csp and "frame-ancestors 'none'" in csp, path
         assert "unsafe-inline" not in csp.split("script-src")[1].split(";")[0], path
         assert r.headers["x-content-type-options"] == "nosniff"
-    docs = client.get("/docs")
-    assert docs.status_code == 200 and "'sha256-" in docs.headers["content-security-policy"]
+    for page in ("/docs", "/redoc"):  # issue 27: from local files, under the pages' own policy
+        docs = client.get(page)
+        assert docs.status_code == 200 and docs.headers["content-security-policy"].startswith(PAGE_CSP), page
+        assert "http" not in docs.text.replace(f'"{client.base_url}', ""), page  # no script from elsewhere
+    assert client.get("/docs/assets/swagger-ui-bundle.js").status_code == 200
+    assert client.get("/docs/assets/redoc.standalone.js").status_code == 200
 
 
 def test_no_page_holds_inline_script_style_or_event_handlers():

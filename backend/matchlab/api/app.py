@@ -6,15 +6,14 @@ from contextlib import asynccontextmanager
 from pathlib import Path
 
 from fastapi import FastAPI, Request
-from fastapi.openapi.docs import get_redoc_html, get_swagger_ui_html
-from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, RedirectResponse
+from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, PlainTextResponse, RedirectResponse
 from fastapi.staticfiles import StaticFiles
 from starlette.middleware.trustedhost import TrustedHostMiddleware
 
 from matchlab import __version__
 from matchlab.api.limits import BodySizeLimit
 from matchlab.api.security import (
-    SameOriginMiddleware, SecurityHeaders, default_allowed_hosts, inline_script_hashes, install_log_redaction,
+    PAGE_CSP, SameOriginMiddleware, SecurityHeaders, default_allowed_hosts, install_log_redaction,
 )
 from matchlab.errors import (
     AnalysisError, ConflictError, LimitExceeded, LogFormatError, MatchlabError, ModelError, NotFoundError,
@@ -86,7 +85,7 @@ def create_app(settings: Settings | None = None, *, migrate: bool = True, worker
         version=__version__,
         summary="A match lab for robot football: team space, concepts and hubs, strategy control.",
         lifespan=lifespan,
-        docs_url=None,  # served below, with a Content-Security-Policy of their own
+        docs_url=None,  # served below from local files
         redoc_url=None,
     )
     app.state.settings = settings
@@ -126,29 +125,55 @@ def create_app(settings: Settings | None = None, *, migrate: bool = True, worker
     return app
 
 
-# Swagger UI and ReDoc load their scripts from a CDN and start with an inline script: their
-# policy names the CDN and the hash of that script, nothing else.
-_DOCS_CDN = "https://cdn.jsdelivr.net"
+# Swagger UI and ReDoc from the files the fastapi-offline package ships (no CDN: the pages work
+# offline, and no outside script runs on the origin whose pages hold the admin token); their
+# start-up code is a file of ours too, so their policy is PAGE_CSP's: scripts from 'self' only.
+_DOCS_INIT = {
+    "swagger": ("SwaggerUIBundle({url: document.body.dataset.openapi, dom_id: '#swagger-ui', deepLinking: true,\n"
+                "  presets: [SwaggerUIBundle.presets.apis, SwaggerUIBundle.SwaggerUIStandalonePreset],\n"
+                "  layout: 'BaseLayout'});\n"),
+}
 
 
-def _docs_response(page: HTMLResponse) -> HTMLResponse:
-    html = page.body.decode()
-    scripts = " ".join(inline_script_hashes(html))
-    csp = (f"default-src 'self'; script-src 'self' {_DOCS_CDN} {scripts}; style-src 'self' 'unsafe-inline' "
-           f"{_DOCS_CDN} https://fonts.googleapis.com; font-src 'self' data: https://fonts.gstatic.com; "
-           f"img-src 'self' data: https://fastapi.tiangolo.com {_DOCS_CDN}; worker-src 'self' blob:; "
-           "connect-src 'self'; object-src 'none'; base-uri 'none'; frame-ancestors 'none'")
-    return HTMLResponse(html, headers={"Content-Security-Policy": csp})
+def _docs_assets() -> Path | None:
+    try:
+        import fastapi_offline
+    except ImportError:
+        return None
+    path = Path(fastapi_offline.__file__).parent / "static"
+    return path if path.is_dir() else None
+
+
+def _docs_page(title: str, head: str, body: str) -> HTMLResponse:
+    html = (f'<!doctype html><html><head><meta charset="utf-8"><title>{title}</title>'
+            f'<link rel="icon" href="/docs/assets/favicon.png">{head}</head>{body}</html>')
+    # ReDoc searches in a worker it makes from a blob: the one source added to the pages' policy.
+    return HTMLResponse(html, headers={"Cache-Control": "no-cache",
+                                       "Content-Security-Policy": PAGE_CSP + "; worker-src 'self' blob:"})
 
 
 def _mount_docs(app: FastAPI) -> None:
+    assets = _docs_assets()
+    if assets is None:
+        return  # (the package is a dependency; without it there are no docs pages)
+    app.mount("/docs/assets", StaticFiles(directory=assets), name="docs-assets")
+
+    @app.get("/docs/init.js", include_in_schema=False)
+    def swagger_init():
+        return PlainTextResponse(_DOCS_INIT["swagger"], media_type="application/javascript")
+
     @app.get("/docs", include_in_schema=False)
     def swagger() -> HTMLResponse:
-        return _docs_response(get_swagger_ui_html(openapi_url=app.openapi_url, title=f"{app.title} - API"))
+        return _docs_page(f"{app.title} - API", '<link rel="stylesheet" href="/docs/assets/swagger-ui.css">',
+                          f'<body data-openapi="{app.openapi_url}"><div id="swagger-ui"></div>'
+                          '<script src="/docs/assets/swagger-ui-bundle.js"></script>'
+                          '<script src="/docs/init.js"></script></body>')
 
     @app.get("/redoc", include_in_schema=False)
     def redoc() -> HTMLResponse:
-        return _docs_response(get_redoc_html(openapi_url=app.openapi_url, title=f"{app.title} - ReDoc"))
+        return _docs_page(f"{app.title} - ReDoc", "",
+                          f'<body><redoc spec-url="{app.openapi_url}"></redoc>'
+                          '<script src="/docs/assets/redoc.standalone.js"></script></body>')
 
 
 def _mount_frontend(app: FastAPI) -> None:

@@ -117,26 +117,50 @@ def _header(scope: dict, name: bytes) -> str | None:
 
 
 def origin_problem(scope: dict, allowed_origins: tuple[str, ...] = ()) -> str | None:
-    """Why a state-changing request must be refused for its origin, or None if it may proceed.
+    """Why a state-changing request must be refused for its origin, or None if it may proceed
+    (:func:`origin_problem_of` on the request's headers and scheme)."""
+    return origin_problem_of(_header(scope, b"origin"), _header(scope, b"host"), scope.get("scheme") or "http",
+                             _header(scope, b"sec-fetch-site"), allowed_origins)
 
-    No ``Origin`` header (curl, the CLI, a script) is not a browser acting for another site; a
+
+# A page's origin scheme for each request scheme (a WebSocket opened by an http:// page is ws://).
+_PAGE_SCHEME = {"http": "http", "ws": "http", "https": "https", "wss": "https"}
+
+
+def origin_problem_of(origin: str | None, host: str | None, scheme: str, sec_fetch_site: str | None = None,
+                      allowed_origins: tuple[str, ...] = ()) -> str | None:
+    """No ``Origin`` header (curl, the CLI, a script) is not a browser acting for another site; a
     ``Sec-Fetch-Site`` of ``cross-site`` without Origin is. ``Origin: null`` (sandboxed frames,
-    file:// pages) is refused. An Origin is accepted when its host:port is the Host the request
-    was sent to, or is listed in ``MATCHLAB_ALLOWED_ORIGINS``.
+    file:// pages) is refused. An Origin is accepted when its scheme is the request's (an
+    https:// page is another origin than the http:// service on the same host and port) and
+    its host:port is the Host the request was sent to, or when it is listed in
+    ``MATCHLAB_ALLOWED_ORIGINS``. Shared by the API and the viewer (matchlab.viewer.guard).
     """
-    origin = _header(scope, b"origin")
     if origin is None:
-        site = _header(scope, b"sec-fetch-site")
-        return "a cross-site request" if site == "cross-site" else None
+        return "a cross-site request" if sec_fetch_site == "cross-site" else None
     if origin in allowed_origins:
         return None
     if origin == "null":
         return "a request from an opaque origin (Origin: null)"
-    host = _header(scope, b"host") or ""
-    m = re.match(r"^(https?|wss?)://([^/]+)$", origin)
-    if m is None or m.group(2).lower() != host.lower():
+    m = re.match(r"^(https?)://([^/]+)$", origin)
+    if (m is None or m.group(2).lower() != (host or "").lower()
+            or m.group(1) != _PAGE_SCHEME.get(scheme.lower(), scheme.lower())):
         return f"a request from another origin ({origin[:80]})"
     return None
+
+
+def host_allowed(host_header: str | None, allowed_hosts: list[str]) -> bool:
+    """Whether a Host header (with or without its port) names a host we answer for (as
+    Starlette's TrustedHostMiddleware judges it; ``*`` allows any)."""
+    if "*" in allowed_hosts:
+        return True
+    host = (host_header or "").strip()
+    if host.startswith("["):
+        host = host[: host.find("]") + 1] if "]" in host else host
+    else:
+        host = host.split(":", 1)[0]
+    return any(host.lower() == h.lower() or (h.startswith("*.") and host.lower().endswith(h[1:].lower()))
+               for h in allowed_hosts)
 
 
 def require_same_origin(request: Request) -> None:

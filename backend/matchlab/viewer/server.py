@@ -16,6 +16,7 @@ from urllib.parse import quote
 from matchlab.live.hub import Hub
 from matchlab.store.cache import LRU
 from matchlab.viewer.feeds import Selection, parse_selection
+from matchlab.viewer.guard import Judge, guarded
 from matchlab.viewer.library import MatchLibrary
 from matchlab.viewer.session import ViewerSession
 
@@ -47,12 +48,17 @@ def viewer_url(host: str, port: int, selection: Selection | None = None) -> str:
 class ViewerServer:
     """Owns the viser server and the sessions of the connected clients."""
 
-    def __init__(self, *, host: str, port: int, library: MatchLibrary, hub: Hub | None = None):
+    def __init__(self, *, host: str, port: int, library: MatchLibrary, hub: Hub | None = None,
+                 judge: Judge | None = None):
         import viser
 
         self.library = library
         self.hub = hub
-        self._server = viser.ViserServer(host=host, port=port, label="matchlab", verbose=False)
+        if judge is None:
+            self._server = viser.ViserServer(host=host, port=port, label="matchlab", verbose=False)
+        else:
+            with guarded(judge):  # Host and Origin checked like the API's (viewer/guard.py)
+                self._server = viser.ViserServer(host=host, port=port, label="matchlab", verbose=False)
         self.host = host
         self.port = self._server.get_port()  # viser moves on to the next free port if taken
         self._sessions: dict[int, ViewerSession] = {}
@@ -127,11 +133,12 @@ class ViewerServer:
         self._server.stop()
 
 
-def start_viewer(settings, *, match_cache: LRU | None = None, hub: Hub | None = None) -> ViewerServer:
+def start_viewer(settings, *, match_cache: LRU | None = None, hub: Hub | None = None,
+                 judge: Judge | None = None) -> ViewerServer:
     """The viewer for the app's settings (``viewer_host``, default 127.0.0.1; ``viewer_port``,
-    0 for any free port)."""
+    0 for any free port); ``judge`` refuses requests by their Host and Origin (the API's rules)."""
     library = MatchLibrary(settings.resolved_database_url, match_cache)
-    viewer = ViewerServer(host=settings.viewer_host, port=settings.viewer_port, library=library, hub=hub)
+    viewer = ViewerServer(host=settings.viewer_host, port=settings.viewer_port, library=library, hub=hub, judge=judge)
     if settings.viewer_port and viewer.port != settings.viewer_port:
         log.warning("viewer port %s was taken; the viewer listens on %s", settings.viewer_port, viewer.port)
     return viewer

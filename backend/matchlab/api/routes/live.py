@@ -50,9 +50,29 @@ def start_live_services(app: FastAPI) -> None:
     try:
         from matchlab.viewer.server import start_viewer
 
-        app.state.viewer = start_viewer(settings, match_cache=app.state.match_cache, hub=app.state.live_hub)
+        app.state.viewer = start_viewer(settings, match_cache=app.state.match_cache, hub=app.state.live_hub,
+                                        judge=viewer_judge(settings, app.state.allowed_origins))
     except OSError as exc:  # no free port: the dashboard and API still work
         log.error("viewer not started: %s", exc)
+
+
+def viewer_judge(settings, allowed_origins: tuple[str, ...]):
+    """The viewer's Host and Origin rules, the API's: a Host we answer for (MATCHLAB_ALLOWED_HOSTS,
+    default loopback and the viewer's bind address), and every WebSocket from the viewer's own
+    page (same scheme, host and port) or from no browser at all."""
+    from matchlab.api.security import default_allowed_hosts, host_allowed, origin_problem_of
+
+    hosts = [h.strip() for h in settings.allowed_hosts.split(",") if h.strip()] or default_allowed_hosts(
+        settings.viewer_host)
+
+    def judge(host: str | None, origin: str | None, websocket: bool) -> str | None:
+        if not host_allowed(host, hosts):
+            return f"a request for host {str(host)[:80]!r}, which this viewer does not answer for"
+        if websocket or origin is not None:
+            return origin_problem_of(origin, host, "ws" if websocket else "http", None, allowed_origins)
+        return None
+
+    return judge
 
 
 def stop_live_services(app: FastAPI) -> None:
