@@ -9,7 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from matchlab.errors import LogFormatError
-from matchlab.io.limits import ReadLimits, check_meta
+from matchlab.io.limits import ReadLimits, check_meta, check_values
 from matchlab.io.source import LogSource, open_source
 from matchlab.model.match import Match
 
@@ -53,4 +53,5 @@ def read_match(src: str | Path | bytes | LogSource, *, name: str | None = None,
 
         match = read_tracking(source, fmt)
     check_meta(match.meta, source.limits, source.name)
+    check_values(match, source.name)
     return match

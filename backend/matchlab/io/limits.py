@@ -79,3 +79,60 @@ def check_meta(meta, limits: ReadLimits, source: str) -> None:
     size = len(meta.to_json())
     if size > limits.max_meta_bytes:
         raise exceeded(f"metadata of {size} bytes", "max_meta_bytes", limits.max_meta_bytes, source=source)
+
+
+# Physical bounds on what a log says (issue 27: 1e308 coordinates and t = 1e308 were stored, and
+# then made 500s and a team space of 0 %). Generous, so that no real log is refused: positions
+# within POSITION_PITCHES pitch lengths (widths) of the centre spot, times within MAX_TIME_S of
+# zero (a week), frame rates of MIN_RATE_HZ to MAX_RATE_HZ, velocities under MAX_SPEED_M_S
+# (the ball of the RoboCup 2D server moves at most 3 m a cycle, 30 m/s).
+POSITION_PITCHES = 5.0
+MAX_TIME_S = 7 * 24 * 3600.0
+MIN_RATE_HZ = 0.1
+MAX_RATE_HZ = 10_000.0
+MAX_SPEED_M_S = 1000.0
+MAX_SCORE = 32767
+
+
+def _worst(a, bound: float):
+    """The value of ``a`` furthest outside [-bound, bound] (NaN = absent is fine), or None."""
+    import numpy as np
+
+    a = np.asarray(a, dtype=float)
+    bad = np.isinf(a) | (np.abs(np.nan_to_num(a)) > bound)
+    if not bad.any():
+        return None
+    return float(a[bad].flat[np.argmax(np.abs(np.nan_to_num(a[bad], posinf=np.inf, neginf=-np.inf)))])
+
+
+def check_values(match, source: str) -> None:
+    """Refuse (LogFormatError, a 422) a match whose values no pitch could hold: positions far off
+    the pitch, times or frame rates out of any real range, velocities beyond any robot or ball,
+    scores beyond the store's column."""
+    from matchlab.errors import LogFormatError
+
+    meta = match.meta
+    if not MIN_RATE_HZ <= meta.frame_rate_hz <= MAX_RATE_HZ:
+        raise LogFormatError(f"frame rate {meta.frame_rate_hz:g} Hz is outside {MIN_RATE_HZ:g}-{MAX_RATE_HZ:g} Hz",
+                             source=source)
+    half = (POSITION_PITCHES * meta.pitch.length / 2, POSITION_PITCHES * meta.pitch.width / 2)
+    for name, arr in (("ball", match.ball), ("players", match.players)):
+        for axis, what in ((0, "x"), (1, "y")):
+            v = _worst(arr[..., axis], half[axis])
+            if v is not None:
+                raise LogFormatError(f"{name} {what} = {v:g} m is more than {POSITION_PITCHES:g} pitch "
+                                     f"{'lengths' if axis == 0 else 'widths'} from the centre "
+                                     f"(the pitch is {meta.pitch.length:g} x {meta.pitch.width:g} m)", source=source)
+    import numpy as np
+
+    if np.isnan(match.t).any():
+        raise LogFormatError("time t is not a number in some frame", source=source)
+    v = _worst(match.t, MAX_TIME_S)
+    if v is not None:
+        raise LogFormatError(f"time t = {v:g} s is not within {MAX_TIME_S:g} s of zero", source=source)
+    for name in ("ball_vel", "player_vel"):
+        arr = getattr(match, name)
+        if arr is not None and (v := _worst(arr, MAX_SPEED_M_S)) is not None:
+            raise LogFormatError(f"{name} = {v:g} m/s is beyond {MAX_SPEED_M_S:g} m/s", source=source)
+    if match.score.size and not (0 <= float(np.min(match.score)) and float(np.max(match.score)) <= MAX_SCORE):
+        raise LogFormatError(f"scores must be 0-{MAX_SCORE}", source=source)
