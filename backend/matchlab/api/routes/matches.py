@@ -12,6 +12,7 @@ from starlette.concurrency import run_in_threadpool
 
 from matchlab.api.deps import Offset, SessionDep, SettingsDep, TokenDep, WriteSessionDep, WriteTokenDep
 from matchlab.api.schemas import FramesOut, MatchDetail, MatchPage, MatchSummary, UploadResult
+from matchlab.io.limits import check_values
 from matchlab.model.match import POSITIONS
 from matchlab.store import matches as match_store
 from matchlab.store.db import write_scope
@@ -21,9 +22,18 @@ router = APIRouter(prefix="/api/matches", tags=["matches"])
 MAX_FRAMES_PER_REQUEST = 5000
 
 
+def _checked(match, match_id: int):
+    """A stored match whose values no pitch could hold (stored before the upload bounds of
+    matchlab.io.limits.check_values) is a 422 for every endpoint that reads it, not a 500 deep
+    inside an analysis."""
+    check_values(match, f"stored match {match_id} (delete it and upload its log again)")
+    return match
+
+
 def cached_match(request: Request, session, match_id: int):
     """Decompressed matches are kept in a small per-app LRU (scrubbing asks for many ranges)."""
-    return request.app.state.match_cache.get(match_id, lambda: match_store.load_match(session, match_id))
+    return request.app.state.match_cache.get(match_id, lambda: _checked(match_store.load_match(session, match_id),
+                                                                        match_id))
 
 
 def cached_positions(request: Request, session, match_id: int):
@@ -34,7 +44,8 @@ def cached_positions(request: Request, session, match_id: int):
     full = request.app.state.match_cache.peek(match_id)
     if full is not None:
         return full
-    return request.app.state.position_cache.get(match_id, lambda: match_store.load_match(session, match_id, POSITIONS))
+    return request.app.state.position_cache.get(
+        match_id, lambda: _checked(match_store.load_match(session, match_id, POSITIONS), match_id))
 
 
 @router.post("", response_model=UploadResult, status_code=status.HTTP_201_CREATED,

@@ -30,9 +30,10 @@ router = APIRouter(prefix="/api/matches", tags=["space"])
 class SpatialReportOut(BaseModel):
     frames: int = Field(description="frames of open play that counted")
     frames_excluded: int
-    team_area_mean_pct: list[float] = Field(description="[left, right] mean team area, % of the pitch")
-    team_area_max_pct: list[float]
-    possession_margin_pct: float
+    team_area_mean_pct: list[float | None] = Field(description="[left, right] mean team area, % of the pitch "
+                                                               "(null: no frame with players)")
+    team_area_max_pct: list[float | None]
+    possession_margin_pct: float | None
     ball_area_corr: float | None = Field(description="best correlation of ball x with the left team's area")
     ball_area_lag_frames: int = Field(description="lag of that best correlation (area after ball)")
     ball_area_corr_lag0: float | None
