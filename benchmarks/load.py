@@ -228,7 +228,7 @@ def main() -> None:
         if rcg_ids:
             r = httpx.post(url + "/api/jobs", headers=auth, json={"kind": "abstract", "params": {"match_ids": rcg_ids}})
             jobs.append(r.json()["id"])
-        clip = httpx.get(f"{url}/api/matches/{ids[0]}/export.mp4", params={"start": 0, "stop": min(3000, frames[ids[0]]),
+        clip = httpx.post(f"{url}/api/matches/{ids[0]}/export.mp4", params={"start": 0, "stop": min(3000, frames[ids[0]]),
                                                                            "width": 1280}, headers=auth, timeout=60)
         if clip.status_code == 202:
             jobs.append(clip.json()["job"]["id"])

@@ -6,8 +6,6 @@ computes."""
 from __future__ import annotations
 
 import sqlite3
-import threading
-import time
 
 import pytest
 

@@ -10,6 +10,7 @@ from typing import TypeVar
 from matchlab.errors import MatchlabError
 
 T = TypeVar("T")
+WALL_FACTOR = 4.0
 R = TypeVar("R")
 
 
@@ -32,6 +33,7 @@ class JobContext:
         self.dask_address = dask_address
         self.time_limit_s = time_limit_s
         self.started = time.monotonic()
+        self.started_cpu = time.process_time()
         self._lock = threading.Lock()
         self._progress = (0.0, "")
         self._interrupt: str | None = None
@@ -48,7 +50,11 @@ class JobContext:
             return self._progress
 
     def check(self) -> None:
-        if self._interrupt is None and time.monotonic() - self.started > self.time_limit_s:
+        # The limit is on this process's CPU seconds (what the estimate counts: a machine shared
+        # with other work runs a job slower by the clock, not by its CPU), and on the clock at
+        # WALL_FACTOR times that (a job that waits, on Dask or a live match's pace).
+        if self._interrupt is None and (time.process_time() - self.started_cpu > self.time_limit_s
+                                        or time.monotonic() - self.started > WALL_FACTOR * self.time_limit_s):
             self._interrupt = "time limit"
         if self._interrupt is not None:
             raise JobInterrupted(self._interrupt)

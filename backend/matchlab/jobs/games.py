@@ -125,6 +125,22 @@ def _store_run(game: str, params: BaseModel, results: dict, match=None):
     return write
 
 
+def _forget_grids(run):
+    """The kind's run, after which the worker process lets go of the game's distance table
+    (2 C^2 bytes, kept for the next game of a tournament): the next job in this process starts
+    from its base memory, as its estimate assumes."""
+    def wrapped(ctx, p):
+        from matchlab.games.grid import distance_table
+
+        try:
+            return run(ctx, p)
+        finally:
+            distance_table.cache_clear()
+
+    return wrapped
+
+
+@_forget_grids
 def _run_stpg_game(ctx, p: StpgGameParams) -> JobOutput:
     game = game_service.play_stpg(p.config(), p.home, p.away, p.seed)
     ctx.progress(0.9, f"played {game.end_tick} ticks")
@@ -137,6 +153,7 @@ def _run_stpg_game(ctx, p: StpgGameParams) -> JobOutput:
                      write=_store_run("stpg", p, results, match))
 
 
+@_forget_grids
 def _run_tournament(ctx, p: TournamentParams) -> JobOutput:
     from matchlab.games import STPG_STRATEGIES
 

@@ -67,11 +67,14 @@ class JobKind:
     # Hashes of everything the job reads (e.g. match sha256s), for reuse of identical jobs.
     inputs: Callable[[Session, BaseModel], list[str]] = lambda _s, _p: []
     # The cost of a job with these parameters (checked before it is accepted; its time limit
-    # follows it): ``cost(params, session, settings)``, raising ParamRefused for a parameter
-    # the store or the settings rule out. None: a small fixed cost (test kinds).
+    # follows it): ``cost(params, session, settings) -> Cost``, raising ParamRefused for a
+    # parameter the store or the settings rule out. Every kind that can be large gives one (see
+    # "Adding a job kind" in matchlab/jobs/__init__.py). None: a small fixed cost.
     cost: Callable[[Any, Session, Any], Cost] | None = None
     # The most any job of this kind may run, whatever its estimate.
     time_limit_s: float = 3600.0
+    # A kind without a cost may still size its time limit to its parameters (seconds).
+    time_limit: Callable[[Any], float] | None = None
     max_attempts: int = 3
 
     def estimate(self, params: BaseModel, session: Session, settings) -> Cost:
@@ -79,9 +82,11 @@ class JobKind:
             return Cost(BASE_MEMORY_BYTES, 1.0, (), "a job of fixed size")
         return self.cost(params, session, settings)
 
-    def limit_for(self, cost: Cost) -> float:
+    def limit_for(self, cost: Cost, params: BaseModel | None = None) -> float:
         """Seconds a job of this cost may run before it is stopped: a few times its estimate
-        (a loaded machine runs it slower than measured), never under a minute."""
+        plus a minute (a loaded machine runs it slower than measured), at most ``time_limit_s``."""
+        if self.cost is None and self.time_limit is not None and params is not None:
+            return float(min(self.time_limit_s, max(MIN_TIME_LIMIT_S, self.time_limit(params))))
         return float(min(self.time_limit_s, max(MIN_TIME_LIMIT_S, TIME_LIMIT_FACTOR * cost.seconds + 60.0)))
 
 

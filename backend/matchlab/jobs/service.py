@@ -55,7 +55,7 @@ def input_hash(kind: str, params: dict, inputs: list[str]) -> str:
 
 
 def _size(n: float) -> str:
-    return f"{n / (1 << 30):.2f} GB" if n >= 1 << 28 else f"{n / (1 << 20):.0f} MB"
+    return f"{n / (1 << 20):,.0f} MB"
 
 
 def _duration(s: float) -> str:
@@ -120,7 +120,7 @@ def submit(session: Session, settings: Settings, kind_name: str, raw_params: dic
             return earlier, True
     _check_quota(session, settings, client)
     job = job_store.add_job(session, kind=kind_name, params_json=json.dumps(canonical, sort_keys=True),
-                            input_hash=digest, status="queued", time_limit_s=kind.limit_for(cost),
+                            input_hash=digest, status="queued", time_limit_s=kind.limit_for(cost, params),
                             max_attempts=kind.max_attempts, message="queued", progress=0.0, attempts=0,
                             cancel_requested=False, client=client.key,
                             priority=OWNER_PRIORITY if client.owner else 0,
