@@ -137,3 +137,12 @@ def test_reads_take_no_write_lock(client, settings):
         with pytest.raises(Exception, match="read transaction"):
             row.name = "x"
             s.flush()
+
+
+def test_a_clip_past_the_match_or_over_the_frame_cap_is_refused_by_post_too(client):
+    # issue 27: the POST path (export-clip through /api/jobs) had no frame cap: stop = 1e9
+    mid = _upload(client, 12)
+    r = client.post("/api/jobs", json={"kind": "export-clip", "params": {"match_id": mid, "stop": 10 ** 9}})
+    assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["body", "params", "stop"], r.text
+    assert "within the match's 12 frames" in r.json()["detail"][0]["msg"]
+    assert client.get("/api/jobs").json() == []

@@ -93,8 +93,9 @@ def test_cancel_job_that_never_reports_progress(client, worker):
 
 
 def test_time_limit(client, worker):
-    job = submit(client, "spin", seconds=30).json()
-    done = wait_for(client, job["id"], lambda d: d["status"] in TERMINAL, timeout=15)
+    # 2 s of CPU (on a loaded machine a few times that by the clock, at most 4x)
+    job = submit(client, "spin", seconds=120).json()
+    done = wait_for(client, job["id"], lambda d: d["status"] in TERMINAL, timeout=110)
     assert done["status"] == "failed" and "time limit of 2 s exceeded" in done["error"]
 
 

@@ -202,14 +202,18 @@ def _pairs(strategies: list[str] | None, default: int, ordered: bool = False) ->
 
 # Measured here (benchmarks/job_caps.py prints the figures of the last run): a game's memory is
 # its chessboard distance table, 2 C^2 bytes for C = width x height cells (built once, shared
-# by the game's players), plus ~16 bytes per cell and tick of history (positions, ownership,
-# the replay); its time is ~7 ns per table entry to build, then per move (a player a tick)
-# ~50 us plus ~10 ns per cell. 140 x 140, 20 ticks: 0.83 GB resident, 2.5 s.
-def _stpg_game_cost(p: StpgRules) -> tuple[float, float]:
+# by the game's players and, in a tournament, by its games), plus ~16 bytes per cell and tick of
+# history (positions, ownership, the replay); its time is ~7 ns per table entry to build, then
+# per move (a player a tick) ~50 us plus ~10 ns per cell. 140 x 140, 20 ticks: 0.83 GB
+# resident, 2.5 s.
+TABLE_ENTRY_S = 7e-9
+
+
+def _stpg_game_cost(p: StpgRules) -> tuple[float, float, float]:
+    """(memory bytes, seconds to build the table, seconds to play) of one game."""
     c = p.width * p.height
     memory = 2.0 * c * c + 16.0 * c * (p.ticks + 1)
-    seconds = 7e-9 * c * c + p.ticks * 2 * p.players * (5e-5 + 1e-8 * c)
-    return memory, seconds
+    return memory, TABLE_ENTRY_S * c * c, p.ticks * 2 * p.players * (5e-5 + 1e-8 * c)
 
 
 def _grid_what(p: StpgRules) -> str:
@@ -217,18 +221,17 @@ def _grid_what(p: StpgRules) -> str:
 
 
 def _stpg_cost(p: StpgGameParams, _session, _settings) -> Cost:
-    memory, seconds = _stpg_game_cost(p)
-    return Cost(BASE_MEMORY_BYTES + memory, seconds, ("width", "height", "ticks", "players"),
+    memory, table_s, play_s = _stpg_game_cost(p)
+    return Cost(BASE_MEMORY_BYTES + memory, table_s + play_s, ("width", "height", "ticks", "players"),
                 f"one game of {_grid_what(p)}")
 
 
 def _tournament_cost(p: TournamentParams, _session, _settings) -> Cost:
     # Games run one after another in the worker (or one per Dask worker, each as large).
-    memory, seconds = _stpg_game_cost(p)
+    memory, table_s, play_s = _stpg_game_cost(p)
     games = p.games * _pairs(p.strategies, 10, p.ordered)
-    return Cost(BASE_MEMORY_BYTES + memory, 2 * 7e-9 * (p.width * p.height) ** 2 + games * (seconds - 7e-9 * (p.width * p.height) ** 2),
-                ("games", "width", "height", "ticks", "players", "strategies"),
-                f"{games} games of {_grid_what(p)}")
+    return Cost(BASE_MEMORY_BYTES + memory, table_s + games * play_s,
+                ("games", "width", "height", "ticks", "players", "strategies"), f"{games} games of {_grid_what(p)}")
 
 
 # A one-round Voronoi game ~0.04 s, an N-round game ~0.01 s a round and pair of strategies;
