@@ -35,7 +35,7 @@ def test_an_ordinary_log_is_stored(client):
 
 @pytest.mark.parametrize("kw, words", [
     ({"x": 1e308}, "players x = "),
-    ({"x": 50.0}, "pitch lengths from the centre"),  # a 2.2 m Mirosot pitch
+    ({"x": 1e4}, "pitch lengths) from the centre"),  # 10 km
     ({"t_step": 1e307}, "frame rate"),
     ({"t0": 1e12}, "time t = "),
     ({"score": 1e30}, "score"),

@@ -53,6 +53,10 @@ def running_server(base: Path, **extra_env: str):
     with open(log, "wb") as fh:
         proc = subprocess.Popen([sys.executable, "-m", "uvicorn", "--factory", "matchlab.api.app:create_app",
                                  "--host", "127.0.0.1", "--port", str(port)], env=env, stdout=fh, stderr=subprocess.STDOUT)
+    # A job worker beside it: clips and measurements are jobs, started by POST (issue 27).
+    with open(base / "worker.log", "wb") as fh:
+        worker = subprocess.Popen([sys.executable, "-m", "matchlab", "worker", "--workers", "1"], env=env, stdout=fh,
+                                  stderr=subprocess.STDOUT, start_new_session=True)
     srv = Server(f"http://127.0.0.1:{port}", TOKEN, log, db)
     deadline = time.monotonic() + 60
     try:
@@ -69,6 +73,13 @@ def running_server(base: Path, **extra_env: str):
             time.sleep(0.2)
         yield srv
     finally:
+        import signal
+
+        try:
+            os.killpg(worker.pid, signal.SIGTERM)
+            worker.wait(timeout=15)
+        except (ProcessLookupError, subprocess.TimeoutExpired):
+            os.killpg(worker.pid, signal.SIGKILL)
         proc.terminate()
         try:
             proc.wait(timeout=15)

@@ -12,7 +12,7 @@ import urllib.request
 
 import pytest
 
-from conftest import free_port
+from conftest import free_port, running_server
 
 pytestmark = pytest.mark.browser
 
@@ -31,6 +31,13 @@ def _upload(server) -> int:
         return json.loads(r.read())["match"]["id"]
 
 
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    """A server of its own (the session's is kept fresh for the dashboard's first-upload test)."""
+    with running_server(tmp_path_factory.mktemp("no-get-work")) as srv:
+        yield srv
+
+
 def test_another_sites_page_starts_no_job(server, browser):
     mid = _upload(server)
     before = len(server.get_json("/api/jobs"))
@@ -39,9 +46,9 @@ def test_another_sites_page_starts_no_job(server, browser):
 <img src="{server.url}/api/matches/{mid}/export.mp4?start=0&stop=12">
 <img src="{server.url}/api/primitives?match_ids={mid},{mid}&concept=PASS">
 <form id="f" method="POST" action="{server.url}/api/matches/{mid}/export.gif?stop=10"></form>
-<script>fetch("{server.url}/api/primitives", {{method: "POST", mode: "no-cors",
-  headers: {{"Content-Type": "text/plain"}}, body: JSON.stringify({{match_ids: [{mid}]}})}})
-  .finally(() => document.getElementById("f").submit());</script>
+<script>window.addEventListener("load", () => fetch("{server.url}/api/primitives", {{method: "POST",
+  mode: "no-cors", headers: {{"Content-Type": "text/plain"}}, body: JSON.stringify({{match_ids: [{mid}]}})}})
+  .finally(() => document.getElementById("f").submit()));</script>
 </body></html>""".encode()
 
     class Evil(http.server.BaseHTTPRequestHandler):
@@ -57,14 +64,24 @@ def test_another_sites_page_starts_no_job(server, browser):
     evil = http.server.ThreadingHTTPServer(("127.0.0.1", free_port()), Evil)
     threading.Thread(target=evil.serve_forever, daemon=True).start()
     page = browser.new_page()
-    answers = []
-    page.on("response", lambda r: answers.append((r.url, r.status)) if r.url.startswith(server.url) else None)
+    asked = []
+    page.on("request", lambda r: asked.append((r.method, r.url)) if r.url.startswith(server.url) else None)
     try:
         page.goto(f"http://127.0.0.1:{evil.server_address[1]}/")
+        page.wait_for_load_state("networkidle")
+        for _ in range(600):  # the fetch and the form's POST come after the images (a generous cap)
+            if sum(m == "POST" for m, _ in asked) >= 2:
+                break
+            page.wait_for_timeout(50)
         page.wait_for_load_state("networkidle")
     finally:
         page.close()
         evil.shutdown()
-    assert len(server.get_json("/api/jobs")) == before, answers  # nothing queued
-    gets = [s for u, s in answers if "export" in u or "primitives?" in u]
-    assert gets and all(s == 404 for s in gets), answers
+    assert len(server.get_json("/api/jobs")) == before, asked  # nothing queued
+    gets = [u for m, u in asked if m == "GET"]
+    assert len(gets) == 3 and {m for m, _ in asked} == {"GET", "POST"}, asked  # the page sent them all
+    log = server.log.read_text()  # uvicorn's access log: what each answered
+    for u in gets:
+        path = u[len(server.url):]
+        assert f'"GET {path} HTTP/1.1" 404' in log, (path, log[-2000:])
+    assert log.count('" 403') >= 2  # the cross-site POSTs

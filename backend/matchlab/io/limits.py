@@ -83,10 +83,13 @@ def check_meta(meta, limits: ReadLimits, source: str) -> None:
 
 # Physical bounds on what a log says (issue 27: 1e308 coordinates and t = 1e308 were stored, and
 # then made 500s and a team space of 0 %). Generous, so that no real log is refused: positions
-# within POSITION_PITCHES pitch lengths (widths) of the centre spot, times within MAX_TIME_S of
+# within POSITION_PITCHES pitch lengths (widths) of the centre spot, the pitch counted at least
+# as large as the largest league's (RoboCup 2D, 105 x 68 m: a log's pitch may be the default of
+# a league it does not name), times within MAX_TIME_S of
 # zero (a week), frame rates of MIN_RATE_HZ to MAX_RATE_HZ, velocities under MAX_SPEED_M_S
 # (the ball of the RoboCup 2D server moves at most 3 m a cycle, 30 m/s).
 POSITION_PITCHES = 5.0
+LARGEST_PITCH_M = (105.0, 68.0)
 MAX_TIME_S = 7 * 24 * 3600.0
 MIN_RATE_HZ = 0.1
 MAX_RATE_HZ = 10_000.0
@@ -115,14 +118,14 @@ def check_values(match, source: str) -> None:
     if not MIN_RATE_HZ <= meta.frame_rate_hz <= MAX_RATE_HZ:
         raise LogFormatError(f"frame rate {meta.frame_rate_hz:g} Hz is outside {MIN_RATE_HZ:g}-{MAX_RATE_HZ:g} Hz",
                              source=source)
-    half = (POSITION_PITCHES * meta.pitch.length / 2, POSITION_PITCHES * meta.pitch.width / 2)
+    half = (POSITION_PITCHES * max(meta.pitch.length, LARGEST_PITCH_M[0]) / 2,
+            POSITION_PITCHES * max(meta.pitch.width, LARGEST_PITCH_M[1]) / 2)
     for name, arr in (("ball", match.ball), ("players", match.players)):
         for axis, what in ((0, "x"), (1, "y")):
             v = _worst(arr[..., axis], half[axis])
             if v is not None:
-                raise LogFormatError(f"{name} {what} = {v:g} m is more than {POSITION_PITCHES:g} pitch "
-                                     f"{'lengths' if axis == 0 else 'widths'} from the centre "
-                                     f"(the pitch is {meta.pitch.length:g} x {meta.pitch.width:g} m)", source=source)
+                raise LogFormatError(f"{name} {what} = {v:g} m is more than {half[axis]:g} m ({POSITION_PITCHES:g} "
+                                     f"pitch {'lengths' if axis == 0 else 'widths'}) from the centre", source=source)
     import numpy as np
 
     if np.isnan(match.t).any():
