@@ -65,6 +65,7 @@ CASES: dict[str, tuple[dict, str | None, int]] = {
     "sim-match": ({}, "minutes", 60),
     "sim-tournament": ({"minutes": 20}, "games", 20),
     "control-match": ({}, "minutes", 60),
+    "control-tournament": ({"minutes": 10}, "seeds", 100),
     "analyse-match": ({}, None, 0),
     "measure": ({"concept": "PASS"}, None, 0),
     "abstract": ({"concept": "PASS"}, None, 0),

@@ -112,7 +112,8 @@ def _cost(p: ControlMatchParams, session, settings) -> Cost:
             resolve_strategy(p.strategy, session)
         except MatchlabError as exc:
             raise ParamRefused("strategy", str(exc)) from None
-    # The controller's selection and targets add about as much per frame as the simulation.
+    # The controller's selection and targets add about as much per frame as the simulation
+    # (a controlled minute: 1 876 frames in 1.8 s of CPU here).
     per_frame = max(2 * SIM_FRAME_S, 0.032) if p.live else 2 * SIM_FRAME_S
     return Cost(BASE_MEMORY_BYTES + (128 << 20) + 2 * SIM_FRAME_BYTES * frames, frames * per_frame, ("minutes",),
                 f"one controlled {p.minutes:g}-minute match ({frames} frames)")
@@ -180,9 +181,19 @@ def _run_tournament(ctx, p: ControlTournamentParams) -> JobOutput:
                      write=lambda session: brains.store_tournament(session, p.model_dump(mode="json"), result))
 
 
+def _tournament_cost(p: ControlTournamentParams, _session, settings) -> Cost:
+    from matchlab.jobs.sim import SIM_FRAME_BYTES, SIM_FRAME_S, SimRules, _check_frames
+
+    frames = _check_frames(SimRules(minutes=p.minutes), settings)
+    matches = p.seeds * max(1, _pairs(p))
+    # Each match as one control-match (the controller's work about doubles the simulation's),
+    # one after another; only the table is kept.
+    return Cost(BASE_MEMORY_BYTES + (128 << 20) + 2 * SIM_FRAME_BYTES * frames, matches * frames * 2 * SIM_FRAME_S,
+                ("minutes", "seeds", "teams", "versus"), f"{matches} matches of {p.minutes:g} minutes")
+
+
 register(JobKind(name="control-tournament", params=ControlTournamentParams, run=_run_tournament,
-                 time_limit_s=12 * 3600,
-                 time_limit=lambda p: 120 + 90 * p.minutes * p.seeds * max(1, _pairs(p)),
+                 cost=_tournament_cost, time_limit_s=12 * 3600,
                  description="tournament between brains: controlled strategies (with ball play), the role-based "
                              "team and others; per pairing W/D/L, goals, mean goal difference with 95 % interval "
                              "and Table 5.6 for the controlled teams"))

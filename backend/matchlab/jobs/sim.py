@@ -132,11 +132,12 @@ def _check_frames(p: SimRules, settings) -> int:
     return frames
 
 
-# Measured here (benchmarks/job_caps.py): a simulated frame takes ~SIM_FRAME_S of one core
-# (both teams, the referee, vision) and the finished match ~SIM_FRAME_BYTES of memory per frame
-# while it is compressed and stored; a match watched live runs in real time (after waiting for
-# its viewer), one frame per frame period.
-SIM_FRAME_S = 2e-3
+# Measured here: a simulated frame takes ~0.5-0.6 ms of one core (both teams, the referee,
+# vision; services.simulation.simulate of a 4-minute match: 7 501 frames in 3.8 s of CPU),
+# budgeted at twice that; the finished match holds ~8 KB a frame while it is compressed and
+# stored. A match watched live runs in real time (after waiting for its viewer), one frame per
+# frame period.
+SIM_FRAME_S = 1e-3
 SIM_FRAME_BYTES = 8 << 10
 
 
