@@ -51,7 +51,7 @@ def odd_matches(draw):
     return m
 
 
-ENDPOINTS = ["", "/frames", "/frames?start=0&stop=4&step=1", "/space", "/timeline", "/events", "/cells?frame=0",
+ENDPOINTS = ["", "/frames", "/frames?start=0&stop=4&step=1", "/space", "/timeline", "/events", "/pitch-maps", "/cells?frame=0",
              "/cells?frame=3", "/export.mp4?start=0&stop=2", "/export.gif"]
 
 
