@@ -96,4 +96,19 @@ def end_orphan(data_dir: Path) -> int | None:
         os.killpg(pid, signal.SIGKILL)  # huey's workers may outlive their parent for a moment
     except (ProcessLookupError, PermissionError):
         pass
+    deadline = time.monotonic() + 5.0
+    while _group_running(pid) and time.monotonic() < deadline:  # SIGKILL is delivered, not awaited
+        time.sleep(0.05)
     return pid
+
+
+def _group_running(pgid: int) -> bool:
+    """Whether a process of group ``pgid`` still runs (zombies waiting to be reaped do not)."""
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[2]) == pgid and fields[0] != "Z":
+            return True
+    return False
