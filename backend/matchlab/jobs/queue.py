@@ -36,15 +36,20 @@ def get_huey(settings: Settings) -> Huey:
 
 def _run_job(job_id: int, database_url: str, dask_address: str, job_modules: str, stale_after_s: float) -> str:
     from matchlab.jobs.runner import execute
+    from matchlab.settings import get_settings
 
+    # The memory limit and the data directory are the worker's own (its machine), not the submitter's.
+    mine = get_settings()
     return execute(job_id, database_url, dask_address=dask_address, job_modules=job_modules,
-                   stale_after_s=stale_after_s)
+                   stale_after_s=stale_after_s, memory_bytes=mine.job_memory_bytes, data_dir=mine.data_dir)
 
 
-def enqueue(settings: Settings, job_id: int) -> None:
-    _, run_job = _queue(settings)
+def enqueue(settings: Settings, job_id: int, *, priority: int = 0) -> None:
+    """Queue job ``job_id``; a higher ``priority`` is taken first (the owner's jobs, where the
+    queue's storage orders by priority: huey's SQLite storage does, its plain Redis one not)."""
+    huey, run_job = _queue(settings)
     run_job(job_id, settings.resolved_database_url, settings.dask_address, settings.job_modules,
-            settings.job_stale_after_s)
+            settings.job_stale_after_s, priority=priority if priority and huey.storage.priority else None)
 
 
 def pending_job_ids(settings: Settings) -> set[int]:
