@@ -1,7 +1,7 @@
 """job costs, quotas and peak memory; clips leave the database
 
-Revision ID: 0006
-Revises: 0005
+Revision ID: 0005
+Revises: 0004
 Create Date: 2027-01-08 10:00:00.000000
 
 Jobs record who submitted them (a quota per client), their place in the queue, what they were
@@ -13,8 +13,8 @@ from alembic import op
 import sqlalchemy as sa
 
 
-revision = '0006'
-down_revision = '0005'
+revision = '0005'
+down_revision = '0004'
 branch_labels = None
 depends_on = None
 
