@@ -84,6 +84,7 @@ def test_a_match_longer_than_the_frame_limit_is_refused_up_front(client, setting
     ("stpg-game", {"condition": "iii", "cells": 10 ** 18}, "cells"),
     ("stpg-game", {"condition": "v", "cells": 10, "hold": 10 ** 18}, "hold"),
     ("measure", {"match_ids": [424242]}, "match_ids"),
+    ("learn", {"start": "stored:12345"}, "start"),
 ])
 def test_parameters_that_used_to_fail_later_are_refused_now(client, kind, params, field):
     e = _refusal(client.post("/api/jobs", json={"kind": kind, "params": params}))
@@ -91,13 +92,23 @@ def test_parameters_that_used_to_fail_later_are_refused_now(client, kind, params
     assert client.get("/api/jobs").json() == []
 
 
+def test_a_learn_run_over_the_time_cap_is_refused_and_a_small_one_accepted(client):
+    # 20 generations x 20 matches of 10 minutes: ~400 ten-minute matches for one worker
+    e = _refusal(client.post("/api/jobs", json={"kind": "learn", "params": {
+        "generations": 20, "matches": 20, "minutes": 10}}))
+    assert "MATCHLAB_JOB_" in e["msg"] and "404 matches" in e["msg"], e
+    small = {"generations": 1, "matches": 2, "minutes": 0.3, "held_out_seeds": [9101]}
+    assert client.post("/api/jobs", json={"kind": "learn", "params": small}).status_code == 201
+
+
 def test_every_kind_has_a_cost_and_its_time_limit_follows_it(settings):
     load_kinds()
     costed = [k.name for k in (get_kind(n) for n in ("abstract", "analyse-match", "control-match", "export-clip",
                                                        "measure", "multilevel", "sim-match", "sim-tournament",
                                                        "stpg-game", "stpg-tournament", "voronoi-rounds",
-                                                       "voronoi-series")) if k.cost is not None]
-    assert len(costed) == 12
+                                                       "voronoi-series", "control-tournament", "learn"))
+              if k.cost is not None]
+    assert len(costed) == 14
     kind = get_kind("stpg-tournament")
     small = kind.estimate(kind.params(games=1), None, settings)
     large = kind.estimate(kind.params(games=100), None, settings)

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from pydantic import BaseModel, Field, field_validator, model_validator
 
-from matchlab.jobs.kinds import JobKind, JobOutput, register
+from matchlab.jobs.kinds import BASE_MEMORY_BYTES, Cost, JobKind, JobOutput, ParamRefused, register
 
 
 def _spec(v: str) -> str:
@@ -91,9 +91,33 @@ def _matches(p: LearnParams) -> int:
     return p.generations * p.matches + 2 * len(p.held_out_seeds)
 
 
-# Sized to the work: a 2-minute match takes ~10 s of one core here; abstraction a fraction of it.
-register(JobKind(name="learn", params=LearnParams, run=_run, time_limit_s=6 * 3600,
-                 time_limit=lambda p: 120 + 30 * p.minutes * _matches(p) + 30 * p.generations,
+def _cost(p: LearnParams, session, settings) -> Cost:
+    from matchlab.jobs.sim import SIM_FRAME_BYTES, SIM_FRAME_S, SimRules, _check_frames
+
+    frames = _check_frames(SimRules(minutes=p.minutes), settings)
+    for field in ("start", "opponent"):
+        spec = getattr(p, field)
+        if spec.startswith("stored:"):
+            from matchlab.errors import MatchlabError
+            from matchlab.services.control import resolve_strategy
+
+            try:
+                resolve_strategy(spec, session)
+            except MatchlabError as exc:
+                raise ParamRefused(field, str(exc)) from None
+    matches = _matches(p)
+    # Every match as one control-match (the controller about doubles the simulation's work); the
+    # learning matches of a run are all kept in memory for the abstraction of our own matches so
+    # far (positions, headings and the control track: under 1 KB a frame), and each generation's abstraction costs ~1.4 s of measuring per
+    # two minutes of play (measured on a learn run here).
+    kept = p.generations * p.matches * frames
+    seconds = matches * frames * 2 * SIM_FRAME_S + p.generations * p.matches * 0.7 * p.minutes
+    return Cost(BASE_MEMORY_BYTES + (256 << 20) + 2 * SIM_FRAME_BYTES * frames + 1024 * kept, seconds,
+                ("matches", "generations", "minutes", "held_out_seeds"),
+                f"{matches} matches of {p.minutes:g} minutes over {p.generations} generations")
+
+
+register(JobKind(name="learn", params=LearnParams, run=_run, cost=_cost, time_limit_s=6 * 3600,
                  description="the loop of thesis Fig. 5.4 on our own matches: play a strategy, abstract the plays "
                              "from our matches, rebuild the next strategy from the best hubs, play on; start and "
                              "learnt strategies compared on held-out seeds"))
