@@ -64,6 +64,7 @@ def lab_loop(spec: str, frames: int, trace_at: int | None = None) -> dict[str, n
     from matchlab.sim.serve import FiraServer, ServeConfig
 
     from matchlab.lab.brains import make_brain
+    from matchlab.teams.spec import StrategySpec
 
     vision = VisionInput(vision_endpoint("fira://127.0.0.1:0"))
     server = FiraServer(ServeConfig(vision_address="127.0.0.1", vision_port=vision.socket.address[1], command_port=0,
@@ -71,7 +72,7 @@ def lab_loop(spec: str, frames: int, trace_at: int | None = None) -> dict[str, n
     host, port = server.command_address
     radio = Capture(open_radio(radio_endpoint(f"fira://{host}:{port}"), yellow=False, spec=MIROSOT.robot))
     clock = ManualClock(100.0)
-    loop = LabLoop(LoopSettings(), vision, radio, make_brain(spec), clock=clock)
+    loop = LabLoop(LoopSettings(), vision, radio, make_brain(StrategySpec.parse(spec)), clock=clock)
     loop.start()
     targets, sent, states = [], [], []
     try:

@@ -19,6 +19,7 @@ from matchlab.services import control
 from matchlab.settings import Settings
 from matchlab.sim.match import MatchConfig
 from matchlab.store.db import session_scope, upgrade
+from matchlab.teams.spec import StrategySpec
 
 
 @pytest.fixture(scope="module")
@@ -125,7 +126,7 @@ def test_a_strategy_from_a_stored_analysis_hub(shared_rcg, db, tmp_path):
             r = client.post("/api/control/strategies", json={"hubs": [{"analysis": run_id, "hub": observable[0]["id"]}]})
             assert r.status_code == 422 and "no variable a controller can rebuild" in r.json()["detail"]
     with session_scope(db) as s:
-        assert control.resolve_strategy(st["spec"], s).play("IN HOME").source == home["source"]
+        assert control.resolve_strategy(StrategySpec.parse(st["spec"]), s).play("IN HOME").source == home["source"]
     p = _cli("control", "strategy", "--analysis", str(run_id), "--hub", str(hub["id"]), "--json",
              env={"MATCHLAB_DATABASE_URL": db, "MATCHLAB_DATA_DIR": str(tmp_path / "var")})
     assert p.returncode == 0, p.stderr
@@ -173,4 +174,4 @@ def test_cli_match_takes_the_switch_zone(tmp_path):
     assert p.returncode == 0, p.stderr
     assert json.loads(p.stdout)["method"] == "exact+segments+hysteresis+switch0.25"
     bad = _cli("control", "match", "--strategy", "2", "--minutes", "0.05", "--switch-zone", "-1")
-    assert bad.returncode != 0 and "switch_zone and long_run must be >= 0" in bad.stderr
+    assert bad.returncode == 2 and "error: --switch-zone: Input should be greater than or equal to 0" in bad.stderr

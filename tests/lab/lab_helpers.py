@@ -15,6 +15,7 @@ from matchlab.lab.radio import open_radio
 from matchlab.lab.vision import VisionInput
 from matchlab.robots.clock import ManualClock
 from matchlab.robots.league import MIROSOT
+from matchlab.teams.spec import StrategySpec
 from matchlab.sim.serve import FiraServer, ServeConfig
 from matchlab.wire import fira
 
@@ -89,7 +90,7 @@ class Rig:
         self.clock = ManualClock(100.0)
         radio = open_radio(radio_endpoint(receiver.url), yellow=False, spec=MIROSOT.robot)
         self.loop = LabLoop(LoopSettings(**settings), self.vision, radio,
-                            make_brain(brain) if isinstance(brain, str) else brain, clock=self.clock,
+                            make_brain(StrategySpec.parse(brain)) if isinstance(brain, str) else brain, clock=self.clock,
                             on_event=self.events.append, on_session=self.sessions.append)
 
     def frame(self, vision: bool = True):

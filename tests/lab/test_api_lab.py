@@ -52,10 +52,14 @@ def test_robot_endpoints_need_the_token_and_stopping_does_not(client, sim_world)
 
 def test_bad_settings_are_422_naming_the_field(client):
     r = client.post("/api/lab/open", json={"vision": "udp://1.2.3.4:5", "radio": "fira://127.0.0.1:9"}, headers=AUTH)
-    assert r.status_code == 422 and "vision 'udp://1.2.3.4:5'" in r.json()["detail"]
+    assert r.status_code == 422
+    (err,) = r.json()["detail"]
+    assert err["loc"] == ["body", "vision"] and "vision 'udp://1.2.3.4:5'" in err["msg"]
     r = client.post("/api/lab/open", json={"vision": "fira://127.0.0.1:0", "radio": "fira://127.0.0.1:9",
                                            "strategy": "nonsense"}, headers=AUTH)
-    assert r.status_code == 422 and "unknown strategy" in r.json()["detail"]
+    assert r.status_code == 422
+    (err,) = r.json()["detail"]
+    assert err["loc"] == ["body", "strategy"] and "unknown strategy 'nonsense'" in err["msg"]
 
 
 def test_a_session_runs_estops_and_is_stored(client, sim_world):

@@ -9,6 +9,7 @@ import pytest
 
 from matchlab.lab import LabError
 from matchlab.lab.brains import make_brain
+from matchlab.teams.spec import StrategySpec
 from lab_helpers import Rig
 
 
@@ -40,11 +41,15 @@ def test_strategy_3_decides_targets_and_sends_its_overlay(receiver):
         rig.close()
 
 
-def test_unknown_controller_strategies_are_refused():
-    with pytest.raises(LabError, match="strategy '9'"):
-        make_brain("9")
+def test_unknown_controller_strategies_are_refused_at_the_edge():
+    from pydantic import ValidationError
+
+    from matchlab.lab.config import LabConfig
+
+    with pytest.raises(ValidationError, match="strategy\n.*unknown strategy '9'"):
+        LabConfig(strategy="9")
     with pytest.raises(LabError, match="stored"):
-        make_brain("stored:4")  # a stored strategy needs the database
+        make_brain(StrategySpec.parse("stored:4"))  # a stored strategy needs the database
 
 
 def test_a_strategy_stored_from_hubs_plays_the_lab(tmp_path, sqlite_url):
@@ -58,5 +63,6 @@ def test_a_strategy_stored_from_hubs_plays_the_lab(tmp_path, sqlite_url):
     specs = [c["spec"] for c in strategy_choices(sqlite_url)]
     assert specs[:5] == ["1", "2", "3", "4", "5"] and f"stored:{sid}" in specs  # what the Lab page offers
     # the application layer loads it; the lab gets the value
-    brain = make_brain(f"stored:{sid}", strategy=load_strategy(sqlite_url, f"stored:{sid}"))
+    spec = StrategySpec.parse(f"stored:{sid}")
+    brain = make_brain(spec, strategy=load_strategy(sqlite_url, spec))
     assert brain.strategy.to_dict() == builtin(2).to_dict()

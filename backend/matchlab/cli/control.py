@@ -60,10 +60,14 @@ def _session():
     return session_scope(url)
 
 
-def _strategy(spec: str):
+def _strategy(spec):
+    """The controller's strategy ``spec`` names (a :class:`StrategySpec`, or the option's text,
+    parsed here at the edge)."""
     from matchlab.services.control import resolve_strategy
+    from matchlab.teams.spec import StrategySpec
 
-    if spec.strip().startswith("stored:"):
+    spec = StrategySpec.parse(spec)
+    if spec.kind == "stored":
         with _session() as s:
             return resolve_strategy(spec, s)
     return resolve_strategy(spec)
@@ -143,7 +147,7 @@ def targets(
 def match(
     strategy: StrategyOpt = "1",
     seed: Annotated[int, typer.Option(help="one seed, one match")] = 0,
-    minutes: Annotated[float, typer.Option(help="whole match (two halves)")] = 10.0,
+    minutes: Annotated[float, typer.Option(help="whole match (two halves), at most 60")] = 10.0,
     opponent: Annotated[str, typer.Option(help="the other team: role, random or stationary")] = "role",
     method: Method = "ours",
     selection: Selection = None,
@@ -163,11 +167,13 @@ def match(
     """A simulated match: the controller drives the left team against OPPONENT (thesis §5.4)."""
     from matchlab.cli.output import progress_bar
     from matchlab.services import control
-    from matchlab.sim.match import MatchConfig
+    from matchlab.services.control_match import ControlMatchParams
 
-    st = _strategy(strategy)
-    settings = _settings(method, selection, targets_, hysteresis, predict, aim, place=place, switch_zone=switch_zone)
-    cfg = MatchConfig(home="role", away=opponent, minutes=minutes, seed=seed).checked()
+    p = ControlMatchParams(strategy=strategy, seed=seed, minutes=minutes, opponent=opponent, method=method,
+                           selection=selection, targets=targets_, hysteresis=hysteresis, predict=predict, aim=aim,
+                           place=place, switch_zone=switch_zone, ball_play=ball_play, live=live)
+    st = _strategy(p.strategy)
+    settings, cfg = p.settings(), p.match_config()
     pub = None
     if live:
         from matchlab.live.publisher import service_publisher
@@ -179,7 +185,7 @@ def match(
         with progress_bar("simulating", enabled=not as_json) as update:
             cm = control.play(st, settings, cfg, progress=update,
                               live=pub.send if pub is not None and pub.connected else None,
-                              ball=control.ball_play_for(method, ball_play))
+                              ball=p.ball_settings())
     finally:
         if pub is not None:
             pub.close()

@@ -45,12 +45,11 @@ def run(
     from matchlab.lab.status import claim, release
     from matchlab.settings import get_settings
     from matchlab.robots.clock import RealClock
-    from matchlab.teams.spec import StrategySpec
 
     settings = get_settings()
     cfg = LabConfig(vision=vision, radio=radio, strategy=strategy, colour=colour, side=side, league=league,
                     robots=robots, vision_timeout_ms=vision_timeout_ms, scale=scale, flip=flip, record=record,
-                    realtime=realtime).checked()
+                    realtime=realtime)
     claim(settings.data_dir, owner="cli")
     left_behind = lab_sessions.store_left_behind(settings.data_dir, settings.resolved_database_url)
     sessions = []
@@ -65,7 +64,7 @@ def run(
     guard = Guardian(cfg)
     try:
         strategy = None
-        if StrategySpec.parse(cfg.strategy).kind == "stored":  # loaded here: the loop never opens the store
+        if cfg.strategy.kind == "stored":  # loaded here: the loop never opens the store
             from matchlab.services.control import load_strategy
             from matchlab.store.db import upgrade
 
@@ -131,14 +130,13 @@ def run(
 
 
 def _publisher(channel: str, cfg):
-    from matchlab.lab.brains import label
     from matchlab.live.meta import ChannelMeta
     from matchlab.live.publisher import service_publisher
     from matchlab.robots.league import league as league_named
 
     lg = league_named(cfg.league, cfg.robots)
     ids = tuple(range(lg.robots_per_team))
-    ours, theirs = f"{cfg.colour} ({label(cfg.strategy)})", "yellow" if cfg.colour == "blue" else "blue"
+    ours, theirs = f"{cfg.colour} ({cfg.strategy.label})", "yellow" if cfg.colour == "blue" else "blue"
     pub = service_publisher(channel, ChannelMeta(pitch=lg.pitch, team_names=(ours, theirs), player_ids=(ids, ids),
                                                  league=lg.name, frame_rate_hz=30.0), max_rate_hz=30.0)
     if pub.error:

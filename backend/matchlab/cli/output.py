@@ -12,6 +12,7 @@ from typing import NoReturn, TypeVar
 
 import numpy as np
 import typer
+from pydantic import ValidationError
 
 from matchlab.errors import MatchlabError
 
@@ -58,7 +59,8 @@ def fail(message: str, code: int = 2) -> NoReturn:
 
 def command(app: typer.Typer, fn: Callable, name: str | None = None) -> None:
     """Register ``fn`` on ``app`` so that a :class:`MatchlabError` it raises (a bad file, an unknown
-    concept, a missing job...) prints ``error: <message>`` and exits with code 2, not a traceback."""
+    concept, a missing job...) or a refused set of options prints ``error: <message>`` and exits
+    with code 2, not a traceback."""
 
     @functools.wraps(fn)
     def run(*args, **kwargs):
@@ -66,8 +68,16 @@ def command(app: typer.Typer, fn: Callable, name: str | None = None) -> None:
             return fn(*args, **kwargs)
         except MatchlabError as exc:
             fail(str(exc))
+        except ValidationError as exc:  # a use case's parameters (LabConfig, ControlMatchParams...) refused
+            fail(options_refused(exc))
 
     app.command(name)(run)
+
+
+def options_refused(exc: ValidationError) -> str:
+    """Each refused option named as the CLI spells it, with pydantic's reason."""
+    return "; ".join(f"--{'.'.join(map(str, e['loc'])).replace('_', '-')}: {e['msg'].removeprefix('Value error, ')}"
+                     if e["loc"] else e["msg"].removeprefix("Value error, ") for e in exc.errors())
 
 
 def progress(items: Iterable[T], label: str, *, enabled: bool = True, total: int | None = None) -> Iterator[T]:

@@ -6,87 +6,27 @@ from __future__ import annotations
 from pydantic import BaseModel, Field, field_validator, model_validator
 
 from matchlab.jobs.kinds import BASE_MEMORY_BYTES, Cost, JobKind, JobOutput, ParamRefused, register
-
-
-class ControlMatchParams(BaseModel):
-    strategy: str = Field("1", description="1-5 (thesis Table 5.1) or stored:ID (made from stored hubs)",
-                          json_schema_extra={"x-picker": "strategy"})  # the Jobs page lists GET /api/control/strategies
-    method: str = Field("ours", description="ours (exact + segments + hysteresis) or thesis (greedy + Delaunay)")
-    selection: str | None = Field(None, description="greedy or exact (overrides the method's)")
-    targets: str | None = Field(None, description="delaunay or segments (overrides the method's)")
-    hysteresis: bool | None = None
-    predict: float | None = Field(None, ge=0, le=1, description="s of ball prediction")
-    ball_play: bool | None = Field(None, description="goalkeeper, ball carrier and defender before the rebuild "
-                                                     "(default: on with ours, off with the thesis's methods)")
-    opponent: str = Field("role", description="role, random or stationary")
-    seed: int = Field(0, ge=0, le=2**32 - 1, description="random seed")
-    minutes: float = Field(10.0, gt=0, le=60, description="whole match, two halves")
-    live: str | None = Field(None, description="live channel name: the viewer shows the match and the overlay")
-
-    @field_validator("method")
-    @classmethod
-    def _method(cls, v: str) -> str:
-        from matchlab.services.control import METHODS
-
-        if v not in METHODS:
-            raise ValueError(f"unknown method {v!r}; expected one of {sorted(METHODS)}")
-        return v
-
-    @field_validator("opponent")
-    @classmethod
-    def _opponent(cls, v: str) -> str:
-        from matchlab.teams import TEAMS
-
-        if v.lower() not in TEAMS:
-            raise ValueError(f"unknown team {v!r}; expected one of {sorted(TEAMS)}")
-        return v.lower()
-
-    @field_validator("strategy")
-    @classmethod
-    def _strategy(cls, v: str) -> str:
-        text = str(v).strip()
-        if not (text in {"1", "2", "3", "4", "5"} or (text.startswith("stored:") and text[7:].isdigit() and len(text) <= 7 + 18)):
-            raise ValueError(f"unknown strategy {v!r}: 1-5 (thesis Table 5.1) or stored:ID")
-        return text
-
-    @model_validator(mode="after")
-    def _settings(self):
-        self.settings()  # an impossible override (an unknown selection, say) is a 422 now, not a failed job
-        return self
-
-    def settings(self):
-        from dataclasses import replace
-
-        from matchlab.errors import MatchlabError
-        from matchlab.services.control import METHODS
-
-        changes = {k: getattr(self, k) for k in ("selection", "targets", "hysteresis", "predict")
-                   if getattr(self, k) is not None}
-        try:
-            return replace(METHODS[self.method], **changes)
-        except MatchlabError as exc:
-            raise ValueError(str(exc)) from None
+from matchlab.services.control_match import MAX_CONTROL_MINUTES, ControlMatchParams
 
 
 def _run(ctx, p: ControlMatchParams) -> JobOutput:
     from matchlab.live.publisher import service_publisher
     from matchlab.services import control
-    from matchlab.sim.match import MatchConfig
 
     settings = p.settings()
-    if p.strategy.startswith("stored:"):
+    if p.strategy.kind == "stored":
         with ctx.session() as s:
             strategy = control.resolve_strategy(p.strategy, s)
     else:
         strategy = control.resolve_strategy(p.strategy)
-    cfg = MatchConfig(home="role", away=p.opponent, minutes=p.minutes, seed=p.seed)
+    cfg = p.match_config()
     pub = service_publisher(p.live, control.live_meta(strategy, cfg)) if p.live else None
     if pub is not None and pub.error:
         ctx.progress(0.0, pub.error)
     try:
         cm = control.play(strategy, settings, cfg, progress=lambda f: ctx.progress(0.95 * f, "simulating"),
                           live=pub.send if pub is not None and pub.connected else None,
-                          ball=control.ball_play_for(p.method, p.ball_play))
+                          ball=p.ball_settings())
     finally:
         if pub is not None:
             pub.close()
@@ -104,7 +44,7 @@ def _cost(p: ControlMatchParams, session, settings) -> Cost:
     from matchlab.jobs.sim import SIM_FRAME_BYTES, SIM_FRAME_S, SimRules, _check_frames
 
     frames = _check_frames(SimRules(minutes=p.minutes), settings)
-    if p.strategy.startswith("stored:"):
+    if p.strategy.kind == "stored":
         from matchlab.errors import MatchlabError
         from matchlab.services.control import resolve_strategy
 
@@ -129,7 +69,7 @@ class ControlTournamentParams(BaseModel):
                              min_length=1, max_length=12, description="1-5, stored:ID, role, random, stationary")
     versus: list[str] | None = Field(None, max_length=8, description="only each of teams (home) against each of these")
     seeds: int = Field(3, ge=1, le=100, description="matches per ordered pairing, seeds 0..K-1")
-    minutes: float = Field(10.0, gt=0, le=60)
+    minutes: float = Field(10.0, gt=0, le=MAX_CONTROL_MINUTES)
     method: str = Field("ours", description="ours (with ball play) or thesis")
 
     @field_validator("teams", "versus")

@@ -23,7 +23,7 @@ from matchlab.lab import LabError
 from matchlab.robots.team import Brain
 from matchlab.teams import make_brain as builtin_brain
 from matchlab.teams.controller import ControllerBrain
-from matchlab.teams.spec import StrategyError, StrategySpec
+from matchlab.teams.spec import StrategySpec
 
 BUILTIN = {
     "role": "the simulator's role-based team (thesis Listing 2.1)",
@@ -32,20 +32,10 @@ BUILTIN = {
 }
 
 
-def label(spec) -> str:
-    """How a team playing ``spec`` is named (the match record, the live channel): Table 5.1's
-    strategies by their thesis name."""
-    return StrategySpec.parse(spec).label
-
-
-def make_brain(spec, *, strategy: Strategy | None = None) -> Brain:
-    """The brain ``spec`` (a :class:`~matchlab.teams.spec.StrategySpec` or its text) names;
-    ``strategy`` the controller's, loaded by the application layer for ``stored:ID``
-    (``services.control.load_strategy``: the lab never opens the store)."""
-    try:
-        parsed = StrategySpec.parse(spec)
-    except StrategyError as exc:
-        raise LabError(str(exc)) from None
+def make_brain(spec: StrategySpec, *, strategy: Strategy | None = None) -> Brain:
+    """The brain ``spec`` names; ``strategy`` the controller's, loaded by the application layer
+    for ``stored:ID`` (``services.control.load_strategy``: the lab never opens the store)."""
+    parsed = spec
     if not parsed.controller:
         return builtin_brain(str(parsed))
     if strategy is None:

@@ -1,10 +1,12 @@
-"""A lab's settings in one validated object (the page's form, the CLI's options, the API's body)."""
+"""A lab session's settings in one validated value (the Lab page's body, the CLI's options)."""
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, replace
+from typing import Literal
 
-from matchlab.lab import LabError
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+from matchlab.errors import MatchlabError
 from matchlab.lab.brains import make_brain
 from matchlab.lab.endpoints import radio_endpoint, vision_endpoint
 from matchlab.lab.loop import LabLoop, LoopSettings
@@ -12,42 +14,52 @@ from matchlab.lab.radio import open_radio
 from matchlab.lab.vision import FieldTransform, VisionInput
 from matchlab.lab.watchdog import WatchdogSettings
 from matchlab.robots.league import league as league_named
-from matchlab.teams.spec import StrategyError, StrategySpec
+from matchlab.teams.spec import StrategySpec
 
 
-@dataclass(frozen=True)
-class LabConfig:
-    vision: str = "fira://224.0.0.1:10002"
-    radio: str = "fira://127.0.0.1:20011"
-    strategy: str = "formation"
-    colour: str = "blue"
-    side: str = "auto"
-    league: str = "mirosot"
-    robots: int | None = None
-    vision_timeout_ms: float = 100.0
-    operator_timeout_ms: float = 500.0
+class LabConfig(BaseModel):
+    """One lab session's settings, validated once where they come in (the Lab page's body, the
+    CLI's options) and handed on as this value: to the service, the loop's process, the record."""
+
+    model_config = ConfigDict(frozen=True)
+
+    vision: str = Field("fira://224.0.0.1:10002", max_length=300,
+                        description="fira://GROUP_OR_HOST:PORT, ssl://..., grsim://...; ?interface=ADDR for multicast")
+    radio: str = Field("fira://127.0.0.1:20011", max_length=300,
+                       description="serial:///dev/ttyUSB0?baud=115200, fira://HOST:PORT or grsim://HOST:PORT")
+    strategy: StrategySpec = Field("3", validate_default=True,
+                                   description="1-5 (Table 5.1), stored:ID, role, formation, stationary")
+    colour: Literal["blue", "yellow"] = "blue"
+    side: Literal["left", "right", "auto"] = "auto"
+    league: Literal["mirosot", "vss"] = "mirosot"
+    robots: int | None = Field(None, ge=1, le=5, description="robots a side (default: the league's)")
+    vision_timeout_ms: float = Field(100.0, ge=10, le=2000,
+                                     description="the watchdog stops the robots after this long without vision")
+    operator_timeout_ms: float = Field(500.0, ge=50, le=5000)
     # the field transform: vision units per metre ("auto": mm for SSL-Vision, m for FIRASim),
     # where vision's origin lies (m) and whether its +x points at the other goal
-    scale: float | None = None
-    origin_x: float = 0.0
-    origin_y: float = 0.0
+    scale: float | None = Field(None, gt=0, le=10, description="metres per vision unit; default mm for SSL, m for FIRASim")
+    origin_x: float = Field(0.0, ge=-50, le=50)
+    origin_y: float = Field(0.0, ge=-50, le=50)
     flip: bool = False
     record: bool = True
-    realtime: bool = False  # run the loop's process under SCHED_FIFO where the OS allows it
+    realtime: bool = Field(False, description="SCHED_FIFO for the loop's process where the OS allows it")
 
-    def checked(self) -> "LabConfig":
-        vision_endpoint(self.vision)
-        radio_endpoint(self.radio)
-        league_named(self.league, self.robots)
-        try:
-            StrategySpec.parse(self.strategy)
-        except StrategyError as exc:
-            raise LabError(str(exc)) from None
-        self.loop_settings()
-        if self.scale is not None and not 0 < self.scale <= 10:
-            raise LabError("scale (metres per vision unit) must be in (0, 10]")
-        if not 50 <= self.operator_timeout_ms <= 5000:
-            raise LabError("the operator timeout must be 50-5000 ms")
+    @field_validator("vision")
+    @classmethod
+    def _vision(cls, v: str) -> str:
+        _refused(vision_endpoint, v)
+        return v
+
+    @field_validator("radio")
+    @classmethod
+    def _radio(cls, v: str) -> str:
+        _refused(radio_endpoint, v)
+        return v
+
+    @model_validator(mode="after")
+    def _loop(self) -> "LabConfig":
+        _refused(self.loop_settings)
         return self
 
     def loop_settings(self) -> LoopSettings:
@@ -61,18 +73,22 @@ class LabConfig:
         return FieldTransform(scale=scale, origin=(self.origin_x, self.origin_y), flip=self.flip)
 
     def to_dict(self) -> dict:
-        return asdict(self)
+        """As JSON has it (the strategy as its text): the status, the stored session's metadata."""
+        return self.model_dump(mode="json")
 
-    @classmethod
-    def from_dict(cls, d: dict) -> "LabConfig":
-        known = set(cls.__dataclass_fields__)
-        return replace(cls(), **{k: v for k, v in d.items() if k in known})
+
+def _refused(check, *args) -> None:
+    """``check(*args)``; its refusal as the ValueError pydantic reports as the field's."""
+    try:
+        check(*args)
+    except MatchlabError as exc:
+        raise ValueError(str(exc)) from None
 
 
 def open_loop(config: LabConfig, *, clock, strategy=None, **hooks) -> LabLoop:
     """Sockets, radio and brain for ``config``, and the loop that owns them (idle); ``strategy``
     the controller's strategy when ``config.strategy`` is ``stored:ID`` (loaded by the caller)."""
-    cfg = config.checked()
+    cfg = config
     settings = cfg.loop_settings()
     lg = league_named(cfg.league, cfg.robots)
     brain = make_brain(cfg.strategy, strategy=strategy)

@@ -118,15 +118,13 @@ GUARD_HOLD_S = 3.0  # how long an orphaned guardian keeps sending zeros before i
 READY_S = 20.0  # the guardian's start (an interpreter, numpy, the codecs) on a loaded machine
 
 
-def _guard(config: dict, conn) -> None:
+def _guard(config, conn) -> None:
     """The guardian's process: waits on the pipe to ``lab run``; end of file without "done" means
     that process died (``kill -9``): zeros, repeated for :data:`GUARD_HOLD_S`, then exit."""
     import signal
 
-    from matchlab.lab.config import LabConfig
-
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is for `lab run`, which stops by itself
-    sender = StopSender(LabConfig.from_dict(config))
+    sender = StopSender(config)  # the LabConfig value, pickled: not parsed again
     try:
         try:
             conn.send("ready")
@@ -149,7 +147,7 @@ class Guardian:
 
         ctx = mp.get_context("spawn")
         self.conn, child = ctx.Pipe()
-        self.proc = ctx.Process(target=_guard, args=(config.to_dict(), child), name="matchlab-lab-guard", daemon=False)
+        self.proc = ctx.Process(target=_guard, args=(config, child), name="matchlab-lab-guard", daemon=False)
         self.proc.start()
         child.close()
 

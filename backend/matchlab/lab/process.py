@@ -171,7 +171,7 @@ def run_loop(loop: LabLoop, *, conn=None, urgent=None, should_stop: Callable[[],
             write_status(data_dir, loop.status(), owner=owner)
 
 
-def _child(config: dict, conn, urgent, data_dir: str, database_url: str, strategy: dict | None = None) -> None:
+def _child(cfg: LabConfig, conn, urgent, data_dir: str, database_url: str, strategy: dict | None = None) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C goes to the service, which closes us
     stop = threading.Event()
     signal.signal(signal.SIGTERM, lambda *_: stop.set())
@@ -184,7 +184,6 @@ def _child(config: dict, conn, urgent, data_dir: str, database_url: str, strateg
             except (OSError, EOFError, BrokenPipeError):
                 stop.set()
 
-    cfg = LabConfig.from_dict(config)
     try:
         claim(Path(data_dir), owner="service")
         loop = _open(cfg, send, data_dir, strategy)
@@ -232,7 +231,7 @@ class LabProcess:
 
     def __init__(self, config: LabConfig, *, data_dir: Path, database_url: str,
                  on_message: Callable[[str, object], None], open_timeout: float = 15.0, strategy=None):
-        self.config = config.checked()
+        self.config = config
         self.failsafe = StopSender(self.config)  # before the child: the stop must not wait for a socket
         ctx = mp.get_context("spawn")  # a clean interpreter: no threads or sockets of the service
         self.conn, child_conn = ctx.Pipe()
@@ -249,8 +248,9 @@ class LabProcess:
         self._urgent_lock = threading.Lock()
         self._opened = threading.Event()
         self._error: str | None = None
-        # a stored strategy travels loaded (the application layer read it): the child never opens the store
-        self.proc = ctx.Process(target=_child, args=(config.to_dict(), child_conn, child_urgent, str(data_dir),
+        # the settings travel as the value they are (pickled, not parsed again); a stored strategy
+        # travels loaded (the application layer read it): the child never opens the store
+        self.proc = ctx.Process(target=_child, args=(config, child_conn, child_urgent, str(data_dir),
                                                      database_url, None if strategy is None else strategy.to_dict()),
                                 name="matchlab-lab", daemon=True)
         self.proc.start()
@@ -389,7 +389,7 @@ class LabProcess:
 def emergency_stop(config: LabConfig, repeats: int = 5) -> None:
     """Zero wheel commands from this process, ``repeats`` times a frame apart, for when the loop's
     process cannot send them."""
-    sender = StopSender(config.checked())
+    sender = StopSender(config)
     try:
         for _ in range(repeats):
             sender.stop()

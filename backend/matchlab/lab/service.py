@@ -13,7 +13,6 @@ from pathlib import Path
 
 from matchlab.errors import ConflictError, MatchlabError
 from matchlab.lab import LabError
-from matchlab.lab.brains import label
 from matchlab.lab.config import LabConfig
 from matchlab.lab.process import LabProcess
 from matchlab.live import ChannelClosed, ChannelMeta, Hub
@@ -114,7 +113,7 @@ class LabService:
         with self._lock:
             if self.open:
                 raise ConflictError("a lab is already open: close it first")
-            cfg = config.checked()
+            cfg = config
             strategy = self._stored_strategy(cfg)  # before the child starts: a bad one is refused here
             if self.proc is not None:  # a faulted lab: its stop repeats until now, and its radio is freed
                 self.proc.close()
@@ -129,21 +128,20 @@ class LabService:
     def _stored_strategy(self, cfg: LabConfig):
         """The strategy a ``stored:ID`` spec names, from the database (None for any other spec)."""
         from matchlab.services.control import load_strategy
-        from matchlab.teams.spec import StrategySpec
 
-        if StrategySpec.parse(cfg.strategy).kind != "stored":
+        if cfg.strategy.kind != "stored":
             return None
         try:
             return load_strategy(self.database_url, cfg.strategy)
         except MatchlabError as exc:
-            raise LabError(f"strategy {cfg.strategy!r}: {exc}") from None
+            raise LabError(f"strategy {str(cfg.strategy)!r}: {exc}") from None
 
     def _open_channel(self, cfg: LabConfig, side: str) -> None:
         if self.hub is None:
             return
         lg = league_named(cfg.league, cfg.robots)
         ids = tuple(range(lg.robots_per_team))
-        ours = f"{cfg.colour} ({label(cfg.strategy)})"
+        ours = f"{cfg.colour} ({cfg.strategy.label})"
         theirs = "yellow" if cfg.colour == "blue" else "blue"
         try:
             self.hub.close(CHANNEL)  # a channel of that name left by someone else

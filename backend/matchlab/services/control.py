@@ -29,6 +29,7 @@ from matchlab.services import simulation
 from matchlab.sim.match import MatchConfig
 from matchlab.teams import BrainTeam
 from matchlab.teams.controller import ControllerBrain
+from matchlab.teams.spec import StrategySpec
 
 TRACK_KIND = "control-track"
 # "thesis": Listing 5.4 as worded (a variable counts as overvalued once over its maximum);
@@ -326,45 +327,37 @@ def list_strategies(session) -> list[dict]:
     return out
 
 
-def resolve_strategy(spec, session=None) -> Strategy:
-    """A controller's strategy: ``spec`` (a :class:`~matchlab.teams.spec.StrategySpec` or its
-    text) ``1``..``5`` (Table 5.1) or ``stored:ID`` (needs a session)."""
+def resolve_strategy(spec: StrategySpec, session=None) -> Strategy:
+    """A controller's strategy: ``spec`` a built-in one (Table 5.1) or ``stored:ID`` (needs a
+    session)."""
     import json
 
     from matchlab.control import builtin
     from matchlab.errors import AnalysisError
     from matchlab.store.artifacts import get_artifact_by_id
-    from matchlab.teams.spec import StrategyError, StrategySpec
 
-    try:
-        parsed = StrategySpec.parse(spec)
-    except StrategyError:
-        parsed = None
-    if parsed is None or not parsed.controller:
-        raise AnalysisError(f"unknown strategy {str(spec).strip()!r}: a built-in number 1-5 (thesis Table 5.1) or "
+    if not spec.controller:
+        raise AnalysisError(f"strategy {spec} is not the controller's: a built-in number 1-5 (thesis Table 5.1) or "
                             f"stored:ID")
-    if parsed.kind == "builtin":
-        return builtin(parsed.number)
+    if spec.kind == "builtin":
+        return builtin(spec.number)
     if session is None:
         raise AnalysisError("a stored strategy needs the database")
-    row = get_artifact_by_id(session, STRATEGY_KIND, parsed.id)
+    row = get_artifact_by_id(session, STRATEGY_KIND, spec.id)
     if row is None:
-        raise NotFoundError(f"strategy {parsed} not found")
+        raise NotFoundError(f"strategy {spec} not found")
     return Strategy.from_dict(json.loads(row.payload))
 
 
-def load_strategy(database_url: str, spec) -> Strategy:
+def load_strategy(database_url: str, spec: StrategySpec) -> Strategy:
     """:func:`resolve_strategy` in a read transaction of its own, opened only for a stored one
     (the lab's owners load a strategy before the loop starts: the loop never opens the store)."""
-    from matchlab.teams.spec import StrategySpec
-
-    parsed = StrategySpec.parse(spec)
-    if parsed.kind != "stored":
-        return resolve_strategy(parsed)
+    if spec.kind != "stored":
+        return resolve_strategy(spec)
     from matchlab.store.db import read_scope
 
     with read_scope(database_url) as session:  # a read: no write lock while a lab opens
-        return resolve_strategy(parsed, session)
+        return resolve_strategy(spec, session)
 
 
 def strategy_choices(database_url: str) -> list[dict]:

@@ -38,6 +38,8 @@ class StrategySpec:
         spaces ignored); anything else is a :class:`StrategyError` saying what is expected."""
         if isinstance(text, StrategySpec):
             return text
+        if len(str(text)) > 40:
+            raise StrategyError("a strategy is at most 40 characters")
         t = str(text).strip().lower()
         if t.isdigit() and int(t) in BUILTIN_NUMBERS:
             return cls("builtin", number=int(t))
@@ -66,3 +68,13 @@ class StrategySpec:
         if self.kind == "stored":
             return f"stored:{self.id}"
         return self.name or self.kind
+
+    @classmethod
+    def __get_pydantic_core_schema__(cls, _source, _handler):
+        """A pydantic field of this type takes the text (or a spec) and parses it once; it is
+        written back as its text. A bad one is the field's validation error."""
+        from pydantic_core import core_schema as cs
+
+        return cs.no_info_plain_validator_function(
+            cls.parse, json_schema_input_schema=cs.str_schema(max_length=40),
+            serialization=cs.plain_serializer_function_ser_schema(str, return_schema=cs.str_schema()))

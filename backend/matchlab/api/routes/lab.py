@@ -50,26 +50,6 @@ def stop_lab(app: FastAPI) -> None:
         svc.shutdown()
 
 
-class LabConfigIn(BaseModel):
-    vision: str = Field("fira://224.0.0.1:10002", max_length=300,
-                        description="fira://GROUP_OR_HOST:PORT, ssl://..., grsim://...; ?interface=ADDR for multicast")
-    radio: str = Field("fira://127.0.0.1:20011", max_length=300,
-                       description="serial:///dev/ttyUSB0?baud=115200, fira://HOST:PORT or grsim://HOST:PORT")
-    strategy: str = Field("3", max_length=40, description="1-5 (Table 5.1), stored:ID, role, formation, stationary")
-    colour: Literal["blue", "yellow"] = "blue"
-    side: Literal["left", "right", "auto"] = "auto"
-    league: Literal["mirosot", "vss"] = "mirosot"
-    robots: int | None = Field(None, ge=1, le=5)
-    vision_timeout_ms: float = Field(100.0, ge=10, le=2000)
-    operator_timeout_ms: float = Field(500.0, ge=50, le=5000)
-    scale: float | None = Field(None, gt=0, le=10, description="metres per vision unit; default mm for SSL, m for FIRASim")
-    origin_x: float = Field(0.0, ge=-50, le=50)
-    origin_y: float = Field(0.0, ge=-50, le=50)
-    flip: bool = False
-    record: bool = True
-    realtime: bool = Field(False, description="SCHED_FIFO for the loop's process where the OS allows it")
-
-
 class StopIn(BaseModel):
     reason: str = Field("", max_length=200)
 
@@ -190,9 +170,8 @@ def lab_options(request: Request):
 @router.post("/api/lab/open", status_code=status.HTTP_201_CREATED, response_model=LabStatusOut,
              responses={401: {"description": "needs the admin token"}, 409: {"description": "a lab is open"},
                         422: {"description": "a setting that cannot work"}})
-async def open_lab(body: LabConfigIn, request: Request, _: TokenDep):
-    cfg = LabConfig(**body.model_dump())
-    return await asyncio.to_thread(lab_service(request).open_lab, cfg)
+async def open_lab(body: LabConfig, request: Request, _: TokenDep):
+    return await asyncio.to_thread(lab_service(request).open_lab, body)
 
 
 def _command(request: Request, cmd: str, **args) -> dict:
