@@ -3,6 +3,7 @@ concept over stored matches, and the multilevel comparison of the eight plays (�
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Annotated
 
 from pydantic import AfterValidator, BaseModel, Field
@@ -10,6 +11,7 @@ from pydantic import AfterValidator, BaseModel, Field
 from matchlab.concepts.measure.primitives import get_concept
 from matchlab.errors import AnalysisError, NotFoundError
 from matchlab.jobs.kinds import BASE_MEMORY_BYTES, Cost, JobKind, JobOutput, ParamRefused, register
+from matchlab.services.abstraction import AbstractionSettings
 from matchlab.store import matches as match_store
 
 
@@ -41,36 +43,42 @@ def _concept_choices(schema: dict) -> None:
 ConceptName = Annotated[str, AfterValidator(_concept_name), Field(json_schema_extra=_concept_choices)]
 
 
+_RUN = AbstractionSettings()  # a run's defaults (the thesis's, §4.3.2-§4.3.4, §4.7) are the settings'
+
+
 class AbstractParams(BaseModel):
-    concept: ConceptName = Field("PASS", description="PASS, WINNING STRATEGY, IN HOME, IN AWAY, IN POSSESSION, "
-                                             "OUT OF POSSESSION, IHIP, IAIP, IHOP or IAOP")
+    """The job's (and ``POST /api/analyses``'s) part of :class:`AbstractionSettings`, with the
+    corpus; what is not here keeps the settings' default."""
+
+    concept: ConceptName = Field(_RUN.concept, description="PASS, WINNING STRATEGY, IN HOME, IN AWAY, IN POSSESSION, "
+                                                           "OUT OF POSSESSION, IHIP, IAIP, IHOP or IAOP")
     match_ids: Corpus = Field(description="the corpus: stored matches")
-    desirable: str | None = Field(None, description="criterion over the outcome columns, e.g. 'goal_difference > 0'")
-    undesirable: str | None = None
-    compare_with: ConceptName | None = Field(None, description="classify against this bipolar opposite concept (§4.6)")
-    common_tolerance: float = Field(0.05, gt=0, lt=1)
-    min_broadness: float = Field(0.2, ge=0, le=1)
-    top: int = Field(20, ge=1, le=200)
-    closed_min_support: float | None = Field(None, gt=0, description="list maximal hubs with at least this support")
-    n_train: int = Field(25, ge=2)
-    seed: int = Field(0, ge=0, le=2**32 - 1, description="random seed")
-    validation_samples: int = Field(1, ge=1, le=100, description="training samples (seeds seed, seed+1, ...) "
-                                                                 "the held-out accuracies are measured on")
-    include_outcome_variables: bool = False
-    ranked_time_budget_s: float | None = Field(60.0, gt=0, le=6 * 3600, description=(
+    desirable: str | None = Field(_RUN.desirable, description="criterion over the outcome columns, e.g. "
+                                                              "'goal_difference > 0'")
+    undesirable: str | None = _RUN.undesirable
+    compare_with: ConceptName | None = Field(_RUN.compare_with, description="classify against this bipolar "
+                                                                            "opposite concept (§4.6)")
+    common_tolerance: float = Field(_RUN.common_tolerance, gt=0, lt=1)
+    min_broadness: float = Field(_RUN.min_broadness, ge=0, le=1)
+    top: int = Field(_RUN.top, ge=1, le=200)
+    closed_min_support: float | None = Field(_RUN.closed_min_support, gt=0,
+                                             description="list maximal hubs with at least this support")
+    n_train: int = Field(_RUN.n_train, ge=2)
+    seed: int = Field(_RUN.seed, ge=0, le=2**32 - 1, description="random seed")
+    validation_samples: int = Field(_RUN.validation_samples, ge=1, le=100, description=(
+        "training samples (seeds seed, seed+1, ...) the held-out accuracies are measured on"))
+    include_outcome_variables: bool = _RUN.include_outcome_variables
+    ranked_time_budget_s: float | None = Field(_RUN.ranked_time_budget_s, gt=0, le=6 * 3600, description=(
         "seconds after which each ranked hub search returns the best hubs found so far, marked as not proven "
         "exact (null: no limit; the shared logs need well under a second)"))
-    min_test: int = Field(30, ge=1, description="smallest test half (primitives per class) the nested held-out "
-                                                "accuracy is given for")
+    min_test: int = Field(_RUN.min_test, ge=1, description="smallest test half (primitives per class) the nested "
+                                                           "held-out accuracy is given for")
 
-    def settings(self):
-        from matchlab.services.abstraction import AbstractionSettings
-
-        d = self.model_dump()
-        d.pop("match_ids")
+    def settings(self) -> AbstractionSettings:
+        d = self.model_dump(exclude={"match_ids"})
         if d["closed_min_support"] is not None and d["closed_min_support"] >= 1:
-            d["closed_min_support"] = int(d["closed_min_support"])
-        return AbstractionSettings(**d)
+            d["closed_min_support"] = int(d["closed_min_support"])  # >= 1: a number of primitives
+        return replace(_RUN, **d)
 
 
 class MultilevelParams(BaseModel):

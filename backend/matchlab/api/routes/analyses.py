@@ -15,6 +15,7 @@ from matchlab.api.deps import Offset, SessionDep, SettingsDep, TokenDep, WriteSe
 from matchlab.api.jobs import ClientDep, queue_job
 from matchlab.api.schemas import ValidationOut
 from matchlab.concepts.mining.hubs import thin_evidence
+from matchlab.jobs.analysis import AbstractParams
 from matchlab.store import analyses
 from matchlab.store.models import AnalysisRunRow
 
@@ -92,9 +93,9 @@ def list_runs(session: SessionDep, concept: str | None = None,
 
 
 @router.post("", status_code=status.HTTP_201_CREATED, responses={422: {"description": "invalid parameters"}})
-def start_run(body: dict, settings: SettingsDep, client: ClientDep):
-    """Queue an ``abstract`` job with these parameters (see GET /api/jobs/kinds); returns the job."""
-    return queue_job(settings, "abstract", body, client=client)
+def start_run(body: AbstractParams, settings: SettingsDep, client: ClientDep):
+    """Queue an ``abstract`` job with these parameters (the job's own model); returns the job."""
+    return queue_job(settings, "abstract", body.model_dump(mode="json"), client=client)
 
 
 @router.get("/{run_id}", response_model=RunDetail)
