@@ -1,21 +1,23 @@
-"""The C twins of the selection (``matchlab/control/_selection.c``) return what their numpy
-references return, state for state, on random cases -- capped levels included; the point
-classification (``_segments.c``) returns the same bits."""
+"""The C kernels of the selection (``matchlab/control/_selection.c``) return what their numpy
+oracles (``oracles.py``) return, state for state, on random cases -- capped levels included;
+the point classification (``_segments.c``) returns the same bits. Their facades refuse a bad
+argument by name."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+import oracles
 from control_frames import random_frames
 
 from matchlab.concepts.catalogue.shapes import ConvexPolygon, Disc
-from matchlab.control import builtin, placement, segmentation, selection
+from matchlab.control import builtin, placement, segmentation, selection, selection_kernel
+from matchlab.native import KernelArgumentError
 from matchlab.control.actions import (SegmentSettings, classify, classify_numpy, probe_points, probe_points_numpy,
                                       segment_actions)
 from matchlab.control.segmentation import PitchModel, pitch_model
 from matchlab.model.pitch import MIROSOT_PITCH
 
-pytestmark = pytest.mark.skipif(selection._kernel is None, reason="the C kernel matchlab.control._selection is not built")
 
 
 def _case(rng):
@@ -36,7 +38,7 @@ def test_branch_kernel_equals_numpy(seed):
         best_met = int(rng.choice([len(lo), int(rng.integers(-1, len(lo) + 1))]))
         best_dist = float(rng.choice([np.inf, rng.random() * 2 * n]))
         max_states = int(rng.choice([200_000, int(rng.integers(1, 30))]))
-        (c1, p1), done1 = selection._branch_numpy(sig, cap, n, lo, hi, values, best_met, best_dist, max_states)
+        (c1, p1), done1 = oracles.branch(sig, cap, n, lo, hi, values, best_met, best_dist, max_states)
         (c2, p2), done2 = selection._branch(sig, cap, n, lo, hi, values, best_met, best_dist, max_states)
         assert done1 == done2
         capped += not done1
@@ -55,13 +57,24 @@ def test_greedy_and_improve_kernels_equal_numpy(seed):
         full = bool(rng.integers(2))
         E = sig.astype(np.int64)
         m = int(rng.integers(0, 7))
-        assert selection.greedy(E, lo, hi, m, full).tolist() == selection._greedy_numpy(E, lo, hi, m, full).tolist()
+        assert selection.greedy(E, lo, hi, m, full).tolist() == oracles.greedy(E, lo, hi, m, full).tolist()
         cap = rng.integers(1, n + 1, len(sig)).astype(np.int64)
         placed = np.sort(rng.integers(0, len(sig), n))
         a = selection.improve(sig, cap, placed, lo, hi, values)
-        assert a.tolist() == selection._improve_numpy(sig, cap, placed, lo, hi, values).tolist()
+        assert a.tolist() == oracles.improve(sig, cap, placed, lo, hi, values, 20).tolist()
         moved += a.tolist() != placed.tolist()
     assert moved > 50
+
+
+def test_selection_facade_names_the_argument_it_refuses():
+    sig = np.ones((4, 3), dtype=np.int16)
+    lo, hi = np.zeros(3, dtype=np.int16), np.ones(3, dtype=np.int16)
+    with pytest.raises(KernelArgumentError, match=r"_selection.branch: cap has S = 5 along axis 0, but sig has S = 4"):
+        selection_kernel.branch(sig, np.ones(5, dtype=np.int64), 2, lo, hi, np.zeros(3), 3, np.inf, 100)
+    with pytest.raises(KernelArgumentError, match=r"_selection.improve: placed must be int64 .*not float64"):
+        selection_kernel.improve(sig, np.ones(4, dtype=np.int64), np.array([0.5, 1.0]), lo, hi, np.zeros(3), 5)
+    with pytest.raises(KernelArgumentError, match=r"_selection.greedy: effect must have shape \(A, R\), not \(4,\)"):
+        selection_kernel.greedy(np.ones(4, dtype=np.int64), lo, hi, 2, False)
 
 
 def test_placement_kernel_equals_numpy(monkeypatch):
@@ -78,7 +91,7 @@ def test_placement_kernel_equals_numpy(monkeypatch):
             soft, lo, hi, aim = (lo[-k:], hi[-k:]), lo[:-k], hi[:-k], aim[:-k]
         a = placement.cheapest(sig, cost, lo, hi, aim, 0.3, soft=soft, soft_weight=0.5, max_states=max_states)
         with monkeypatch.context() as m:
-            m.setattr(placement, "_kernel", None)
+            m.setattr(selection_kernel, "cheapest", oracles.cheapest)
             b = placement.cheapest(sig, cost, lo, hi, aim, 0.3, soft=soft, soft_weight=0.5, max_states=max_states)
         assert (a is None) == (b is None)
         if a is not None:
@@ -262,6 +275,8 @@ def test_controller_decides_the_same_without_its_c_kernels(monkeypatch):
         return out
 
     with_c = run()
-    for mod in (segmentation, actions, placement, selection):
+    for mod in (segmentation, actions):
         monkeypatch.setattr(mod, "_kernel", None)
+    for name in ("greedy", "branch", "improve", "cheapest"):
+        monkeypatch.setattr(selection_kernel, name, getattr(oracles, name))
     assert run() == with_c

@@ -19,8 +19,9 @@ one it breaks costs ``soft_weight``; they never rule a placement out.
 Where every placement breaks some requirement, it returns None and the controller falls back
 on :func:`matchlab.control.selection.exact` (most requirements met first).
 
-The levels run in C (``_selection.c``'s ``cheapest``) when it is built, :func:`_levels` otherwise:
-the same states in the same order (``tests/control/test_kernels.py``).
+The levels run in C (``_selection.c``'s ``cheapest`` through
+:mod:`matchlab.control.selection_kernel`); its numpy oracle, the same states in the same order,
+is in ``tests/control/oracles.py``.
 """
 
 from __future__ import annotations
@@ -29,10 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-try:  # pragma: no cover - which branch runs depends on the build
-    from matchlab.control import _selection as _kernel
-except ImportError:  # pragma: no cover
-    _kernel = None
+from matchlab.control import selection_kernel as kernel
 
 
 @dataclass(frozen=True)
@@ -79,85 +77,8 @@ def cheapest(signatures: np.ndarray, cost: np.ndarray, lo: np.ndarray, hi: np.nd
     top = hi.copy()
     if soft is not None:
         top[R:] = np.where(soft_hi < n, soft_hi + 1, soft_lo)
-    if sig.shape[1] != len(lo):
-        raise ValueError(f"signatures have {sig.shape[1]} columns for {len(lo)} requirements")
-    bits = max(1, int(n).bit_length())
-    width = sig.shape[1]
-    if _kernel is not None:  # the steps of the numpy branch below, each in C: the same arrays
-        lo, hi = np.ascontiguousarray(lo), np.ascontiguousarray(hi)
-        ready = _kernel.usable(np.ascontiguousarray(sig), S, width, np.ascontiguousarray(cost), n, lo, hi)
-        if ready is None:
-            return None
-        _check_width(width, bits, n)
-        cols_b, sig_b, cost_b, reach_b = ready
-        cols = np.frombuffer(cols_b, dtype=np.int64)
-        got = _kernel.cheapest(sig_b, len(cols), width, cost_b, n, lo, hi, reach_b, np.ascontiguousarray(top), bits,
-                               int(max_states))
-        if got is None:
-            return None
-        counts_b, total_b, path_b, k = got
-        best, dist = _kernel.pick(counts_b, total_b, k, width, R, np.ascontiguousarray(aim, dtype=np.float64),
-                                  float(weight), b"" if soft_lo is None else np.ascontiguousarray(soft_lo),
-                                  b"" if soft_hi is None else np.ascontiguousarray(soft_hi), float(soft_weight))
-        counts = np.frombuffer(counts_b, dtype=np.int16).reshape(k, width)
-        path = np.frombuffer(path_b, dtype=np.int64).reshape(k, n)
-        total = np.frombuffer(total_b, dtype=np.float64)
-        return Placement(cols[path[best]], counts[best, :R].astype(np.int64), float(total[best]), dist)
-    # a segment that breaks a requirement by itself (a robot where none may stand, or outside a
-    # region that must hold every robot) is never used
-    ok = ((sig <= np.minimum(hi, 1)) & (sig >= (lo >= n))).all(axis=1)
-    cols = np.flatnonzero(ok)
-    if not len(cols):
+    got = kernel.cheapest(sig, cost, lo, hi, top, aim, weight, soft_lo, soft_hi, soft_weight, max_states)
+    if got is None:
         return None
-    _check_width(width, bits, n)
-    sig, cost = sig[cols], cost[:, cols]
-    reach = sig.max(axis=0)  # what one more robot can add to each count
-    found = _levels(sig, cost, lo, hi, reach, top, bits, max_states)
-    if found is None:
-        return None
-    counts, total, path = found
-    gap = np.abs(counts[:, :R] - np.asarray(aim, dtype=np.float64))
-    dist = np.zeros(len(counts))
-    for j in range(R):  # in column order, as the kernel's twin would (ties fall alike)
-        dist += gap[:, j]
-    score = total + weight * dist
-    if soft_lo is not None:
-        later = counts[:, R:]
-        score = score + soft_weight * ((later < soft_lo) | (later > soft_hi)).sum(axis=1)
-    best = int(np.argmin(score))
-    return Placement(cols[path[best]], counts[best, :R].astype(np.int64), float(total[best]), float(dist[best]))
-
-
-def _check_width(width: int, bits: int, n: int) -> None:
-    if width * bits > 62:
-        raise ValueError(f"{width} variables of {n} robots do not pack into 62 bits")
-
-
-def _levels(sig, cost, lo, hi, reach, top, bits, max_states):
-    """The levels of the programme in numpy (the reference of ``_selection.c``'s ``cheapest``):
-    the last level's (K, W) counts, (K,) least totals and (K, n) paths, or None."""
-    n = cost.shape[0]
-    width = sig.shape[1]
-    shift = (np.arange(width, dtype=np.int64) * bits)
-    counts = np.zeros((1, width), dtype=np.int16)
-    total = np.zeros(1)
-    path = np.zeros((1, 0), dtype=np.int64)
-    finite = np.isfinite(cost)
-    for r in range(n):
-        left = n - r - 1
-        c = counts[:, None, :] + sig[None, :, :]  # (K, S, R)
-        fine = (c <= hi).all(axis=2) & (c + left * reach >= lo).all(axis=2) & finite[r][None, :]
-        k, s = np.nonzero(fine)
-        if not len(k):
-            return None
-        c = np.minimum(c[k, s], top)
-        t = total[k] + cost[r, s]
-        key = (c.astype(np.int64) << shift).sum(axis=1)
-        order = np.lexsort((t, key))
-        key = key[order]
-        first = order[np.r_[True, key[1:] != key[:-1]]]  # the cheapest way to each count vector
-        if len(first) > max_states:
-            first = first[np.argsort(t[first], kind="stable")[:max_states]]
-        counts, total = c[first], t[first]
-        path = np.concatenate([path[k[first]], s[first, None]], axis=1)
-    return counts, total, path
+    segment, counts, total, distance = got
+    return Placement(segment, counts, total, distance)

@@ -17,9 +17,10 @@ representative"). It is a dynamic programme over the segments whose states are t
 (robots placed, count vector) pairs, packed into one integer each, so the search is exhaustive
 yet visits each distinct count vector once: tens of segments and 5 robots give a few thousand
 states. The ``top`` best distinct count vectors are returned with one way of reaching each, for
-the assignment to break the remaining ties by movement. The branch and bound has a C twin
-(``_selection.c``, the same states in the same order) used when it is built: the per-frame
-budget is a couple of milliseconds and the numpy version spends most of one in array overhead.
+the assignment to break the remaining ties by movement. The branch and bound, the greedy and
+the local search run in C (``_selection.c`` through :mod:`matchlab.control.selection_kernel`):
+the per-frame budget is a couple of milliseconds and numpy spends most of one in array
+overhead. Their numpy oracles (the same states in the same order) are in ``tests/control``.
 """
 
 from __future__ import annotations
@@ -28,10 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-try:  # pragma: no cover - which branch runs depends on the build
-    from matchlab.control import _selection as _kernel
-except ImportError:  # pragma: no cover
-    _kernel = None
+from matchlab.control import selection_kernel as kernel
 
 
 def greedy(effect: np.ndarray, lo: np.ndarray, hi: np.ndarray, n: int, full: bool = False) -> np.ndarray:
@@ -39,49 +37,7 @@ def greedy(effect: np.ndarray, lo: np.ndarray, hi: np.ndarray, n: int, full: boo
 
     ``full``: count a variable at its maximum as overvalued too (one more robot would exceed
     it) -- a reading of lines 7 and 11 the listing's words do not give, kept to compare."""
-    if _kernel is None:
-        return _greedy_numpy(effect, lo, hi, n, full)
-    E = np.ascontiguousarray(effect, dtype=np.int64)
-    A, R = E.shape
-    taken = _kernel.greedy(E, A, R, np.ascontiguousarray(lo, dtype=np.int64), np.ascontiguousarray(hi, dtype=np.int64),
-                           int(max(n, 0)), bool(full))
-    return np.frombuffer(taken, dtype=np.int64).copy()
-
-
-def _greedy_numpy(effect: np.ndarray, lo: np.ndarray, hi: np.ndarray, n: int, full: bool = False) -> np.ndarray:
-    """:func:`greedy` in numpy (the reference of ``_selection.c``)."""
-    E = np.asarray(effect, dtype=np.int64)
-    A = E.shape[0]
-    alive = np.ones(A, dtype=bool)
-    temp = np.zeros(E.shape[1], dtype=np.int64)
-    taken = []
-    for _ in range(min(n, A)):
-        over = temp >= hi if full else temp > hi
-        under = temp < lo
-        n_over = E[:, over].sum(axis=1)
-        n_under = E[:, under].sum(axis=1)
-        best = _scan(n_over, n_under, alive)
-        taken.append(best)
-        alive[best] = False
-        temp += E[best]
-    return np.asarray(taken, dtype=np.int64)
-
-
-def _scan(n_over: np.ndarray, n_under: np.ndarray, alive: np.ndarray) -> int:
-    """Lines 9-24 of Listing 5.4 on the alive actions, in order. An action replaces the best so
-    far exactly when it touches no more overvalued and no fewer undervalued variables and
-    differs in one of the two (criteria 1-3), so the scan is a chain of such replacements:
-    jump to the first later action that improves on the current best, until none does."""
-    idx = np.flatnonzero(alive)
-    o, u = n_over[idx], n_under[idx]
-    pos = 0
-    while True:
-        later = slice(pos + 1, None)
-        better = (o[later] <= o[pos]) & (u[later] >= u[pos]) & ((o[later] < o[pos]) | (u[later] > u[pos]))
-        hits = np.flatnonzero(better)
-        if hits.size == 0:
-            return int(idx[pos])
-        pos = pos + 1 + int(hits[0])
+    return kernel.greedy(effect, lo, hi, n, full)
 
 
 @dataclass(frozen=True)
@@ -156,19 +112,6 @@ def exact(signatures: np.ndarray, capacity: np.ndarray, n: int, lo: np.ndarray, 
 
 
 def _branch(sig, cap, n, lo, hi, values, best_met, best_dist, max_states):
-    """:func:`_branch_numpy` in C when the kernel is built (the same arrays)."""
-    if _kernel is None:
-        return _branch_numpy(sig, cap, n, lo, hi, values, best_met, best_dist, max_states)
-    S, R = sig.shape
-    counts, paths, k, complete = _kernel.branch(
-        np.ascontiguousarray(sig, dtype=np.int16), S, R, np.ascontiguousarray(cap, dtype=np.int64), int(n),
-        np.ascontiguousarray(lo, dtype=np.int16), np.ascontiguousarray(hi, dtype=np.int16),
-        np.ascontiguousarray(values, dtype=np.float64), int(min(best_met, R + 1)), float(best_dist), int(max_states))
-    return (np.frombuffer(counts, dtype=np.int16).reshape(k, R),
-            np.frombuffer(paths, dtype=np.int64).reshape(k, n)), bool(complete)
-
-
-def _branch_numpy(sig, cap, n, lo, hi, values, best_met, best_dist, max_states):
     """Branch and bound over placements taken in non-decreasing segment order, level by level
     (one robot per level), keeping the partial placements whose bounds can still reach
     (best_met, best_dist): at most the requirements whose counts can still end in range, at
@@ -177,100 +120,15 @@ def _branch_numpy(sig, cap, n, lo, hi, values, best_met, best_dist, max_states):
 
     When every requirement must hold, a segment that breaks one by itself (a robot in a region
     that must stay empty, or outside one that must hold every robot) is left out at once."""
-    S, R = sig.shape
-    index = np.arange(S)
-    if best_met >= R:
-        ok = ((sig <= np.minimum(hi, 1)) & (sig >= (lo >= n))).all(axis=1) & (cap > 0)
-        index = index[ok]
-        sig, cap = sig[ok], cap[ok]
-        S = len(index)
-    counts = np.zeros((1, R), dtype=np.int16)
-    path = np.zeros((1, 0), dtype=np.int64)
-    if S == 0:
-        return (counts[:0], path[:0]), True
-    nearest = np.floor(values + 0.5)
-    use_dist = np.isfinite(best_dist)
-    # what any / every segment from s onwards adds: the reach of the robots still to place
-    any_after = np.maximum.accumulate(sig[::-1], axis=0)[::-1]
-    all_after = np.minimum.accumulate(sig[::-1], axis=0)[::-1]
-    later = np.arange(S)[None, :] >= np.arange(S)[:, None]
-    last = np.zeros(1, dtype=np.int64)
-    run = np.zeros(1, dtype=np.int64)
-    complete = True
-    for depth in range(n):
-        k, s = np.nonzero(later[last])
-        fits = (s != last[k]) | (run[k] < cap[s])
-        k, s = k[fits], s[fits]
-        c = counts[k] + sig[s]
-        r = n - depth - 1
-        low = c + r * all_after[s]
-        high = c + r * any_after[s]
-        met_ub = ((low <= hi) & (high >= lo)).sum(axis=1)
-        if use_dist:
-            gap = np.abs(np.clip(nearest, low, high) - values)  # the best integer count in reach
-            dist_lb = np.zeros(len(k))
-            for j in range(R):  # summed in column order, as _selection.c does (ties cut alike)
-                dist_lb += gap[:, j]
-            keep = (met_ub > best_met) | ((met_ub == best_met) & (dist_lb <= best_dist + _TIE))
-        else:
-            dist_lb = np.zeros(len(k))
-            keep = met_ub >= best_met
-        k, s, c = k[keep], s[keep], c[keep]
-        if len(k) > max_states:
-            order = np.lexsort((dist_lb[keep], -met_ub[keep]))[:max_states]
-            k, s, c = k[order], s[order], c[order]
-            complete = False
-        run = np.where(s == last[k], run[k] + 1, 1)
-        counts, last, path = c, s, np.concatenate([path[k], s[:, None]], axis=1)
-        if not len(k):
-            break
-    return (counts, index[path]), complete
-
-
-_TIE = 1e-9
+    return kernel.branch(sig, cap, n, lo, hi, values, best_met, best_dist, max_states)
 
 
 def improve(sig: np.ndarray, cap: np.ndarray, placed: np.ndarray, lo: np.ndarray, hi: np.ndarray,
             values: np.ndarray, rounds: int = 20) -> np.ndarray:
     """Local search from a placement (n,) of segment indices: move one robot to another segment
-    while that meets more requirements or, meeting as many, comes closer to the values. A good
-    incumbent lets :func:`exact` prune nearly everything."""
-    if _kernel is None:
-        return _improve_numpy(sig, cap, placed, lo, hi, values, rounds)
-    S, R = sig.shape
-    out = _kernel.improve(np.ascontiguousarray(sig, dtype=np.int16), S, R, np.ascontiguousarray(cap, dtype=np.int64),
-                          np.ascontiguousarray(placed, dtype=np.int64), np.ascontiguousarray(lo, dtype=np.int16),
-                          np.ascontiguousarray(hi, dtype=np.int16), np.ascontiguousarray(values, dtype=np.float64),
-                          int(rounds))
-    return np.frombuffer(out, dtype=np.int64).copy()
-
-
-def _improve_numpy(sig, cap, placed, lo, hi, values, rounds: int = 20) -> np.ndarray:
-    """:func:`improve` in numpy (the reference of ``_selection.c``; distances summed in column order as there)."""
-    placed = placed.copy()
-    S = len(sig)
-    for _ in range(rounds):
-        c = sig[placed].sum(axis=0)
-        # (n, S, R): the counts after moving robot i to segment s
-        moved = c[None, None, :] - sig[placed][:, None, :] + sig[None, :, :]
-        used = np.bincount(placed, minlength=S)
-        room = (used[None, :] < cap[None, :]) | (placed[:, None] == np.arange(S)[None, :])
-        met = ((moved >= lo) & (moved <= hi)).sum(axis=2)
-        gap = np.abs(moved - values)
-        dist = np.zeros(gap.shape[:2])
-        for j in range(gap.shape[2]):
-            dist += gap[:, :, j]
-        met = np.where(room, met, -1)
-        cur_met = int(((c >= lo) & (c <= hi)).sum())
-        cur_dist = 0.0
-        for g in np.abs(c - values):
-            cur_dist += float(g)
-        flat = np.lexsort((dist.ravel(), -met.ravel()))[0]
-        i, s_new = divmod(int(flat), S)
-        if (met[i, s_new], -dist[i, s_new]) <= (cur_met, -cur_dist + _TIE):
-            break
-        placed[i] = s_new
-    return placed
+    while that meets more requirements or, meeting as many, comes closer to the values (distances
+    summed in column order). A good incumbent lets :func:`exact` prune nearly everything."""
+    return kernel.improve(sig, cap, placed, lo, hi, values, rounds)
 
 
 def _plan(path: np.ndarray, counts: np.ndarray, S: int, met: int, dist: float) -> Plan:
