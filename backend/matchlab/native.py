@@ -44,5 +44,15 @@ class KernelArgs:
                                           f"has {size} = {bound}")
         return np.ascontiguousarray(a, dtype=want)
 
+    def inout(self, name: str, value, dtype, *shape: int | str) -> np.ndarray:
+        """An array the kernel writes into: it must already be C-contiguous, writable and of
+        ``dtype`` (a converted copy would take the kernel's writes away)."""
+        if not isinstance(value, np.ndarray) or value.dtype != np.dtype(dtype) or not value.flags.c_contiguous \
+                or not value.flags.writeable:
+            what = type(value).__name__ if not isinstance(value, np.ndarray) else f"{value.dtype} array"
+            raise KernelArgumentError(f"{self.kernel}: {name} is written in place: it must be a C-contiguous, "
+                                      f"writable {np.dtype(dtype)} array, not a {what}")
+        return self.array(name, value, dtype, *shape)
+
     def size(self, letter: str) -> int:
         return self.sizes[letter][0]

@@ -131,19 +131,14 @@ def test_frame_drops_and_vanished_robots():
     assert est.robots[0, 0, :2] == pytest.approx((-0.8, 0.5)) and est.vel[0, 0, 0] == 0.0
 
 
-@pytest.mark.parametrize("path", ["kernel", "floats"])
-def test_the_fast_filter_is_the_array_filter_bit_for_bit(path, monkeypatch):
-    # Tracker.update runs the robots' filters in C (_tracking.c) or on floats when it is not
-    # built; update_numpy is the same filter on arrays. Random frames with drops, gaps past
-    # max_dt, jumps, unseen balls, unknown ids and non-finite sightings.
-    from matchlab.lab import tracking
+def test_the_kernel_filter_is_the_array_oracle_bit_for_bit():
+    # Tracker.update runs the robots' filters in C (_tracking.c); tracking_oracle.update is the
+    # same filter on arrays. Random frames with drops, gaps past max_dt, jumps, unseen balls,
+    # unknown ids and non-finite sightings.
+    import tracking_oracle
+
     from matchlab.lab.vision import Observation
 
-    if path == "kernel":
-        if tracking._kernel is None:
-            pytest.skip("the C kernel matchlab.lab._tracking is not built")
-    else:
-        monkeypatch.setattr(tracking, "_kernel", None)
     rng = np.random.default_rng(7)
     scalar, array = Tracker(5), Tracker(5)
     pos, t = rng.uniform(-0.7, 0.7, (2, 6, 3)), 0.0
@@ -157,12 +152,29 @@ def test_the_fast_filter_is_the_array_filter_bit_for_bit(path, monkeypatch):
         if rng.random() < 0.02:
             teams[0][int(rng.integers(5))] = (float("nan"), 0.1, 0.2)  # a sighting vision botched
         obs = Observation(t=t, ball=None if rng.random() < 0.1 else tuple(pos[0, 0, :2]), blue=teams[0], yellow=teams[1])
-        a, b = scalar.update(obs), array.update_numpy(obs)
+        a, b = scalar.update(obs), tracking_oracle.update(array, obs)
         for name in ("robots", "vel", "age", "seen", "ball", "ball_vel"):
             x, y = getattr(a, name), getattr(b, name)
             assert x.dtype == y.dtype and np.array_equal(x, y, equal_nan=x.dtype.kind == "f"), (k, name)
         assert (a.t, a.ball_age) == (b.t, b.ball_age)
     assert scalar.unknown_ids == array.unknown_ids > 0
+
+
+def test_the_tracking_facade_names_the_argument_it_refuses():
+    from matchlab.lab import tracking_kernel
+    from matchlab.native import KernelArgumentError
+
+    pose, vel, last = np.zeros((2, 3, 3)), np.zeros((2, 3, 3)), np.zeros((2, 3))
+    gains = (0.5, 10.0, 0.5, 10.0)
+    with pytest.raises(KernelArgumentError, match="_tracking.robots: last_seen has N = 4 along axis 1, but pose has N = 3"):
+        tracking_kernel.robots(pose, vel, np.zeros((2, 4)), {}, {}, 0.0, 1 / 60, gains, 0.09, 0.5)
+    with pytest.raises(KernelArgumentError, match="_tracking.robots: vel is written in place: .* not a float32 array"):
+        tracking_kernel.robots(pose, vel.astype(np.float32), last, {}, {}, 0.0, 1 / 60, gains, 0.09, 0.5)
+    with pytest.raises(KernelArgumentError, match="pose is written in place"):
+        tracking_kernel.robots(pose[:, ::-1], vel, last, {}, {}, 0.0, 1 / 60, gains, 0.09, 0.5)
+    seen, age, unknown = tracking_kernel.robots(pose, vel, last, {0: (0.1, 0.2, 0.3), 7: (0, 0, 0)}, {}, 1.0, 1 / 60,
+                                                gains, 0.09, 0.5)
+    assert seen[0].tolist() == [True, False, False] and unknown == 1 and last[0, 0] == 1.0
 
 
 def test_a_malformed_sighting_raises_before_any_track_changes():

@@ -27,10 +27,7 @@ import numpy as np
 
 from matchlab.lab.vision import Observation
 
-try:
-    from matchlab.lab import _tracking as _kernel
-except ImportError:  # no C compiler at install: the float path, same results
-    _kernel = None
+from matchlab.lab import tracking_kernel as kernel
 
 COLOURS = ("blue", "yellow")
 
@@ -74,15 +71,6 @@ class Estimate:
         return np.isfinite(self.robots[..., 0])
 
 
-def _wrap(a):
-    return np.mod(np.asarray(a) + np.pi, 2 * np.pi) - np.pi
-
-
-def _wrap1(a: float) -> float:
-    """:func:`_wrap` of one float (Python's % floors as ``np.mod`` does)."""
-    return (a + math.pi) % (2 * math.pi) - math.pi
-
-
 class Tracker:
     """Ball and ``n`` robots a colour; :meth:`update` once per observation."""
 
@@ -112,11 +100,6 @@ class Tracker:
         return dt
 
     def update(self, obs: Observation) -> Estimate:
-        # The robots' filters in C (``_tracking.c``) when it is built, else on Python floats:
-        # 2 x N tracks of three coordinates are too few for numpy, whose per-call overhead made
-        # this 0.2-0.45 ms of the loop's few-millisecond budget, and the floats' interpreter
-        # time was still 0.25 ms inside the loop. :meth:`update_numpy` is the same filter on
-        # arrays, the reference both are tested against bit for bit.
         dt = self._dt(obs.t)
         t = obs.t if self.t is None or obs.t > self.t else self.t + dt
         s = self.s
@@ -126,95 +109,10 @@ class Tracker:
             self.ball[:] = np.nan
             self.ball_vel[:] = 0.0
         gains = (self.a, self.b / dt, self.a_th, self.b_th / dt)
-        if _kernel is not None and type(obs.blue) is dict and type(obs.yellow) is dict:
-            seen, age = np.empty((2, self.n), dtype=bool), np.empty((2, self.n))
-            self.unknown_ids += _kernel.robots(self.pose, self.vel, self.last_seen, seen, age, obs.blue, obs.yellow,
-                                               self.n, t, dt, *gains, s.max_jump * s.max_jump, s.lost_after)
-        else:
-            seen, age = self._robots_floats(obs, t, dt, *gains)
+        seen, age, unknown = kernel.robots(self.pose, self.vel, self.last_seen, obs.blue, obs.yellow, t, dt, gains,
+                                           s.max_jump * s.max_jump, s.lost_after)
+        self.unknown_ids += unknown
         self._ball(obs.ball, dt, t)
-        return self._estimate(obs, t, seen, age)
-
-    def _robots_floats(self, obs: Observation, t: float, dt: float, a: float, b: float, a_th: float,
-                       b_th: float) -> tuple[np.ndarray, np.ndarray]:
-        """The robots' filters on floats (when ``_tracking.c`` is not built): (seen, age)."""
-        s = self.s
-        pose, vel, last = self.pose.tolist(), self.vel.tolist(), self.last_seen.tolist()
-        seen = [[False] * self.n, [False] * self.n]
-        nan, jump2, n = math.nan, s.max_jump * s.max_jump, self.n
-        for c, team in enumerate((obs.blue, obs.yellow)):
-            P, V, L, S = pose[c], vel[c], last[c], seen[c]
-            for rid, z in team.items():
-                if not 0 <= rid < n:
-                    self.unknown_ids += 1
-                    continue
-                zx, zy, zt = z
-                if not (math.isfinite(zx) and math.isfinite(zy) and math.isfinite(zt)):
-                    continue
-                S[rid] = True
-                L[rid] = t
-                (x, y, th), (vx, vy, w) = P[rid], V[rid]
-                px, py = x + vx * dt, y + vy * dt
-                if not math.isfinite(px) or (zx - px) ** 2 + (zy - py) ** 2 > jump2:  # a new track
-                    P[rid], V[rid] = [zx, zy, _wrap1(zt)], [0.0, 0.0, 0.0]
-                    continue
-                pt = _wrap1(th + w * dt)
-                rx, ry, rt = zx - px, zy - py, _wrap1(zt - pt)
-                P[rid] = [px + a * rx, py + a * ry, _wrap1(pt + a_th * rt)]
-                V[rid] = [vx + b * rx, vy + b * ry, w + b_th * rt]
-        age = [[t - v for v in row] for row in last]
-        for c in (0, 1):
-            P, V, S, A = pose[c], vel[c], seen[c], age[c]
-            for k in range(n):
-                if S[k]:
-                    continue
-                if A[k] > s.lost_after:
-                    P[k], V[k] = [nan, nan, nan], [0.0, 0.0, 0.0]
-                else:  # coasting on the prediction
-                    (x, y, th), (vx, vy, w) = P[k], V[k]
-                    P[k] = [x + vx * dt, y + vy * dt, _wrap1(th + w * dt)]
-        self.pose, self.vel, self.last_seen = np.array(pose), np.array(vel), np.array(last)
-        return np.array(seen), np.array(age)
-
-    def update_numpy(self, obs: Observation) -> Estimate:
-        """:meth:`update` on arrays (the reference it is tested against)."""
-        dt = self._dt(obs.t)
-        t = obs.t if self.t is None or obs.t > self.t else self.t + dt
-        if dt > self.s.max_dt:  # a long gap: start every track afresh
-            self.pose[:] = np.nan
-            self.vel[:] = 0.0
-            self.ball[:] = np.nan
-            self.ball_vel[:] = 0.0
-        z = np.full((2, self.n, 3), np.nan)
-        for c, team in enumerate((obs.blue, obs.yellow)):
-            for rid, pose in team.items():
-                if 0 <= rid < self.n:
-                    z[c, rid] = pose
-                else:
-                    self.unknown_ids += 1
-        seen = np.isfinite(z).all(axis=2)
-        # predict
-        pred = self.pose + self.vel * dt
-        pred[..., 2] = _wrap(pred[..., 2])
-        fresh = seen & (~np.isfinite(pred[..., 0]) | (np.hypot(*(z[..., :2] - pred[..., :2]).transpose(2, 0, 1))
-                                                      > self.s.max_jump))
-        upd = seen & ~fresh
-        r = np.where(upd[..., None], z - pred, 0.0)
-        r[..., 2] = _wrap(r[..., 2])
-        gain_a = np.array([self.a, self.a, self.a_th])
-        gain_b = np.array([self.b, self.b, self.b_th]) / dt
-        new_pose = np.where(upd[..., None], pred + gain_a * r, pred)
-        new_vel = np.where(upd[..., None], self.vel + gain_b * r, self.vel)
-        new_pose[fresh] = z[fresh]
-        new_vel[fresh] = 0.0
-        new_pose[..., 2] = _wrap(new_pose[..., 2])
-        self.last_seen[seen] = t
-        age = t - self.last_seen
-        lost = age > self.s.lost_after
-        new_pose[lost] = np.nan
-        new_vel[lost] = 0.0
-        self.pose, self.vel = new_pose, new_vel
-        self._ball_numpy(obs.ball, dt, t)
         return self._estimate(obs, t, seen, age)
 
     def _estimate(self, obs: Observation, t: float, seen: np.ndarray, age: np.ndarray) -> Estimate:
@@ -225,8 +123,8 @@ class Tracker:
                         age=age, field=obs.field, goals=obs.goals)
 
     def _ball(self, z, dt: float, t: float) -> None:
-        """The ball's filter on floats (:meth:`_ball_numpy` on arrays is its reference): a dozen
-        array calls on two numbers cost more than the filter."""
+        """The ball's filter on floats (its numpy reference is in ``tests/lab/tracking_oracle.py``):
+        a dozen array calls on two numbers cost more than the filter."""
         (bx, by), (vx, vy) = self.ball.tolist(), self.ball_vel.tolist()
         px, py = bx + vx * dt, by + vy * dt
         if z is None:
@@ -243,20 +141,3 @@ class Tracker:
         rx, ry, b = zx - px, zy - py, self.b / dt
         self.ball = np.array((px + self.a * rx, py + self.a * ry))
         self.ball_vel = np.array((vx + b * rx, vy + b * ry))
-
-    def _ball_numpy(self, z, dt: float, t: float) -> None:
-        pred = self.ball + self.ball_vel * dt
-        if z is None:
-            self.ball = pred
-            if t - self.ball_last > self.s.lost_after:
-                self.ball = np.full(2, np.nan)
-                self.ball_vel = np.zeros(2)
-            return
-        z = np.asarray(z, dtype=float)
-        self.ball_last = t
-        if not np.isfinite(pred).all() or math.hypot(*(z - pred)) > self.s.max_jump * 3:  # balls are kicked
-            self.ball, self.ball_vel = z, np.zeros(2)
-            return
-        r = z - pred
-        self.ball = pred + self.a * r
-        self.ball_vel = self.ball_vel + (self.b / dt) * r
