@@ -1,11 +1,15 @@
-"""The numpy oracles of the controller's C kernels: each has the signature of its facade
-(``matchlab.control.selection_kernel``, ``matchlab.control.segments_kernel``) and the same
-operations in the same order, so the kernels are tested against them state for state and bit
+"""The numpy oracles of the controller's C kernels: those of ``_selection.c`` have the
+signatures of its facade (``matchlab.control.selection_kernel``), those of ``_segments.c`` the
+signatures of the methods that call it (``actions.probe_points``, ``Segments.reach``,
+``Segments.place``); each does the same operations in the same order, so the kernels are tested against them state for state and bit
 for bit (``test_kernels.py``). Never imported by the package."""
 
 from __future__ import annotations
 
 import numpy as np
+
+from matchlab.control.actions import _DIRS8, _DIRS16, _FRACTIONS, _circle_circle, _dist
+from matchlab.control.segmentation import circles, polygons
 
 _TIE = 1e-9  # _selection.c's TIE: a distance this much worse still ties
 
@@ -200,3 +204,61 @@ def _levels(sig, cost, lo, hi, reach, top, bits, max_states):
         counts, total = c[first], t[first]
         path = np.concatenate([path[k[first]], s[first, None]], axis=1)
     return counts, total, path
+
+
+# -- _segments.c ----------------------------------------------------------------------------------
+
+
+def probe_points(model, distance: float) -> tuple[np.ndarray, np.ndarray]:
+    """``actions.probe_points`` before the field filter: ((P, 2) probes, (K, 2) crossings)."""
+    c, r = circles(model.shapes)
+    crossings = _circle_circle(c, r)
+    rad = np.maximum(r[:, None] + np.array([-distance, distance]), 0.0)  # (C, 2): just inside, just outside
+    rings = c[:, None, None, :] + rad[:, :, None, None] * _DIRS16[None, None, :, :]
+    parts = [(crossings[:, None, :] + distance * _DIRS8[None, :, :]).reshape(-1, 2), c, rings.reshape(-1, 2)]
+    for poly in polygons(model.shapes):
+        v = poly.array
+        mid = v.mean(axis=0)
+        parts.append((v[:, None, :] + _FRACTIONS[None, :, None] * (mid - v)[:, None, :]).reshape(-1, 2))
+    return np.concatenate(parts), crossings
+
+
+def reach(self, xy: np.ndarray, need: np.ndarray) -> np.ndarray:
+    """``Segments.reach`` (``segments_kernel.reach``) on the segments ``self``."""
+    xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+    owner = np.repeat(np.arange(len(self)), np.diff(self.starts))
+    deep = self.margin >= need[owner]
+    deep[self.starts[:-1]] = True  # every segment's deepest point
+    p = self.points[deep].astype(np.float64)
+    d = np.sqrt((xy[:, None, 0] - p[None, :, 0]) ** 2 + (xy[:, None, 1] - p[None, :, 1]) ** 2)
+    first = np.searchsorted(np.flatnonzero(deep), self.starts[:-1])
+    return np.minimum.reduceat(d, first, axis=1)
+
+
+def place(self, segments: np.ndarray, xy: np.ndarray, need: np.ndarray, taken: np.ndarray) -> np.ndarray:
+    """``Segments.place`` (``segments_kernel.place``) on the segments ``self``."""
+    xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+    given = [q for q in np.asarray(taken, dtype=np.float64).reshape(-1, 2)]
+    out = np.empty((len(segments), 2))
+    for r, g in enumerate(segments):
+        out[r] = _nearest(self, int(g), xy[r], float(need[r]), np.asarray(given).reshape(-1, 2))
+        given.append(out[r])
+    return out
+
+
+def _nearest(self, s: int, xy: np.ndarray, need: float, taken: np.ndarray) -> np.ndarray:
+    """(2,) the point of segment ``s`` nearest ``xy`` that lies ``need`` deep and at least
+    ``spacing`` from every point of ``taken`` (k, 2); failing that, the deepest point
+    furthest from them."""
+    sl = self.members(s)
+    p = self.points[sl.start : sl.start + self._deep(sl, need)]
+    if len(taken):  # (P, k) at once: the distance to the nearest target already given
+        q = np.asarray(taken, dtype=np.float64)
+        gap = np.sqrt(((p[:, None, 0] - q[None, :, 0]) ** 2 + (p[:, None, 1] - q[None, :, 1]) ** 2).min(axis=1))
+    else:
+        gap = np.full(len(p), np.inf)
+    ok = gap >= self.settings.spacing
+    if ok.any():
+        d = _dist(p, float(xy[0]), float(xy[1]))
+        return p[int(np.argmin(np.where(ok, d, np.inf)))].astype(np.float64)
+    return self.targets(s, len(taken) + 1, taken)[-1]

@@ -13,8 +13,7 @@ from control_frames import random_frames
 from matchlab.concepts.catalogue.shapes import ConvexPolygon, Disc
 from matchlab.control import builtin, placement, segmentation, selection, selection_kernel
 from matchlab.native import KernelArgumentError
-from matchlab.control.actions import (SegmentSettings, classify, classify_numpy, probe_points, probe_points_numpy,
-                                      segment_actions)
+from matchlab.control.actions import SegmentSettings, classify, classify_numpy, probe_points, segment_actions
 from matchlab.control.segmentation import PitchModel, pitch_model
 from matchlab.model.pitch import MIROSOT_PITCH
 
@@ -75,6 +74,21 @@ def test_selection_facade_names_the_argument_it_refuses():
         selection_kernel.improve(sig, np.ones(4, dtype=np.int64), np.array([0.5, 1.0]), lo, hi, np.zeros(3), 5)
     with pytest.raises(KernelArgumentError, match=r"_selection.greedy: effect must have shape \(A, R\), not \(4,\)"):
         selection_kernel.greedy(np.ones(4, dtype=np.int64), lo, hi, 2, False)
+
+
+def test_segments_facade_names_the_argument_it_refuses():
+    from matchlab.control import segments_kernel
+
+    pts, margin, starts = np.zeros((4, 2)), np.zeros(4), np.array([0, 1, 4])
+    with pytest.raises(KernelArgumentError, match=r"_segments.reach: need must have 2 along axis 0, not 3"):
+        segments_kernel.reach(pts, margin, starts, np.zeros(3), np.zeros((1, 2)))
+    with pytest.raises(KernelArgumentError, match=r"_segments.place: margin has P = 5 along axis 0, but points has P = 4"):
+        segments_kernel.place(pts, np.zeros(5), starts, 0.1, [0], np.zeros((1, 2)), [0.0], np.zeros((0, 2)))
+    with pytest.raises(ValueError, match="segments must index the 2 segments"):
+        segments_kernel.place(pts, margin, starts, 0.1, [2], np.zeros((1, 2)), [0.0], np.zeros((0, 2)))
+    with pytest.raises(KernelArgumentError, match=r"_segments.probes: radii has C = 1 along axis 0, but centres has C = 2"):
+        segments_kernel.probes(np.zeros((2, 2)), np.ones(1), 0.01, np.zeros((8, 2)), np.zeros((16, 2)), np.zeros((0, 2)),
+                               np.zeros(0, dtype=np.int64), np.zeros(5), 1.1, 0.9)
 
 
 def test_placement_kernel_equals_numpy(monkeypatch):
@@ -143,7 +157,7 @@ def test_probe_kernel_equals_numpy():
             ball = f.ball[t] if t % 7 else np.array([-f.pitch.half_length, 0.05 * (t % 3)])  # on the goal line
             model = pitch_model(rep, f.pitch, t % 2, ball, f.home[t], f.away[t][: t % 6])
             probes, crossings = probe_points(model, s.probe * (1 + t % 3))
-            want, want_crossings = probe_points_numpy(model, s.probe * (1 + t % 3))
+            want, want_crossings = oracles.probe_points(model, s.probe * (1 + t % 3))
             want = want[model.on_field(want)]
             assert probes.tobytes() == want.tobytes() and crossings.tobytes() == want_crossings.tobytes()
             sizes.add((len(crossings) > 0, len(probes)))
@@ -232,13 +246,13 @@ def test_reach_and_place_kernels_equal_numpy():
         segs = segment_actions(model, extra=f.home[t])
         need = rng.uniform(0, 0.12, len(segs))
         xy = np.concatenate([f.home[t], rng.uniform(-1, 1, (3, 2))])
-        assert segs.reach(xy, need).tobytes() == segs.reach_numpy(xy, need).tobytes()
+        assert segs.reach(xy, need).tobytes() == oracles.reach(segs, xy, need).tobytes()
         k = int(rng.integers(1, 6))
         chosen = rng.integers(0, len(segs), k)
         chosen[: k // 2] = int(np.argmin(np.diff(segs.starts)))  # robots crowding a small segment
         taken = f.home[t][: int(rng.integers(0, 3))]
         a = segs.place(chosen, xy[:k], need[chosen], taken)
-        b = segs.place_numpy(chosen, xy[:k], need[chosen], taken)
+        b = oracles.place(segs, chosen, xy[:k], need[chosen], taken)
         assert a.tobytes() == b.tobytes()
         given = np.concatenate([taken, a])
         d = np.hypot(*(given[:, None, :] - given[None, :, :]).transpose(2, 0, 1))[np.triu_indices(len(given), 1)]
@@ -277,6 +291,14 @@ def test_controller_decides_the_same_without_its_c_kernels(monkeypatch):
     with_c = run()
     for mod in (segmentation, actions):
         monkeypatch.setattr(mod, "_kernel", None)
+    monkeypatch.setattr(actions.Segments, "reach", oracles.reach)
+    monkeypatch.setattr(actions.Segments, "place", oracles.place)
+
+    def probes_on_field(model, distance):
+        p, c = oracles.probe_points(model, distance)
+        return p[model.on_field(p)], c
+
+    monkeypatch.setattr(actions, "probe_points", probes_on_field)
     for name in ("greedy", "branch", "improve", "cheapest"):
         monkeypatch.setattr(selection_kernel, name, getattr(oracles, name))
     assert run() == with_c

@@ -30,6 +30,8 @@ from scipy.spatial import Delaunay, QhullError
 
 from matchlab.control.segmentation import PitchModel, circles, pack, polygons, unpack
 
+from matchlab.control import segments_kernel
+
 try:  # pragma: no cover - which branch runs depends on the build
     from matchlab.control import _segments as _kernel
 except ImportError:  # pragma: no cover
@@ -202,24 +204,6 @@ _FRACTIONS = np.array([0.1, 0.3, 0.5, 0.7, 0.9])
 
 
 def probe_points(model: PitchModel, distance: float) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`probe_points_numpy` for the points on the field, in C (``_segments.c``) when it
-    is built: the same points in the same order, the same bits. Returns ((P, 2) probes on the
-    field, (K, 2) crossings)."""
-    if _kernel is None:
-        probes, crossings = probe_points_numpy(model, distance)
-        return probes[model.on_field(probes)], crossings
-    c, r = circles(model.shapes)
-    polys = [p.array for p in polygons(model.shapes)]
-    v = np.ascontiguousarray(np.concatenate(polys) if polys else np.zeros((0, 2)), dtype=np.float64)
-    counts = np.array([len(p) for p in polys], dtype=np.int64)
-    pitch = model.pitch
-    pts, cross = _kernel.probes(np.ascontiguousarray(c, dtype=np.float64), np.ascontiguousarray(r, dtype=np.float64),
-                                len(r), float(distance), _DIRS8, _DIRS16, v, counts, len(counts), _FRACTIONS,
-                                pitch.half_length, pitch.half_width)
-    return np.frombuffer(pts, dtype=np.float64).reshape(-1, 2), np.frombuffer(cross, dtype=np.float64).reshape(-1, 2)
-
-
-def probe_points_numpy(model: PitchModel, distance: float) -> tuple[np.ndarray, np.ndarray]:
     """Points that find the small segments a grid misses, and the circle crossings they sit by.
 
     A little way from every point where two circles cross, in eight directions (the slivers
@@ -227,17 +211,13 @@ def probe_points_numpy(model: PitchModel, distance: float) -> tuple[np.ndarray, 
     its centre (a disc that crosses nothing is a segment of its own, and a small one: x28's disc
     when an opponent is at the ball); and along the lines from each polygon vertex to its
     centroid (the goal-post triangle x10 when the ball is near the goal line, cut across by the
-    discs about the home goal). Returns ((P, 2) probes, (K, 2) crossings)."""
+    discs about the home goal). Returns ((P, 2) probes on the field, (K, 2) crossings)."""
     c, r = circles(model.shapes)
-    crossings = _circle_circle(c, r)
-    rad = np.maximum(r[:, None] + np.array([-distance, distance]), 0.0)  # (C, 2): just inside, just outside
-    rings = c[:, None, None, :] + rad[:, :, None, None] * _DIRS16[None, None, :, :]
-    parts = [(crossings[:, None, :] + distance * _DIRS8[None, :, :]).reshape(-1, 2), c, rings.reshape(-1, 2)]
-    for poly in polygons(model.shapes):
-        v = poly.array
-        mid = v.mean(axis=0)
-        parts.append((v[:, None, :] + _FRACTIONS[None, :, None] * (mid - v)[:, None, :]).reshape(-1, 2))
-    return np.concatenate(parts), crossings
+    polys = [p.array for p in polygons(model.shapes)]
+    v = np.concatenate(polys) if polys else np.zeros((0, 2))
+    counts = np.array([len(p) for p in polys], dtype=np.int64)
+    return segments_kernel.probes(c, r, distance, _DIRS8, _DIRS16, v, counts, _FRACTIONS, model.pitch.half_length,
+                                  model.pitch.half_width)
 
 
 def clearance(model: PitchModel, xy: np.ndarray, region_margin: np.ndarray, s: SegmentSettings) -> np.ndarray:
@@ -353,26 +333,8 @@ class Segments:
 
     def reach(self, xy: np.ndarray, need: np.ndarray) -> np.ndarray:
         """(k, S) m from each point to the nearest point of each segment at least ``need`` (S,)
-        m deep (its deepest point if none is); in C when it is built, else :meth:`reach_numpy`."""
-        xy = np.ascontiguousarray(xy, dtype=np.float64).reshape(-1, 2)
-        if _kernel is None:
-            return self.reach_numpy(xy, need)
-        need = np.ascontiguousarray(need, dtype=np.float64)
-        got = _kernel.reach(np.ascontiguousarray(self.points, dtype=np.float64),
-                            np.ascontiguousarray(self.margin, dtype=np.float64), len(self.points),
-                            np.ascontiguousarray(self.starts, dtype=np.int64), need, len(self), xy, len(xy))
-        return np.frombuffer(got, dtype=np.float64).reshape(len(xy), len(self))
-
-    def reach_numpy(self, xy: np.ndarray, need: np.ndarray) -> np.ndarray:
-        """:meth:`reach` in numpy (the reference of ``_segments.c``)."""
-        xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
-        owner = np.repeat(np.arange(len(self)), np.diff(self.starts))
-        deep = self.margin >= need[owner]
-        deep[self.starts[:-1]] = True  # every segment's deepest point
-        p = self.points[deep].astype(np.float64)
-        d = np.sqrt((xy[:, None, 0] - p[None, :, 0]) ** 2 + (xy[:, None, 1] - p[None, :, 1]) ** 2)
-        first = np.searchsorted(np.flatnonzero(deep), self.starts[:-1])
-        return np.minimum.reduceat(d, first, axis=1)
+        m deep (its deepest point if none is)."""
+        return segments_kernel.reach(self.points, self.margin, self.starts, need, xy)
 
     def _deep(self, sl: slice, need: float) -> int:
         """How many of a segment's points (deepest first) lie at least ``need`` deep (at least 1;
@@ -380,46 +342,12 @@ class Segments:
         return max(1, int(np.count_nonzero(self.margin[sl] >= need)))
 
     def place(self, segments: np.ndarray, xy: np.ndarray, need: np.ndarray, taken: np.ndarray) -> np.ndarray:
-        """(k, 2) targets for k robots in turn: robot r at ``xy[r]`` gets :meth:`nearest` in
-        segment ``segments[r]``, ``need[r]`` deep, away from ``taken`` (T, 2) and the targets
-        given before it. In C when it is built (one call instead of k), else in numpy."""
-        segments = np.ascontiguousarray(segments, dtype=np.int64)
-        xy = np.ascontiguousarray(xy, dtype=np.float64).reshape(-1, 2)
-        need = np.ascontiguousarray(need, dtype=np.float64)
-        taken = np.ascontiguousarray(taken, dtype=np.float64).reshape(-1, 2)
-        if _kernel is None:
-            return self.place_numpy(segments, xy, need, taken)
-        got = _kernel.place(np.ascontiguousarray(self.points, dtype=np.float64),
-                            np.ascontiguousarray(self.margin, dtype=np.float64), len(self.points),
-                            np.ascontiguousarray(self.starts, dtype=np.int64), len(self), float(self.settings.spacing),
-                            segments, xy, need, len(segments), taken, len(taken))
-        return np.frombuffer(got, dtype=np.float64).reshape(-1, 2)
-
-    def place_numpy(self, segments: np.ndarray, xy: np.ndarray, need: np.ndarray, taken: np.ndarray) -> np.ndarray:
-        """:meth:`place` in numpy (the reference of ``_segments.c``)."""
-        given = [q for q in np.asarray(taken, dtype=np.float64).reshape(-1, 2)]
-        out = np.empty((len(segments), 2))
-        for r, g in enumerate(segments):
-            out[r] = self.nearest(int(g), xy[r], float(need[r]), np.asarray(given).reshape(-1, 2))
-            given.append(out[r])
-        return out
-
-    def nearest(self, s: int, xy: np.ndarray, need: float, taken: np.ndarray) -> np.ndarray:
-        """(2,) the point of segment ``s`` nearest ``xy`` that lies ``need`` deep and at least
-        ``spacing`` from every point of ``taken`` (k, 2); failing that, the deepest point
-        furthest from them."""
-        sl = self.members(s)
-        p = self.points[sl.start : sl.start + self._deep(sl, need)]
-        if len(taken):  # (P, k) at once: the distance to the nearest target already given
-            q = np.asarray(taken, dtype=np.float64)
-            gap = np.sqrt(((p[:, None, 0] - q[None, :, 0]) ** 2 + (p[:, None, 1] - q[None, :, 1]) ** 2).min(axis=1))
-        else:
-            gap = np.full(len(p), np.inf)
-        ok = gap >= self.settings.spacing
-        if ok.any():
-            d = _dist(p, float(xy[0]), float(xy[1]))
-            return p[int(np.argmin(np.where(ok, d, np.inf)))].astype(np.float64)
-        return self.targets(s, len(taken) + 1, taken)[-1]
+        """(k, 2) targets for k robots in turn: robot r at ``xy[r]`` gets the point of segment
+        ``segments[r]`` nearest it that lies ``need[r]`` deep and at least ``spacing`` from
+        ``taken`` (T, 2) and the targets given before it; failing that, the deepest point
+        furthest from them (one call of ``_segments.c`` for the k robots)."""
+        return segments_kernel.place(self.points, self.margin, self.starts, self.settings.spacing, segments, xy, need,
+                                     taken)
 
 
 def _dist(xy: np.ndarray, cx: float, cy: float) -> np.ndarray:
