@@ -175,8 +175,9 @@ def tournament_size(teams: Sequence[str], seeds: int, versus: Sequence[str] | No
 def resolve(teams: Sequence[str], session=None) -> dict[str, Strategy]:
     """The strategies of the controlled teams among ``teams`` (``stored:ID`` needs ``session``)."""
     from matchlab.services.control import resolve_strategy
+    from matchlab.teams.spec import StrategySpec
 
-    return {t: resolve_strategy(t, session) for t in teams if is_controlled(t)}
+    return {t: resolve_strategy(StrategySpec.parse(t), session) for t in teams if is_controlled(t)}
 
 
 def store_tournament(session, params: dict, result: dict) -> dict:
