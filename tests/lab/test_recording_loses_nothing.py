@@ -14,6 +14,7 @@ import time
 import numpy as np
 
 from matchlab.lab.brains import make_brain
+from matchlab.teams.spec import StrategySpec
 from matchlab.lab.config import LabConfig
 from matchlab.lab.endpoints import radio_endpoint, vision_endpoint
 from matchlab.lab.loop import LabLoop, LoopSettings
@@ -47,7 +48,7 @@ class Recorded:
         self.clock = ManualClock(100.0)
         self.sessions = []
         radio = open_radio(radio_endpoint(receiver.url), yellow=False, spec=MIROSOT.robot)
-        self.loop = LabLoop(LoopSettings(side="right"), self.vision, radio, make_brain("stationary"), clock=self.clock,
+        self.loop = LabLoop(LoopSettings(side="right"), self.vision, radio, make_brain(StrategySpec.parse("stationary")), clock=self.clock,
                             on_session=self.sessions.append, record_dir=tmp_path / "sessions", record_meta={"test": 1})
         self.step = 0
 
