@@ -329,13 +329,15 @@ def list_strategies(session) -> list[dict]:
 
 def resolve_strategy(spec: StrategySpec, session=None) -> Strategy:
     """A controller's strategy: ``spec`` a built-in one (Table 5.1) or ``stored:ID`` (needs a
-    session)."""
+    session). The edges hand the parsed value; text (the learning job's parameters, tests) is
+    parsed here."""
     import json
 
     from matchlab.control import builtin
     from matchlab.errors import AnalysisError
     from matchlab.store.artifacts import get_artifact_by_id
 
+    spec = StrategySpec.parse(spec)  # a no-op on a StrategySpec
     if not spec.controller:
         raise AnalysisError(f"strategy {spec} is not the controller's: a built-in number 1-5 (thesis Table 5.1) or "
                             f"stored:ID")
