@@ -85,9 +85,14 @@ def test_the_lab_page_runs_the_loop_estops_and_records(served, browser, world):
         before = np.hypot(*(start - targets).T)
         time.sleep(3.0)
         after = np.hypot(*(_blue(server)[:, :2] - targets).T)
-        # the robots go where the strategy says (from kick-off places, most of the way in 3 s); the
-        # least-movement placement leaves some standing where they are, so those with somewhere to go
-        far = before > 0.03
+        # the robots that rebuild the representative go where the strategy says (from kick-off
+        # places, most of the way in 3 s); ball play's keeper, carrier and defender follow the
+        # ball, so their targets move; the least-movement placement leaves some standing where
+        # they are, so those with somewhere to go
+        roles = [r["role"] for r in st["robots"]]
+        assert "goalkeeper" in roles and "ball" in roles, roles
+        shape = np.array([r not in ("goalkeeper", "ball", "defender") for r in roles])
+        far = shape & (before > 0.03)
         assert far.any() and after[far].sum() < 0.4 * before[far].sum(), (before, after)
         # the live pitch draws them: a blue robot's pixel on the canvas
         meta_pitch = st["league"]
@@ -105,8 +110,9 @@ def test_the_lab_page_runs_the_loop_estops_and_records(served, browser, world):
         page.click("#estop")
         page.wait_for_selector("#state.estopped")
         time.sleep(0.5)
-        v = server.world.state().robot_vel[1, :, :2]
-        assert abs(v).max() < 1e-6
+        # what reached the robots: zero wheels for every one (their velocity is no test: the
+        # role-based team keeps playing and may push a robot that contests the ball)
+        assert abs(server.world.wheels[1]).max() == 0.0, server.world.wheels[1]
         page.wait_for_selector("#sessions a.session")
         assert "running -> estopped" in page.inner_text("#events")
         href = page.get_attribute("#sessions a.session", "href")
@@ -126,7 +132,7 @@ def test_the_lab_page_runs_the_loop_estops_and_records(served, browser, world):
         page.keyboard.up("ArrowUp")
         assert moved > 0.05, moved
         time.sleep(0.5)
-        assert abs(server.world.state().robot_vel[1, 2, :2]).max() < 1e-6  # released: stopped
+        assert abs(server.world.wheels[1, 2]).max() == 0.0, server.world.wheels[1]  # released: stopped
         page.click("#close")
         page.wait_for_selector("#state.closed")
     finally:

@@ -25,8 +25,10 @@ def robots_status(loop) -> list[dict]:
     est = view.estimate
     out = []
     plan_t = loop.field_targets(view.decision)
+    roles = view.decision.roles if view.decision is not None else ()
     for k in range(n):
         row = {"id": k, "seen": False, "age_ms": None, "pose": None, "velocity": None, "target": None,
+               "role": roles[k] if k < len(roles) else None,
                "command": [int(v) for v in view.command[k]], "battery": None, "manual": bool(loop.manual and loop.manual.robot == k)}
         if est is not None:
             c = loop.colour
